@@ -1,0 +1,105 @@
+"""Engine throughput: pair collisions per second of wall time, compile excluded.
+
+Discs of one size in the unit box with hard walls, Maxwell velocities (kT = 1,
+m = 1), nothing recorded. Each point is placed (random for packing fraction
+up to 0.5, triangular lattice above), run for `--warmup` collisions per disc
+to lose the start, then timed over `--measure` collisions per disc.
+
+    python benchmarks/engine.py                 # the full table (minutes)
+    python benchmarks/engine.py --n 50000 --eta 0.3
+"""
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+import sim
+
+ANCHOR = {  # best C code on this machine (shared/anchors.md), M pair collisions/s
+    4096: (0.21, 0.38, 0.98, 1.74, 2.93),
+    50_000: (0.42, 0.68, 1.17, 1.13, 1.74),
+    262_144: (0.04, 0.10, 0.36, 0.66, 1.06),
+    1_048_576: (0.03, 0.08, 0.24, 0.38, 0.55),
+}
+ETAS = (0.04, 0.1, 0.3, 0.5, 0.7)
+
+
+def build(n, eta, seed=0, **engine):
+    radius = math.sqrt(eta / (n * math.pi))
+    place = sim.random_positions if eta <= 0.5 else sim.lattice_positions
+    pos = place(n, radius, seed=seed)
+    vel = np.random.default_rng(seed + 1).normal(size=(n, 2))
+    return sim.Simulation(pos, vel, radius, 1.0, **engine)
+
+
+def measure(n, eta, warmup=2.0, per_disc=5.0, seed=0, **engine):
+    s = build(n, eta, seed, **engine)
+    s.run(collisions_per_disc=warmup)
+    pairs0, events0, cross0, stale0 = s.pair_collisions, s.events, s.cell_crossings, s.stale_events
+    t = time.perf_counter()
+    s.run(collisions_per_disc=warmup + per_disc)
+    wall = time.perf_counter() - t
+    pairs = s.pair_collisions - pairs0
+    return {
+        "n": n, "eta": eta, "rate": pairs / wall, "wall": wall,
+        "events_per_pair": (s.events - events0) / pairs,
+        "crossings_per_pair": (s.cell_crossings - cross0) / pairs,
+        "stale_per_pair": (s.stale_events - stale0) / pairs,
+        "bytes_per_disc": s.memory_bytes / n,
+    }
+
+
+def problem_one():
+    """The study's problem 1: N = 50 000, r = 0.0005, v0 = 1 in random
+    directions, to 50 collisions per disc. Wall time from construction."""
+    n, radius = 50_000, 0.0005
+    t = time.perf_counter()
+    pos = sim.random_positions(n, radius, seed=1)
+    angle = np.random.default_rng(2).uniform(0, 2 * np.pi, n)
+    s = sim.Simulation(pos, np.column_stack([np.cos(angle), np.sin(angle)]), radius, 10.0)
+    setup = time.perf_counter() - t
+    s.run(collisions_per_disc=50)
+    return setup, time.perf_counter() - t, s.pair_collisions
+
+
+def warm_compile():
+    t = time.perf_counter()
+    build(256, 0.3).run(collisions_per_disc=1)
+    return time.perf_counter() - t
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, nargs="*", default=list(ANCHOR), help="numbers of discs")
+    ap.add_argument("--eta", type=float, nargs="*", default=list(ETAS), help="packing fractions")
+    ap.add_argument("--warmup", type=float, default=2.0, help="collisions per disc before timing")
+    ap.add_argument("--measure", type=float, default=5.0, help="collisions per disc timed")
+    ap.add_argument("--cell-factor", type=float, default=None,
+                    help="cell size as a multiple of the disc diameter (default: the engine's)")
+    ap.add_argument("--no-problem-one", action="store_true", help="skip the study's problem 1")
+    args = ap.parse_args()
+
+    print(f"compile (or load from cache) and first calls: {warm_compile():.2f} s")
+    print("| N | eta | M pair coll./s | best C (anchors) | events/pair | crossings/pair | stale/pair | bytes/disc |")
+    print("|---|---|---|---|---|---|---|---|")
+    for n in args.n:
+        for eta in args.eta:
+            engine = {}
+            if args.cell_factor:
+                engine["cell_size"] = args.cell_factor * 2 * math.sqrt(eta / (n * math.pi))
+            m = measure(n, eta, args.warmup, args.measure, **engine)
+            anchor = ANCHOR.get(n)
+            ref = f"{anchor[ETAS.index(eta)]:.2f}" if anchor and eta in ETAS else "-"
+            print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {ref} | {m['events_per_pair']:.2f} | "
+                  f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} |",
+                  flush=True)
+    if not args.no_problem_one:
+        setup, wall, pairs = problem_one()
+        print(f"problem 1 (N = 50 000, r = 0.0005, to 50 collisions/disc): {wall:.2f} s wall "
+              f"({setup:.2f} s placement and setup), {pairs} pair collisions")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,209 @@
+"""Placing discs without overlaps: random sequential addition, a triangular
+lattice for dense packings, and the overlap check used to validate any start.
+
+All of it works on a grid, so it costs O(n) expected rather than O(n^2).
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Random sequential addition of equal discs jams near this packing fraction
+# (about 0.547 in 2D); well before it, attempts per placed disc explode.
+RSA_LIMIT = 0.54
+LATTICE_LIMIT = 0.85
+
+
+def _check_region(n, radius, region):
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+        raise ValueError(f"n must be a non-negative integer, got {n!r}")
+    radius = float(radius)
+    if not math.isfinite(radius) or radius <= 0:
+        raise ValueError(f"radius must be positive and finite, got {radius!r}")
+    x0, y0, x1, y1 = (float(v) for v in region)
+    if not all(math.isfinite(v) for v in (x0, y0, x1, y1)) or x1 <= x0 or y1 <= y0:
+        raise ValueError(f"region must be (x0, y0, x1, y1) with x0 < x1 and y0 < y1, got {region!r}")
+    if n > 0 and (x1 - x0 < 2 * radius or y1 - y0 < 2 * radius):
+        raise ValueError(f"a disc of radius {radius} does not fit in region {region!r}")
+    fraction = n * math.pi * radius**2 / ((x1 - x0) * (y1 - y0))
+    return radius, (x0, y0, x1, y1), fraction
+
+
+@njit(cache=True)
+def _add_random(candidates, r, x0, y0, grid, ncx, ncy, cell, out, placed, n):
+    """Accept each candidate centre that overlaps no placed disc, until n are placed.
+
+    Grid cells are r*sqrt(2) wide, so each holds at most one centre and a
+    candidate need only be checked against the 5 x 5 cells around it.
+    Returns the number placed and the number of candidates used.
+    """
+    contact2 = 4.0 * r * r
+    used = 0
+    for k in range(candidates.shape[0]):
+        if placed >= n:
+            break
+        used += 1
+        x = candidates[k, 0]
+        y = candidates[k, 1]
+        cx = min(int((x - x0) / cell), ncx - 1)
+        cy = min(int((y - y0) / cell), ncy - 1)
+        free = grid[cy, cx] < 0
+        if free:
+            for gy in range(max(cy - 2, 0), min(cy + 3, ncy)):
+                for gx in range(max(cx - 2, 0), min(cx + 3, ncx)):
+                    j = grid[gy, gx]
+                    if j >= 0:
+                        dx = out[j, 0] - x
+                        dy = out[j, 1] - y
+                        if dx * dx + dy * dy < contact2:
+                            free = False
+        if free:
+            out[placed, 0] = x
+            out[placed, 1] = y
+            grid[cy, cx] = placed
+            placed += 1
+    return placed, used
+
+
+def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_attempts=None):
+    """Centres of `n` non-overlapping discs of `radius`, uniformly at random and
+    wholly inside `region` = (x0, y0, x1, y1), by random sequential addition.
+
+    Reaches packing fractions up to about 0.54 of the region; use
+    `lattice_positions` beyond. Raises ValueError when the packing cannot be
+    reached or `max_attempts` (default 200 n + 10^5) candidates are used up.
+    """
+    radius, (x0, y0, x1, y1), fraction = _check_region(n, radius, region)
+    if fraction > RSA_LIMIT:
+        raise ValueError(
+            f"{n} discs of radius {radius} fill {fraction:.3f} of region {region!r}; random "
+            f"placement jams near {RSA_LIMIT}: use lattice_positions (up to {LATTICE_LIMIT})"
+        )
+    rng = np.random.default_rng(seed)
+    out = np.empty((n, 2))
+    cell = radius * math.sqrt(2.0)
+    ncx = max(1, math.ceil((x1 - x0) / cell))
+    ncy = max(1, math.ceil((y1 - y0) / cell))
+    grid = np.full((ncy, ncx), -1, np.int64)
+    lo = np.array([x0 + radius, y0 + radius])
+    span = np.array([x1 - x0 - 2 * radius, y1 - y0 - 2 * radius])
+    budget = 200 * n + 100_000 if max_attempts is None else int(max_attempts)
+    placed = attempts = 0
+    while placed < n and attempts < budget:
+        batch = min(max(2 * (n - placed), 1024), budget - attempts)
+        candidates = lo + span * rng.random((batch, 2))
+        placed, used = _add_random(candidates, radius, x0, y0, grid, ncx, ncy, cell, out, placed, n)
+        attempts += used
+    if placed < n:
+        raise ValueError(
+            f"placed only {placed} of {n} discs of radius {radius} in region {region!r} "
+            f"after {attempts} attempts (packing fraction {fraction:.3f} asked); "
+            f"use lattice_positions or fewer or smaller discs"
+        )
+    return out
+
+
+def _lattice_shape(width, height, spacing):
+    """Columns and rows of a triangular lattice of `spacing` in a width x height box
+    of centres (every other row shifted by half a spacing)."""
+    cols = int(math.floor((width - 0.5 * spacing) / spacing)) + 1 if width >= 0.5 * spacing else 1
+    rows = int(math.floor(height / (spacing * math.sqrt(3) / 2))) + 1
+    return cols, rows
+
+
+def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
+    """Centres of `n` discs of `radius` on a triangular lattice inside `region`,
+    spaced as widely as the region allows, for packings up to 0.85.
+
+    When the lattice has more sites than `n`, a random choice of sites (from
+    `seed`) is left empty. Raises ValueError when `n` discs cannot fit.
+    """
+    radius, (x0, y0, x1, y1), fraction = _check_region(n, radius, region)
+    if n == 0:
+        return np.empty((0, 2))
+    # A hair inside the region, so that round-off never puts a disc past its edge.
+    width = (x1 - x0 - 2 * radius) * (1 - 1e-9)
+    height = (y1 - y0 - 2 * radius) * (1 - 1e-9)
+    contact = 2 * radius * (1 + 1e-9)
+
+    def sites(a):
+        cols, rows = _lattice_shape(width, height, a)
+        return cols * rows
+
+    if sites(contact) < n:
+        raise ValueError(
+            f"{n} discs of radius {radius} do not fit in region {region!r} even on a "
+            f"triangular lattice (packing fraction {fraction:.3f} asked, at most about 0.9)"
+        )
+    lo, hi = contact, max(width, height, contact) * 2 + contact
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if sites(mid) >= n:
+            lo = mid
+        else:
+            hi = mid
+    a = lo
+    cols, rows = _lattice_shape(width, height, a)
+    dy = a * math.sqrt(3) / 2
+    # Centre the lattice in the region.
+    off_x = x0 + radius + 0.5 * (width - ((cols - 1) * a + (0.5 * a if rows > 1 else 0.0)))
+    off_y = y0 + radius + 0.5 * (height - (rows - 1) * dy)
+    row, col = np.divmod(np.arange(cols * rows), cols)
+    pts = np.column_stack([off_x + col * a + 0.5 * a * (row % 2), off_y + row * dy])
+    if len(pts) > n:
+        keep = np.sort(np.random.default_rng(seed).choice(len(pts), n, replace=False))
+        pts = pts[keep]
+    return pts
+
+
+@njit(cache=True)
+def _overlaps(positions, radii, cell, ncx, ncy, limit, tolerance):
+    """Up to `limit` overlapping pairs (i < j), found through a grid."""
+    n = positions.shape[0]
+    head = np.full(ncx * ncy, -1, np.int64)
+    nxt = np.full(n, -1, np.int64)
+    where = np.empty(n, np.int64)
+    for i in range(n):
+        cx = min(max(int(positions[i, 0] / cell), 0), ncx - 1)
+        cy = min(max(int(positions[i, 1] / cell), 0), ncy - 1)
+        c = cy * ncx + cx
+        where[i] = c
+        nxt[i] = head[c]
+        head[c] = i
+    found = np.empty((limit, 2), np.int64)
+    k = 0
+    for i in range(n):
+        cx = where[i] % ncx
+        cy = where[i] // ncx
+        for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                j = head[gy * ncx + gx]
+                while j >= 0:
+                    if j > i:
+                        dx = positions[j, 0] - positions[i, 0]
+                        dy = positions[j, 1] - positions[i, 1]
+                        contact = radii[i] + radii[j]
+                        if math.sqrt(dx * dx + dy * dy) < contact * (1.0 - tolerance):
+                            if k < limit:
+                                found[k, 0] = i
+                                found[k, 1] = j
+                            k += 1
+                    j = nxt[j]
+    return found[: min(k, limit)], k
+
+
+def overlapping_pairs(positions, radii, box, limit=10, tolerance=1e-10):
+    """Pairs of discs closer than their contact distance by more than
+    `tolerance` of it: (up to `limit` pairs as an (k, 2) array, total count)."""
+    positions = np.ascontiguousarray(positions, dtype=float)
+    radii = np.ascontiguousarray(radii, dtype=float)
+    if len(positions) < 2:
+        return np.empty((0, 2), np.int64), 0
+    # Cells as wide as the largest contact distance, but not so many that a
+    # few big discs among tiny ones allocate a huge grid.
+    cell = max(2 * radii.max(), max(box) / 4096)
+    ncx = max(1, int(box[0] / cell))
+    ncy = max(1, int(box[1] / cell))
+    cell = max(box[0] / ncx, box[1] / ncy)
+    return _overlaps(positions, radii, cell, ncx, ncy, limit, tolerance)

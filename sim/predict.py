@@ -1,0 +1,136 @@
+"""Predicting a disc's next event: pair, wall and cell crossing.
+
+All times returned are absolute (engine clock) and never earlier than `now`.
+"""
+
+import math
+
+import numpy as np
+
+from .cells import cross_time
+from .jit import inline_kernel, kernel
+from .queue import queue_update
+from .state import (
+    EV_NONE,
+    EV_PAIR,
+    EV_WALL,
+    P_LX,
+    P_LY,
+    Q_NCX,
+    Q_NCY,
+    VX,
+    VY,
+    WALL_BOTTOM,
+    WALL_LEFT,
+    WALL_RIGHT,
+    WALL_TOP,
+    R,
+    T,
+    X,
+    Y,
+)
+
+
+@inline_kernel
+def pair_time(disc, i, j, now):
+    """Time from `now` until discs i and j touch, or inf if they never do.
+
+    Uses the cancellation-free root c / (-b + sqrt(d)). A pair that overlaps by
+    round-off and is approaching gets 0: it collides at once, never skipped.
+    Written without branches: a mispredicted branch costs more than the root.
+    """
+    ti = now - disc[i, T]
+    tj = now - disc[j, T]
+    dx = (disc[j, X] + disc[j, VX] * tj) - (disc[i, X] + disc[i, VX] * ti)
+    dy = (disc[j, Y] + disc[j, VY] * tj) - (disc[i, Y] + disc[i, VY] * ti)
+    dvx = disc[j, VX] - disc[i, VX]
+    dvy = disc[j, VY] - disc[i, VY]
+    b = dx * dvx + dy * dvy
+    contact = disc[i, R] + disc[j, R]
+    c = dx * dx + dy * dy - contact * contact
+    d = b * b - (dvx * dvx + dvy * dvy) * c
+    # With c < 0 (overlap) and b < 0, d > b^2 and the root is negative: clamp to 0.
+    t = max(c / (math.sqrt(max(d, 0.0)) - b), 0.0)
+    return t if (b < 0.0) & (d > 0.0) else np.inf
+
+
+@inline_kernel
+def wall_time(disc, fpar, i):
+    """Time at which disc i next reaches a wall, and which wall (-1 for none).
+
+    The exercise's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
+    never for vx = 0, and likewise in y.
+    """
+    r = disc[i, R]
+    best = np.inf
+    wall = -1
+    vx = disc[i, VX]
+    vy = disc[i, VY]
+    if vx > 0.0:
+        best = (fpar[P_LX] - r - disc[i, X]) / vx
+        wall = WALL_RIGHT
+    elif vx < 0.0:
+        best = (r - disc[i, X]) / vx
+        wall = WALL_LEFT
+    if vy > 0.0:
+        t = (fpar[P_LY] - r - disc[i, Y]) / vy
+        if t < best:
+            best = t
+            wall = WALL_TOP
+    elif vy < 0.0:
+        t = (r - disc[i, Y]) / vy
+        if t < best:
+            best = t
+            wall = WALL_BOTTOM
+    return disc[i, T] + max(best, 0.0), wall
+
+
+@inline_kernel
+def scan_cells(st, i, now, cx0, cx1, cy0, cy1):
+    """Look for a pair event of disc i with the discs in cells [cx0, cx1] x [cy0, cy1]
+    that comes before its scheduled one, and schedule the earliest found."""
+    # Arrays taken out of the state once: inside the loop LLVM would reload them.
+    disc = st.disc
+    head = st.head
+    nxt = st.nxt
+    ncx = st.ipar[Q_NCX]
+    ncy = st.ipar[Q_NCY]
+    best = st.ev_t[i] - now
+    partner = -1
+    for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
+        for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
+            j = head[cy * ncx + cx]
+            while j >= 0:
+                dt = pair_time(disc, i, j, now)
+                if dt < best and j != i:
+                    best = dt
+                    partner = j
+                j = nxt[j]
+    if partner >= 0:
+        st.ev_t[i] = now + best
+        st.ev_kind[i] = EV_PAIR
+        st.ev_partner[i] = partner
+        st.ev_count[i] = st.counter[partner]
+
+
+@kernel
+def predict(st, i, now):
+    """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
+    around it, and the moment it leaves its cell."""
+    t_wall, wall = wall_time(st.disc, st.fpar, i)
+    st.ev_t[i] = t_wall
+    st.ev_kind[i] = EV_WALL if wall >= 0 else EV_NONE
+    st.ev_partner[i] = wall
+    ncx = st.ipar[Q_NCX]
+    c = st.cell[i]
+    cx = c % ncx
+    cy = c // ncx
+    scan_cells(st, i, now, cx - 1, cx + 1, cy - 1, cy + 1)
+    st.cross_t[i], st.cross_dir[i] = cross_time(st.disc, st.cell, st.fpar, st.ipar, i)
+    schedule(st, i)
+
+
+@inline_kernel
+def schedule(st, i):
+    """Put disc i's earliest event (pair/wall or cell crossing) in the queue."""
+    queue_update(st.tree_t, st.tree_i, i, min(st.ev_t[i], st.cross_t[i]))

@@ -1,0 +1,477 @@
+"""Simulation: the public face of the engine.
+
+It validates a starting configuration, owns the engine's arrays, runs the
+Numba event loop to a stop condition, and hands back synchronised snapshots in
+the caller's disc order (inside, discs are kept in cell order).
+"""
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from . import engine
+from .cells import grid_shape
+from .observables import kinetic_energies, sum_by_species
+from .placement import overlapping_pairs
+from .state import (
+    C_CROSS,
+    C_EVENTS,
+    C_PAIR,
+    C_SORTS,
+    C_STALE,
+    C_TC,
+    C_WALL,
+    K_BASE,
+    K_KE,
+    K_NOW,
+    K_VIRIAL,
+    K_WALL_IMPULSE,
+    LOG_PAIR,
+    LOG_WALL,
+    P_CELL_H,
+    P_CELL_W,
+    P_LX,
+    P_LY,
+    P_TC,
+    P_XI,
+    P_XI_WALL,
+    Q_LEAVES,
+    Q_NCX,
+    Q_NCY,
+    Q_SORT_INTERVAL,
+    T_LAST,
+    VX,
+    VY,
+    M,
+    R,
+    T,
+    X,
+    Y,
+    allocate,
+    empty_log,
+    nbytes,
+)
+
+# Events processed per call into Numba: bounds the time between progress
+# callbacks. Chunking never changes the trajectory.
+CHUNK_EVENTS = 1 << 18
+
+
+class StopReason(str, Enum):
+    """Why a run stopped."""
+
+    TIME = "time"
+    COLLISIONS = "collisions_per_disc"
+    ENERGY = "energy_fraction"
+    MAX_EVENTS = "max_events"
+    NO_EVENTS = "no_events"  # nothing left to happen: every disc at rest
+
+
+_REASONS = {
+    engine.STOP_TIME: StopReason.TIME,
+    engine.STOP_COLLISIONS: StopReason.COLLISIONS,
+    engine.STOP_ENERGY: StopReason.ENERGY,
+    engine.STOP_MAX_EVENTS: StopReason.MAX_EVENTS,
+    engine.STOP_NO_EVENTS: StopReason.NO_EVENTS,
+}
+
+
+@dataclass(frozen=True)
+class Events:
+    """Collisions processed between two frames, in time order.
+
+    kind is LOG_PAIR (0) or LOG_WALL (1); j is the partner disc for pairs and
+    the wall (0: x = 0, 1: x = Lx, 2: y = 0, 3: y = Ly) for walls; point is the
+    contact point; impulse the size of the normal impulse exchanged.
+    """
+
+    t: np.ndarray
+    kind: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    point: np.ndarray
+    impulse: np.ndarray
+
+    PAIR = LOG_PAIR
+    WALL = LOG_WALL
+
+    def __len__(self):
+        return len(self.t)
+
+    @classmethod
+    def concatenate(cls, parts):
+        if not parts:
+            log = empty_log(0)
+            return cls(log.t, log.kind, log.i, log.j, log.point, log.impulse)
+        return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in
+                     ("t", "kind", "i", "j", "point", "impulse")))
+
+
+@dataclass(frozen=True)
+class Frame:
+    """The state at one frame time, and the collisions since the previous frame."""
+
+    index: int
+    time: float
+    positions: np.ndarray
+    velocities: np.ndarray
+    events: Events
+
+
+def _per_disc(value, n, name, dtype=float):
+    """A scalar broadcast to n discs, or an array of length n."""
+    arr = np.asarray(value, dtype=dtype)
+    if arr.ndim == 0:
+        arr = np.full(n, arr, dtype=dtype)
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
+    return arr
+
+
+def _vectors(value, name):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (N, 2), got shape {arr.shape}")
+    return arr
+
+
+def _first(mask):
+    idx = np.flatnonzero(mask)
+    shown = ", ".join(str(i) for i in idx[:10])
+    return f"{shown}{', ...' if len(idx) > 10 else ''} ({len(idx)} in all)"
+
+
+def _check_finite(arr, name):
+    bad = ~np.isfinite(arr)
+    if arr.ndim > 1:
+        bad = bad.any(axis=1)
+    if bad.any():
+        raise ValueError(f"{name} must be finite; not so for disc(s) {_first(bad)}")
+
+
+def _check_fraction(value, name):
+    value = float(value)
+    if not 0.0 <= value <= 1.0:
+        raise ValueError(f"{name} must be between 0 and 1, got {value!r}")
+    return value
+
+
+class Simulation:
+    """Hard discs in the box [0, Lx] x [0, Ly] with hard walls.
+
+    positions, velocities: (N, 2); radii, masses: scalars or (N,); restitution
+    applies to pair collisions, wall_restitution (default: the same) to walls;
+    tc is the TC-model contact duration (0 switches it off); species an integer
+    label per disc. Engine settings: cell_size (default: the largest contact
+    distance; never smaller) and sort_interval (events between re-basing the
+    clock and renumbering discs in cell order; default 4 N).
+    """
+
+    def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
+                 wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None):
+        positions = _vectors(positions, "positions")
+        n = len(positions)
+        velocities = _vectors(velocities, "velocities")
+        if len(velocities) != n:
+            raise ValueError(f"velocities has {len(velocities)} rows but positions has {n}")
+        radii = _per_disc(radii, n, "radii")
+        masses = _per_disc(masses, n, "masses")
+        species = _per_disc(0 if species is None else species, n, "species", dtype=np.int64)
+        for arr, name in ((positions, "positions"), (velocities, "velocities"),
+                          (radii, "radii"), (masses, "masses")):
+            _check_finite(arr, name)
+        if (radii <= 0).any():
+            raise ValueError(f"radii must be positive; not so for disc(s) {_first(radii <= 0)}")
+        if (masses <= 0).any():
+            raise ValueError(f"masses must be positive; not so for disc(s) {_first(masses <= 0)}")
+        try:
+            lx, ly = (float(v) for v in box)
+        except (TypeError, ValueError):
+            raise ValueError(f"box must be (Lx, Ly), got {box!r}") from None
+        if not (math.isfinite(lx) and math.isfinite(ly) and lx > 0 and ly > 0):
+            raise ValueError(f"box sides must be positive and finite, got {box!r}")
+        xi = _check_fraction(restitution, "restitution")
+        xi_wall = xi if wall_restitution is None else _check_fraction(wall_restitution, "wall_restitution")
+        tc = float(tc)
+        if not (math.isfinite(tc) and tc >= 0):
+            raise ValueError(f"tc must be non-negative and finite, got {tc!r}")
+
+        # A disc may touch a wall; round-off of a few ulps past it is tolerated.
+        slack = 1e-12 * max(lx, ly)
+        outside = ((positions[:, 0] < radii - slack) | (positions[:, 0] > lx - radii + slack)
+                   | (positions[:, 1] < radii - slack) | (positions[:, 1] > ly - radii + slack))
+        if outside.any():
+            raise ValueError(f"disc(s) {_first(outside)} reach outside the box (0, 0)-({lx}, {ly})")
+        pairs, count = overlapping_pairs(positions, radii, (lx, ly))
+        if count:
+            i, j = pairs[0]
+            gap = np.hypot(*(positions[j] - positions[i])) - (radii[i] + radii[j])
+            shown = ", ".join(f"({a}, {b})" for a, b in pairs)
+            raise ValueError(f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
+                             f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})")
+
+        largest = np.sort(radii)[-2:] if n else np.zeros(1)
+        contact = float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
+        if cell_size is None:
+            cell_size = contact if n else max(lx, ly)
+        cell_size = float(cell_size)
+        if not (cell_size >= contact):
+            raise ValueError(f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
+        ncx, ncy = grid_shape((lx, ly), cell_size)
+        if sort_interval is None:
+            sort_interval = 4 * max(n, 1024)
+        sort_interval = int(sort_interval)
+        if sort_interval < 0:
+            raise ValueError(f"sort_interval must be >= 0 (0: never), got {sort_interval}")
+
+        leaves = 1 << max(n - 1, 0).bit_length()
+        st = allocate(n, ncx * ncy, leaves)
+        st.disc[:, X] = positions[:, 0]
+        st.disc[:, Y] = positions[:, 1]
+        st.disc[:, VX] = velocities[:, 0]
+        st.disc[:, VY] = velocities[:, 1]
+        st.disc[:, T] = 0.0
+        st.disc[:, R] = radii
+        st.disc[:, M] = masses
+        st.disc[:, T_LAST] = -np.inf
+        st.species[:] = species
+        st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
+            lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy)
+        st.ipar[[Q_NCX, Q_NCY, Q_LEAVES, Q_SORT_INTERVAL]] = (ncx, ncy, leaves, sort_interval)
+        st.clock[K_KE] = kinetic_energies(velocities, masses).sum()
+        engine.initialize(st)
+        self._st = st
+        self._n = n
+        self._box = (lx, ly)
+        self._restitution = (xi, xi_wall)
+        self._tc = tc
+        self.initial_kinetic_energy = float(st.clock[K_KE])
+        self.stop_reason = None
+
+    # ---- reading the state, in the caller's disc order ----
+    def _external(self, values):
+        out = np.empty_like(values)
+        out[self._st.ident] = values
+        return out
+
+    @property
+    def n(self):
+        return self._n
+
+    @property
+    def box(self):
+        return self._box
+
+    @property
+    def restitution(self):
+        """(pair, wall) restitution coefficients."""
+        return self._restitution
+
+    @property
+    def tc(self):
+        return self._tc
+
+    @property
+    def time(self):
+        return float(self._st.clock[K_BASE] + self._st.clock[K_NOW])
+
+    @property
+    def positions(self):
+        """Positions at `time` (a copy)."""
+        d = self._st.disc
+        dt = self._st.clock[K_NOW] - d[:, T]
+        return self._external(np.column_stack([d[:, X] + d[:, VX] * dt, d[:, Y] + d[:, VY] * dt]))
+
+    @property
+    def velocities(self):
+        return self._external(self._st.disc[:, [VX, VY]].copy())
+
+    @property
+    def radii(self):
+        return self._external(self._st.disc[:, R].copy())
+
+    @property
+    def masses(self):
+        return self._external(self._st.disc[:, M].copy())
+
+    @property
+    def species(self):
+        return self._external(self._st.species.copy())
+
+    @property
+    def collision_counts(self):
+        """Number of collisions (pair and wall) of each disc."""
+        return self._external(self._st.counter.copy())
+
+    @property
+    def events(self):
+        """All events processed: collisions, cell crossings and stale predictions."""
+        return int(self._st.counts[C_EVENTS])
+
+    @property
+    def pair_collisions(self):
+        return int(self._st.counts[C_PAIR])
+
+    @property
+    def wall_collisions(self):
+        return int(self._st.counts[C_WALL])
+
+    @property
+    def cell_crossings(self):
+        return int(self._st.counts[C_CROSS])
+
+    @property
+    def stale_events(self):
+        return int(self._st.counts[C_STALE])
+
+    @property
+    def tc_elastic(self):
+        """Collisions made elastic by the TC model."""
+        return int(self._st.counts[C_TC])
+
+    @property
+    def sorts(self):
+        """Times the clock was re-based and discs renumbered in cell order."""
+        return int(self._st.counts[C_SORTS])
+
+    @property
+    def collisions_per_disc(self):
+        return 2.0 * self.pair_collisions / self._n if self._n else 0.0
+
+    @property
+    def wall_impulse(self):
+        """Total normal momentum given to the walls."""
+        return float(self._st.clock[K_WALL_IMPULSE])
+
+    @property
+    def virial(self):
+        """Sum over pair collisions of r_ij . dp_i (r_ij = x_i - x_j, dp_i the
+        momentum change of i): the collisional part of the pressure."""
+        return float(self._st.clock[K_VIRIAL])
+
+    @property
+    def memory_bytes(self):
+        return nbytes(self._st)
+
+    def kinetic_energy(self, by_species=False):
+        """Total kinetic energy, or {species: kinetic energy}."""
+        d = self._st.disc
+        ke = kinetic_energies(d[:, [VX, VY]], d[:, M])
+        if by_species:
+            return sum_by_species(ke, self._st.species)
+        return float(ke.sum())
+
+    # ---- running ----
+    def _targets(self, until_time, collisions_per_disc, energy_fraction, max_events):
+        if until_time is not None:
+            until_time = float(until_time)
+            if not until_time >= self.time:
+                raise ValueError(f"until_time must not be before the current time {self.time}, got {until_time!r}")
+        if collisions_per_disc is not None:
+            collisions_per_disc = float(collisions_per_disc)
+            if not (collisions_per_disc > 0 and math.isfinite(collisions_per_disc)):
+                raise ValueError(f"collisions_per_disc must be positive, got {collisions_per_disc!r}")
+        if energy_fraction is not None:
+            energy_fraction = float(energy_fraction)
+            if not 0.0 <= energy_fraction < 1.0:
+                raise ValueError(f"energy_fraction must be in [0, 1), got {energy_fraction!r}")
+        if max_events is not None:
+            if isinstance(max_events, bool) or int(max_events) != max_events or max_events < 1:
+                raise ValueError(f"max_events must be a positive integer, got {max_events!r}")
+            max_events = int(max_events)
+        if until_time is collisions_per_disc is energy_fraction is max_events is None:
+            raise ValueError("give a stop condition: until_time, collisions_per_disc, "
+                             "energy_fraction or max_events")
+        pair_target = (math.ceil(collisions_per_disc * self._n / 2)
+                       if collisions_per_disc is not None else np.iinfo(np.int64).max)
+        ke_target = (energy_fraction * self.initial_kinetic_energy
+                     if energy_fraction is not None else -np.inf)
+        return until_time, pair_target, ke_target, max_events
+
+    def _advance(self, until_time, pair_target, ke_target, max_events, log, logged, progress):
+        """Call the engine until a stop condition other than a full log or a chunk's end.
+        Returns the engine's stop code and the number of events processed."""
+        st = self._st
+        done = 0
+        while True:
+            t_stop = np.inf if until_time is None else until_time - st.clock[K_BASE]
+            chunk = CHUNK_EVENTS if max_events is None else min(CHUNK_EVENTS, max_events - done)
+            before = st.counts[C_EVENTS]
+            code = engine.advance(st, log, t_stop, pair_target, ke_target, chunk)
+            done += int(st.counts[C_EVENTS] - before)
+            if log.n[0]:
+                logged.append(_take(log))
+            if progress is not None:
+                progress(self)
+            if code == engine.STOP_LOG_FULL:
+                continue
+            if code == engine.STOP_MAX_EVENTS and (max_events is None or done < max_events):
+                continue
+            return code, done
+
+    def run(self, until_time=None, collisions_per_disc=None, energy_fraction=None, max_events=None,
+            progress=None):
+        """Advance to the first stop condition met and return why (a StopReason).
+
+        until_time: absolute simulated time; collisions_per_disc: average pair
+        collisions per disc counted from the start (2 x pairs / N);
+        energy_fraction: remaining fraction of the initial kinetic energy;
+        max_events: events of any kind in this call. progress, if given, is
+        called with the simulation every so often.
+        """
+        until_time, pair_target, ke_target, max_events = self._targets(
+            until_time, collisions_per_disc, energy_fraction, max_events)
+        code, _ = self._advance(until_time, pair_target, ke_target, max_events, empty_log(0), [], progress)
+        self.stop_reason = _REASONS[code]
+        return self.stop_reason
+
+    def frames(self, dt, until_time=None, collisions_per_disc=None, energy_fraction=None,
+               max_events=None, events=True, buffer=1 << 16, progress=None):
+        """Yield a Frame now and every `dt` of simulated time until a stop
+        condition (as in `run`), and a last Frame at the stop.
+
+        With events=True each frame carries the collisions since the previous
+        one. They are gathered through a buffer of `buffer` rows; a frame with
+        more events than that is collected in several passes, so none is lost
+        (memory grows with the events in one frame). `stop_reason` says why
+        the frames ended.
+        """
+        dt = float(dt)
+        if not (dt > 0 and math.isfinite(dt)):
+            raise ValueError(f"dt must be positive and finite, got {dt!r}")
+        until_time, pair_target, ke_target, max_events = self._targets(
+            until_time, collisions_per_disc, energy_fraction, max_events)
+        log = empty_log(int(buffer) if events else 0)
+        start = self.time
+        yield self._frame(0, [])
+        k = 1
+        done = 0
+        while True:
+            t_frame = start + k * dt
+            last = until_time is not None and t_frame >= until_time
+            target = until_time if last else t_frame
+            logged = []
+            remaining = None if max_events is None else max_events - done
+            code, n_done = self._advance(target, pair_target, ke_target, remaining, log, logged, progress)
+            done += n_done
+            if code == engine.STOP_TIME and not last:
+                yield self._frame(k, logged)
+                k += 1
+                continue
+            self.stop_reason = _REASONS[code]
+            yield self._frame(k, logged)
+            return
+
+    def _frame(self, index, logged):
+        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged))
+
+
+def _take(log):
+    """Copy the filled rows out of the event log and empty it."""
+    k = int(log.n[0])
+    part = Events(log.t[:k].copy(), log.kind[:k].copy(), log.i[:k].copy(), log.j[:k].copy(),
+                  log.point[:k].copy(), log.impulse[:k].copy())
+    log.n[0] = 0
+    return part

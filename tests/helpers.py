@@ -1,0 +1,14 @@
+import numpy as np
+import sim
+
+
+def gas(n, radius, seed=0, masses=1.0, speed=None, region=(0.0, 0.0, 1.0, 1.0), **kwargs):
+    """n discs placed at random; Gaussian velocities, or fixed `speed` in random directions."""
+    rng = np.random.default_rng(seed + 1000)
+    pos = sim.random_positions(n, radius, region=region, seed=seed)
+    if speed is None:
+        vel = rng.normal(size=(n, 2))
+    else:
+        angle = rng.uniform(0, 2 * np.pi, n)
+        vel = speed * np.column_stack([np.cos(angle), np.sin(angle)])
+    return sim.Simulation(pos, vel, radius, masses, **kwargs)

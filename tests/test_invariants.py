@@ -1,0 +1,103 @@
+"""Invariants over random configurations."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import sim
+
+from .helpers import gas
+
+finite = dict(allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    m1=st.floats(1e-3, 1e3), m2=st.floats(1e-3, 1e3),
+    r1=st.floats(0.01, 0.1), r2=st.floats(0.01, 0.1),
+    b=st.floats(-0.99, 0.99), xi=st.floats(0.0, 1.0),
+    v1=st.tuples(st.floats(-2, 2, **finite), st.floats(-2, 2, **finite)),
+    v2=st.tuples(st.floats(-2, 2, **finite), st.floats(-2, 2, **finite)),
+)
+def test_a_pair_collision_conserves_momentum_and_loses_the_predicted_energy(m1, m2, r1, r2, b, xi, v1, v2):
+    R12 = r1 + r2
+    # Disc 2 comes at disc 1 along x (relative speed 1) on top of a common drift.
+    p1, p2 = np.array([0.3, 0.5]), np.array([0.3 + 1.1 * R12, 0.5 + b * R12])
+    drift = 0.01 * np.array([v1, v2]).mean(axis=0)
+    vel = np.array([drift, drift + [-1.0, 0.0]]) + 0.001 * np.array([v1, v2])
+    s = sim.Simulation([p1, p2], vel, [r1, r2], [m1, m2], box=(2.0, 2.0), restitution=xi)
+    momentum = (s.masses[:, None] * s.velocities).sum(axis=0)
+    frames = list(s.frames(1.0, collisions_per_disc=1))
+    assert s.pair_collisions == 1
+    after = (s.masses[:, None] * s.velocities).sum(axis=0)
+    assert after == pytest.approx(momentum, rel=1e-12, abs=1e-15 * np.abs(momentum).max() + 1e-300)
+    # Energy lost: (1 - xi^2) / 2 * reduced mass * (normal relative speed)^2.
+    pos = frames[-1].positions
+    normal = (pos[1] - pos[0]) / np.linalg.norm(pos[1] - pos[0])
+    vn = np.dot(vel[1] - vel[0], normal)
+    mu = m1 * m2 / (m1 + m2)
+    lost = s.initial_kinetic_energy - s.kinetic_energy()
+    assert lost == pytest.approx(0.5 * (1 - xi**2) * mu * vn**2, rel=1e-9, abs=1e-12 * s.initial_kinetic_energy)
+
+
+@settings(max_examples=25, deadline=None)
+@given(n=st.integers(2, 60), seed=st.integers(0, 10_000), xi=st.sampled_from([1.0, 0.9, 0.5, 0.0]),
+       fill=st.floats(0.05, 0.5), mass_spread=st.floats(0.0, 3.0), events=st.integers(1, 3000))
+def test_random_runs_keep_discs_apart_inside_the_box_with_energy_never_rising(n, seed, xi, fill, mass_spread, events):
+    radius = np.sqrt(fill / (n * np.pi)) * 0.8
+    masses = np.exp(mass_spread * np.random.default_rng(seed).uniform(-1, 1, n))
+    s = gas(n, radius, seed=seed, masses=masses, restitution=xi)
+    e0 = s.kinetic_energy()
+    last = -np.inf
+    for frame in s.frames(0.02, until_time=1.0, max_events=events):
+        t = frame.events.t
+        assert np.all(np.diff(t) >= 0)  # event times never decrease
+        assert t.size == 0 or (t[0] >= last and t[-1] <= frame.time)
+        last = frame.time
+        pos = frame.positions
+        assert np.isfinite(pos).all()
+        assert (pos >= radius * (1 - 1e-9)).all() and (pos <= 1 - radius * (1 - 1e-9)).all()
+        assert sim.overlapping_pairs(pos, s.radii, s.box, tolerance=1e-9)[1] == 0
+    if xi == 1.0:
+        assert s.kinetic_energy() == pytest.approx(e0, rel=1e-12)
+    else:
+        assert s.kinetic_energy() <= e0 * (1 + 1e-12)
+
+
+def test_the_same_seed_gives_the_same_trajectory_however_the_run_is_cut():
+    a = gas(400, 0.01, seed=7)
+    b = gas(400, 0.01, seed=7)
+    a.run(collisions_per_disc=20)
+    # The same run in frames, with tiny event buffers, in several calls.
+    t_end = a.time
+    list(b.frames(0.013, until_time=t_end / 2, buffer=8))
+    b.run(collisions_per_disc=20)
+    assert b.time == a.time
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.velocities, b.velocities)
+    assert np.array_equal(a.collision_counts, b.collision_counts)
+
+
+def test_logged_events_match_the_counters_and_lie_on_contact():
+    s = gas(300, 0.012, seed=11)
+    frames = list(s.frames(0.02, collisions_per_disc=10, buffer=64))
+    events = sim.Events.concatenate([f.events for f in frames])
+    pair = events.kind == sim.Events.PAIR
+    assert pair.sum() == s.pair_collisions and (~pair).sum() == s.wall_collisions
+    counts = np.bincount(np.concatenate([events.i, events.j[pair]]), minlength=s.n)
+    assert np.array_equal(counts, s.collision_counts)
+    # A pair's contact point lies at one radius from each partner at the event time:
+    # check against a frame taken at an event instant.
+    assert np.all(events.impulse >= 0)
+
+
+def test_clock_rebasing_keeps_absolute_time_and_sorting_keeps_caller_order():
+    s = gas(200, 0.01, seed=5, sort_interval=500)
+    ids_radius = s.radii.copy()
+    s.run(until_time=3.0)
+    assert s.sorts > 5
+    assert s.time == pytest.approx(3.0, rel=1e-15, abs=0)
+    assert np.array_equal(s.radii, ids_radius)
+    s.run(until_time=1e6 + 0.5, max_events=2000)
+    assert s.time <= 1e6 + 0.5

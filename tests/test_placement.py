@@ -1,0 +1,60 @@
+"""Placement without overlaps."""
+
+import numpy as np
+import pytest
+
+import sim
+
+
+@pytest.mark.parametrize("n, radius, region", [
+    (5000, 0.003, (0.0, 0.0, 1.0, 1.0)),
+    (2000, 0.006, (0.0, 0.2, 1.0, 0.7)),
+])
+def test_random_positions_do_not_overlap_and_stay_in_the_region(n, radius, region):
+    pos = sim.random_positions(n, radius, region=region, seed=3)
+    assert pos.shape == (n, 2)
+    x0, y0, x1, y1 = region
+    assert (pos[:, 0] >= x0 + radius).all() and (pos[:, 0] <= x1 - radius).all()
+    assert (pos[:, 1] >= y0 + radius).all() and (pos[:, 1] <= y1 - radius).all()
+    assert sim.overlapping_pairs(pos, np.full(n, radius), (1.0, 1.0), tolerance=0.0)[1] == 0
+
+
+def test_random_positions_reach_half_packing_and_are_uniform():
+    n = 2000
+    radius = np.sqrt(0.5 * 0.5 / (n * np.pi))  # packing 0.5 of the lower half
+    pos = sim.random_positions(n, radius, region=(0, 0, 1, 0.5), seed=4)
+    assert sim.overlapping_pairs(pos, np.full(n, radius), (1.0, 1.0), tolerance=0.0)[1] == 0
+    counts = np.histogram(pos[:, 0], bins=4, range=(0, 1))[0]
+    assert counts.min() > 0.9 * n / 4
+
+
+def test_random_positions_are_reproducible_from_the_seed():
+    a = sim.random_positions(100, 0.01, seed=9)
+    assert np.array_equal(a, sim.random_positions(100, 0.01, seed=9))
+    assert not np.array_equal(a, sim.random_positions(100, 0.01, seed=10))
+
+
+def test_random_positions_refuse_unreachable_packings():
+    with pytest.raises(ValueError, match="use lattice_positions"):
+        sim.random_positions(1000, 0.015, seed=1)  # 0.71 of the box
+    with pytest.raises(ValueError, match="placed only"):
+        sim.random_positions(1000, 0.012, seed=1, max_attempts=5000)
+    with pytest.raises(ValueError, match="does not fit"):
+        sim.random_positions(1, 0.6)
+    with pytest.raises(ValueError, match="n must be a non-negative integer"):
+        sim.random_positions(-3, 0.01)
+
+
+@pytest.mark.parametrize("fraction", [0.6, 0.8, 0.85])
+def test_lattice_positions_reach_dense_packings(fraction):
+    n = 3000
+    radius = np.sqrt(fraction / (n * np.pi))
+    pos = sim.lattice_positions(n, radius, seed=2)
+    assert pos.shape == (n, 2)
+    assert (pos >= radius).all() and (pos <= 1 - radius).all()
+    assert sim.overlapping_pairs(pos, np.full(n, radius), (1.0, 1.0), tolerance=0.0)[1] == 0
+
+
+def test_lattice_positions_refuse_impossible_packings():
+    with pytest.raises(ValueError, match="do not fit"):
+        sim.lattice_positions(3000, np.sqrt(0.95 / (3000 * np.pi)))
