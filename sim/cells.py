@@ -9,7 +9,7 @@ that round-off may have put a hair across a boundary.
 import numpy as np
 
 from .jit import inline_kernel, kernel
-from .state import P_CELL_H, P_CELL_W, Q_NCX, Q_NCY, VX, VY, T, X, Y
+from .state import L_CELL, L_NEXT, L_PREV, P_CELL_H, P_CELL_W, Q_NCX, Q_NCY, VX, VY, T, X, Y
 
 
 def grid_shape(box, cell_size):
@@ -24,63 +24,59 @@ def grid_shape(box, cell_size):
     return ncx, ncy
 
 
-@kernel
-def cell_of(x, y, fpar, ipar):
-    """Cell index of a point inside the box."""
-    ncx = ipar[Q_NCX]
-    ncy = ipar[Q_NCY]
-    cx = min(max(int(x / fpar[P_CELL_W]), 0), ncx - 1)
-    cy = min(max(int(y / fpar[P_CELL_H]), 0), ncy - 1)
-    return cy * ncx + cx
-
-
 @inline_kernel
-def cell_insert(head, nxt, prv, cell, i, c):
-    cell[i] = c
-    prv[i] = -1
-    nxt[i] = head[c]
-    if head[c] >= 0:
-        prv[head[c]] = i
+def cell_insert(head, links, i, c):
+    links[i, L_CELL] = c
+    links[i, L_PREV] = -1
+    first = head[c]
+    links[i, L_NEXT] = first
+    if first >= 0:
+        links[first, L_PREV] = i
     head[c] = i
 
 
 @inline_kernel
-def cell_remove(head, nxt, prv, cell, i):
-    if prv[i] >= 0:
-        nxt[prv[i]] = nxt[i]
+def cell_remove(head, links, i):
+    prev = links[i, L_PREV]
+    nxt = links[i, L_NEXT]
+    if prev >= 0:
+        links[prev, L_NEXT] = nxt
     else:
-        head[cell[i]] = nxt[i]
-    if nxt[i] >= 0:
-        prv[nxt[i]] = prv[i]
+        head[links[i, L_CELL]] = nxt
+    if nxt >= 0:
+        links[nxt, L_PREV] = prev
 
 
 @kernel
-def cells_link(cell, head, nxt, prv):
+def cells_link(head, links):
     """Link every disc into the list of the cell it is labelled with."""
     head[:] = -1
     # Insert in reverse so each cell lists its discs in increasing index order.
-    for i in range(cell.shape[0] - 1, -1, -1):
-        cell_insert(head, nxt, prv, cell, i, cell[i])
+    for i in range(links.shape[0] - 1, -1, -1):
+        cell_insert(head, links, i, links[i, L_CELL])
 
 
 @kernel
-def cells_build(disc, cell, head, nxt, prv, fpar, ipar):
+def cells_build(disc, head, links, fpar, ipar):
     """Label every disc with the cell of its current position and link the lists."""
+    ncx = ipar[Q_NCX]
+    ncy = ipar[Q_NCY]
     for i in range(disc.shape[0]):
-        cell[i] = cell_of(disc[i, X], disc[i, Y], fpar, ipar)
-    cells_link(cell, head, nxt, prv)
+        cx = min(max(int(disc[i, X] / fpar[P_CELL_W]), 0), ncx - 1)
+        cy = min(max(int(disc[i, Y] / fpar[P_CELL_H]), 0), ncy - 1)
+        links[i, L_CELL] = cy * ncx + cx
+    cells_link(head, links)
 
 
 @inline_kernel
-def cross_time(disc, cell, fpar, ipar, i):
+def cross_time(disc, links, fpar, ipar, i):
     """Time at which disc i's centre leaves its cell, and through which side.
 
     Sides: 0 towards -x, 1 towards +x, 2 towards -y, 3 towards +y. Cells on the
     box boundary have no outer side (the wall turns the disc first).
     """
     ncx = ipar[Q_NCX]
-    ncy = ipar[Q_NCY]
-    c = cell[i]
+    c = links[i, L_CELL]
     cx = c % ncx
     cy = c // ncx
     best = np.inf
@@ -92,8 +88,7 @@ def cross_time(disc, cell, fpar, ipar, i):
         side = 1
     elif vx < 0.0 and cx > 0:
         best = (cx * fpar[P_CELL_W] - disc[i, X]) / vx
-        side = 0
-    if vy > 0.0 and cy < ncy - 1:
+    if vy > 0.0 and cy < ipar[Q_NCY] - 1:
         t = ((cy + 1) * fpar[P_CELL_H] - disc[i, Y]) / vy
         if t < best:
             best = t
@@ -108,14 +103,14 @@ def cross_time(disc, cell, fpar, ipar, i):
 
 
 @kernel
-def cell_order(head, nxt):
+def cell_order(head, links):
     """Disc indices listed cell by cell: a permutation that puts neighbours near in memory."""
-    order = np.empty(nxt.shape[0], np.int32)
+    order = np.empty(links.shape[0], np.int64)
     k = 0
     for c in range(head.shape[0]):
         i = head[c]
         while i >= 0:
             order[k] = i
             k += 1
-            i = nxt[i]
+            i = links[i, L_NEXT]
     return order

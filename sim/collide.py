@@ -9,12 +9,9 @@ import math
 from .jit import inline_kernel
 from .state import (
     C_TC,
-    K_BASE,
     K_KE,
     K_VIRIAL,
     K_WALL_IMPULSE,
-    LOG_PAIR,
-    LOG_WALL,
     P_LX,
     P_LY,
     P_TC,
@@ -44,48 +41,34 @@ def advance_disc(disc, i, now):
 
 
 @inline_kernel
-def restitution(st, xi, now, i, j):
+def restitution(disc, fpar, counts, xi, now, i, j):
     """Restitution for a collision of i (and j >= 0) at `now` under the TC model."""
-    tc = st.fpar[P_TC]
+    tc = fpar[P_TC]
     if tc > 0.0:
-        disc = st.disc
         recent = now - disc[i, T_LAST] < tc or (j >= 0 and now - disc[j, T_LAST] < tc)
         disc[i, T_LAST] = now
         if j >= 0:
             disc[j, T_LAST] = now
         if recent and xi < 1.0:
-            st.counts[C_TC] += 1
+            counts[C_TC] += 1
             return 1.0
     return xi
 
 
 @inline_kernel
-def log_event(log, t, kind, i, j, px, py, impulse):
-    k = log.n[0]
-    log.t[k] = t
-    log.kind[k] = kind
-    log.i[k] = i
-    log.j[k] = j
-    log.point[k, 0] = px
-    log.point[k, 1] = py
-    log.impulse[k] = impulse
-    log.n[0] = k + 1
-
-
-@inline_kernel
-def collide_pair(st, log, i, j, now):
+def collide_pair(disc, fpar, counts, clock, i, j, now):
     """Apply the pair law to discs i and j, both at `now` and touching.
+    Returns the contact point and the size of the normal impulse.
 
     v_i' = v_i + (1+xi) m_j/(m_i+m_j) (dv.dx)/|dx|^2 dx, and the opposite for j.
     At contact |dx|^2 = R_ij^2; using |dx|^2 makes the elastic map conserve
     energy exactly even where round-off leaves |dx| a hair off R_ij.
     """
-    disc = st.disc
     dx = disc[j, X] - disc[i, X]
     dy = disc[j, Y] - disc[i, Y]
     b = dx * (disc[j, VX] - disc[i, VX]) + dy * (disc[j, VY] - disc[i, VY])
     dist2 = dx * dx + dy * dy
-    xi = restitution(st, st.fpar[P_XI], now, i, j)
+    xi = restitution(disc, fpar, counts, fpar[P_XI], now, i, j)
     mi = disc[i, M]
     mj = disc[j, M]
     f = (1.0 + xi) * b / (dist2 * (mi + mj))
@@ -95,22 +78,20 @@ def collide_pair(st, log, i, j, now):
     disc[j, VX] -= f * mi * dx
     disc[j, VY] -= f * mi * dy
     ke_after = 0.5 * (mi * (disc[i, VX] ** 2 + disc[i, VY] ** 2) + mj * (disc[j, VX] ** 2 + disc[j, VY] ** 2))
-    st.clock[K_KE] += ke_after - ke_before
+    clock[K_KE] += ke_after - ke_before
     dist = math.sqrt(dist2)
-    impulse = -f * mi * mj * dist  # size of the normal impulse, >= 0
-    st.clock[K_VIRIAL] += impulse * dist
-    if log.t.shape[0] > 0:
-        s = disc[i, R] / dist
-        log_event(log, now + st.clock[K_BASE], LOG_PAIR, st.ident[i], st.ident[j],
-                  disc[i, X] + s * dx, disc[i, Y] + s * dy, impulse)
+    impulse = -f * mi * mj * dist  # >= 0: the pair was approaching
+    clock[K_VIRIAL] += impulse * dist
+    s = disc[i, R] / dist
+    return disc[i, X] + s * dx, disc[i, Y] + s * dy, impulse
 
 
 @inline_kernel
-def collide_wall(st, log, i, wall, now):
+def collide_wall(disc, fpar, counts, clock, i, wall, now):
     """Apply the exercise's wall law to disc i, at `now` and touching `wall`:
-    the normal component is reversed and both are scaled by xi."""
-    disc = st.disc
-    xi = restitution(st, st.fpar[P_XI_WALL], now, i, -1)
+    the normal component is reversed and both are scaled by xi.
+    Returns the contact point and the normal impulse given to the wall."""
+    xi = restitution(disc, fpar, counts, fpar[P_XI_WALL], now, i, -1)
     m = disc[i, M]
     vx = disc[i, VX]
     vy = disc[i, VY]
@@ -119,17 +100,16 @@ def collide_wall(st, log, i, wall, now):
         impulse = (1.0 + xi) * m * abs(vx)
         vx = -xi * vx
         vy = xi * vy
-        px = 0.0 if wall == WALL_LEFT else st.fpar[P_LX]
+        px = 0.0 if wall == WALL_LEFT else fpar[P_LX]
         py = disc[i, Y]
     else:
         impulse = (1.0 + xi) * m * abs(vy)
         vx = xi * vx
         vy = -xi * vy
         px = disc[i, X]
-        py = st.fpar[P_LY] if wall == WALL_TOP else 0.0
+        py = fpar[P_LY] if wall == WALL_TOP else 0.0
     disc[i, VX] = vx
     disc[i, VY] = vy
-    st.clock[K_KE] += 0.5 * m * (vx * vx + vy * vy) - ke_before
-    st.clock[K_WALL_IMPULSE] += impulse
-    if log.t.shape[0] > 0:
-        log_event(log, now + st.clock[K_BASE], LOG_WALL, st.ident[i], wall, px, py, impulse)
+    clock[K_KE] += 0.5 * m * (vx * vx + vy * vy) - ke_before
+    clock[K_WALL_IMPULSE] += impulse
+    return px, py, impulse

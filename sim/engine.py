@@ -8,21 +8,15 @@ counter has moved on; the disc is then predicted afresh.
 
 import numpy as np
 
-from .cells import (
-    cell_insert,
-    cell_order,
-    cell_remove,
-    cells_build,
-    cells_link,
-    cross_time,
-)
+from .cells import cell_insert, cell_order, cell_remove, cells_build, cells_link, cross_time
 from .collide import advance_disc, collide_pair, collide_wall
-from .jit import kernel
+from .jit import inline_kernel, kernel
 from .predict import predict, scan_cells, schedule
 from .queue import queue_build
 from .state import (
     C_CROSS,
     C_EVENTS,
+    C_LOGGED,
     C_PAIR,
     C_SINCE_SORT,
     C_SORTS,
@@ -30,11 +24,27 @@ from .state import (
     C_WALL,
     EV_PAIR,
     EV_WALL,
+    F_IMPULSE,
+    F_PX,
+    F_PY,
+    F_TIME,
+    G_I,
+    G_J,
+    G_KIND,
+    I_COUNT,
+    I_KIND,
+    I_PARTNER,
+    I_SIDE,
     K_BASE,
     K_KE,
     K_NOW,
+    L_CELL,
+    LOG_PAIR,
+    LOG_WALL,
     Q_NCX,
     Q_SORT_INTERVAL,
+    S_CROSS,
+    S_EVENT,
     T_LAST,
     T,
 )
@@ -46,41 +56,43 @@ STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_L
 @kernel
 def initialize(st):
     """List discs in cells and predict every disc's first event (engine time 0)."""
-    cells_build(st.disc, st.cell, st.head, st.nxt, st.prv, st.fpar, st.ipar)
+    cells_build(st.disc, st.head, st.links, st.fpar, st.ipar)
     queue_build(st.tree_t, st.tree_i, np.full(st.disc.shape[0], np.inf))
     for i in range(st.disc.shape[0]):
-        predict(st, i, 0.0)
+        predict(st.disc, st.head, st.links, st.sched, st.info, st.counter, st.tree_t, st.tree_i,
+                st.fpar, st.ipar, i, 0.0)
 
 
-@kernel
-def cross_cell(st, i, now):
+@inline_kernel
+def cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, now):
     """Disc i's centre leaves its cell: move it to the next cell and look for
     partners in the row or column of cells that just came into reach."""
-    advance_disc(st.disc, i, now)
-    ncx = st.ipar[Q_NCX]
-    side = st.cross_dir[i]
+    advance_disc(disc, i, now)
+    ncx = ipar[Q_NCX]
+    side = info[i, I_SIDE]
+    c = links[i, L_CELL]
     if side == 0:
-        c = st.cell[i] - 1
+        c -= 1
     elif side == 1:
-        c = st.cell[i] + 1
+        c += 1
     elif side == 2:
-        c = st.cell[i] - ncx
+        c -= ncx
     else:
-        c = st.cell[i] + ncx
-    cell_remove(st.head, st.nxt, st.prv, st.cell, i)
-    cell_insert(st.head, st.nxt, st.prv, st.cell, i, c)
+        c += ncx
+    cell_remove(head, links, i)
+    cell_insert(head, links, i, c)
     cx = c % ncx
     cy = c // ncx
     if side == 0:
-        scan_cells(st, i, now, cx - 1, cx - 1, cy - 1, cy + 1)
+        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx - 1, cy - 1, cy + 1)
     elif side == 1:
-        scan_cells(st, i, now, cx + 1, cx + 1, cy - 1, cy + 1)
+        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx + 1, cx + 1, cy - 1, cy + 1)
     elif side == 2:
-        scan_cells(st, i, now, cx - 1, cx + 1, cy - 1, cy - 1)
+        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy - 1, cy - 1)
     else:
-        scan_cells(st, i, now, cx - 1, cx + 1, cy + 1, cy + 1)
-    st.cross_t[i], st.cross_dir[i] = cross_time(st.disc, st.cell, st.fpar, st.ipar, i)
-    schedule(st, i)
+        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy + 1, cy + 1)
+    sched[i, S_CROSS], info[i, I_SIDE] = cross_time(disc, links, fpar, ipar, i)
+    schedule(sched, tree_t, tree_i, i)
 
 
 @kernel
@@ -99,95 +111,114 @@ def rebase_and_sort(st):
         advance_disc(disc, i, now)
         disc[i, T] = 0.0
         disc[i, T_LAST] -= now
-        st.ev_t[i] -= now
-        st.cross_t[i] -= now
+        st.sched[i, S_EVENT] -= now
+        st.sched[i, S_CROSS] -= now
     st.clock[K_BASE] += now
     st.clock[K_NOW] = 0.0
 
-    order = cell_order(st.head, st.nxt)
-    new_index = np.empty(n, np.int32)
+    order = cell_order(st.head, st.links)
+    new_index = np.empty(n, np.int64)
     for k in range(n):
         new_index[order[k]] = k
     disc[:] = disc[order]
-    for a in (st.ev_t, st.cross_t):
-        a[:] = a[order]
-    for a in (st.counter, st.ev_count):
-        a[:] = a[order]
-    for a in (st.ev_partner, st.cell, st.ident, st.species):
-        a[:] = a[order]
-    for a in (st.ev_kind, st.cross_dir):
+    st.sched[:] = st.sched[order]
+    st.info[:] = st.info[order]
+    st.links[:] = st.links[order]
+    for a in (st.counter, st.ident, st.species):
         a[:] = a[order]
     for k in range(n):
-        if st.ev_kind[k] == EV_PAIR:
-            st.ev_partner[k] = new_index[st.ev_partner[k]]
-    cells_link(st.cell, st.head, st.nxt, st.prv)
-    queue_build(st.tree_t, st.tree_i, np.minimum(st.ev_t, st.cross_t))
+        if st.info[k, I_KIND] == EV_PAIR:
+            st.info[k, I_PARTNER] = new_index[st.info[k, I_PARTNER]]
+    cells_link(st.head, st.links)
+    queue_build(st.tree_t, st.tree_i, np.minimum(st.sched[:, S_EVENT], st.sched[:, S_CROSS]))
     st.counts[C_SINCE_SORT] = 0
     st.counts[C_SORTS] += 1
 
 
+@inline_kernel
+def log_event(logf, logi, k, t, kind, i, j, contact):
+    logf[k, F_TIME] = t
+    logf[k, F_PX] = contact[0]
+    logf[k, F_PY] = contact[1]
+    logf[k, F_IMPULSE] = contact[2]
+    logi[k, G_KIND] = kind
+    logi[k, G_I] = i
+    logi[k, G_J] = j
+
+
 @kernel
-def advance(st, log, t_stop, pair_target, ke_target, max_events):
+def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     """Process events in time order until the first stop condition.
 
     t_stop is on the engine clock; pair_target is a total number of pair
     collisions; ke_target a kinetic energy; max_events a number of events of
-    any kind in this call. Returns one of the STOP_ codes.
+    any kind in this call. Collisions are logged to (logf, logi) while they
+    have room. Returns one of the STOP_ codes.
     """
-    counts = st.counts
+    # The state's arrays, taken out once: each read of a named tuple's field
+    # costs a reference-count update in Numba.
+    disc, sched, info, counter, links, head = st.disc, st.sched, st.info, st.counter, st.links, st.head
+    tree_t, tree_i, fpar, ipar, counts, clock = st.tree_t, st.tree_i, st.fpar, st.ipar, st.counts, st.clock
+    ident = st.ident
+    capacity = logf.shape[0]
+    interval = ipar[Q_SORT_INTERVAL]
     done = 0
-    logging = log.t.shape[0] > 0
     while True:
         if done >= max_events:
             return STOP_MAX_EVENTS
-        t = st.tree_t[1]
+        t = tree_t[1]
         if t == np.inf:
             return STOP_NO_EVENTS
         if t > t_stop:
-            st.clock[K_NOW] = t_stop
+            clock[K_NOW] = t_stop
             return STOP_TIME
-        i = st.tree_i[1]
-        st.clock[K_NOW] = t
+        i = tree_i[1]
+        clock[K_NOW] = t
         done += 1
         counts[C_EVENTS] += 1
         counts[C_SINCE_SORT] += 1
         collided = False
-        if st.cross_t[i] < st.ev_t[i]:
+        if sched[i, S_CROSS] < sched[i, S_EVENT]:
             counts[C_CROSS] += 1
-            cross_cell(st, i, t)
-        elif st.ev_kind[i] == EV_PAIR:
-            j = st.ev_partner[i]
-            if st.counter[j] != st.ev_count[i]:
+            cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
+        elif info[i, I_KIND] == EV_PAIR:
+            j = info[i, I_PARTNER]
+            advance_disc(disc, i, t)
+            if counter[j] != info[i, I_COUNT]:
                 counts[C_STALE] += 1
-                advance_disc(st.disc, i, t)
-                predict(st, i, t)
+                predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
             else:
-                advance_disc(st.disc, i, t)
-                advance_disc(st.disc, j, t)
-                collide_pair(st, log, i, j, t)
-                st.counter[i] += 1
-                st.counter[j] += 1
+                advance_disc(disc, j, t)
+                contact = collide_pair(disc, fpar, counts, clock, i, j, t)
+                counter[i] += 1
+                counter[j] += 1
                 counts[C_PAIR] += 1
-                predict(st, i, t)
-                predict(st, j, t)
+                predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
+                predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, j, t)
                 collided = True
-        elif st.ev_kind[i] == EV_WALL:
-            advance_disc(st.disc, i, t)
-            collide_wall(st, log, i, st.ev_partner[i], t)
-            st.counter[i] += 1
+                if capacity > 0:
+                    log_event(logf, logi, counts[C_LOGGED], t + clock[K_BASE], LOG_PAIR, ident[i], ident[j], contact)
+        elif info[i, I_KIND] == EV_WALL:
+            advance_disc(disc, i, t)
+            wall = info[i, I_PARTNER]
+            contact = collide_wall(disc, fpar, counts, clock, i, wall, t)
+            counter[i] += 1
             counts[C_WALL] += 1
-            predict(st, i, t)
+            predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
             collided = True
+            if capacity > 0:
+                log_event(logf, logi, counts[C_LOGGED], t + clock[K_BASE], LOG_WALL, ident[i], wall, contact)
 
         if collided:
+            if capacity > 0:
+                counts[C_LOGGED] += 1
             if counts[C_PAIR] >= pair_target:
                 return STOP_COLLISIONS
-            if st.clock[K_KE] <= ke_target:
+            if clock[K_KE] <= ke_target:
                 return STOP_ENERGY
-            if logging and log.n[0] >= log.t.shape[0]:
+            if capacity > 0 and counts[C_LOGGED] >= capacity:
                 return STOP_LOG_FULL
-        interval = st.ipar[Q_SORT_INTERVAL]
         if interval > 0 and counts[C_SINCE_SORT] >= interval:
-            shift = st.clock[K_NOW]
+            shift = clock[K_NOW]
             rebase_and_sort(st)
             t_stop -= shift

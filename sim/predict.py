@@ -1,6 +1,6 @@
 """Predicting a disc's next event: pair, wall and cell crossing.
 
-All times returned are absolute (engine clock) and never earlier than `now`.
+All times are on the engine clock and never earlier than `now`.
 """
 
 import math
@@ -8,16 +8,24 @@ import math
 import numpy as np
 
 from .cells import cross_time
-from .jit import inline_kernel, kernel
+from .jit import inline_kernel
 from .queue import queue_update
 from .state import (
     EV_NONE,
     EV_PAIR,
     EV_WALL,
+    I_COUNT,
+    I_KIND,
+    I_PARTNER,
+    I_SIDE,
+    L_CELL,
+    L_NEXT,
     P_LX,
     P_LY,
     Q_NCX,
     Q_NCY,
+    S_CROSS,
+    S_EVENT,
     VX,
     VY,
     WALL_BOTTOM,
@@ -86,16 +94,12 @@ def wall_time(disc, fpar, i):
 
 
 @inline_kernel
-def scan_cells(st, i, now, cx0, cx1, cy0, cy1):
+def scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx0, cx1, cy0, cy1):
     """Look for a pair event of disc i with the discs in cells [cx0, cx1] x [cy0, cy1]
     that comes before its scheduled one, and schedule the earliest found."""
-    # Arrays taken out of the state once: inside the loop LLVM would reload them.
-    disc = st.disc
-    head = st.head
-    nxt = st.nxt
-    ncx = st.ipar[Q_NCX]
-    ncy = st.ipar[Q_NCY]
-    best = st.ev_t[i] - now
+    ncx = ipar[Q_NCX]
+    ncy = ipar[Q_NCY]
+    best = sched[i, S_EVENT] - now
     partner = -1
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
@@ -105,32 +109,32 @@ def scan_cells(st, i, now, cx0, cx1, cy0, cy1):
                 if dt < best and j != i:
                     best = dt
                     partner = j
-                j = nxt[j]
+                j = links[j, L_NEXT]
     if partner >= 0:
-        st.ev_t[i] = now + best
-        st.ev_kind[i] = EV_PAIR
-        st.ev_partner[i] = partner
-        st.ev_count[i] = st.counter[partner]
-
-
-@kernel
-def predict(st, i, now):
-    """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
-    around it, and the moment it leaves its cell."""
-    t_wall, wall = wall_time(st.disc, st.fpar, i)
-    st.ev_t[i] = t_wall
-    st.ev_kind[i] = EV_WALL if wall >= 0 else EV_NONE
-    st.ev_partner[i] = wall
-    ncx = st.ipar[Q_NCX]
-    c = st.cell[i]
-    cx = c % ncx
-    cy = c // ncx
-    scan_cells(st, i, now, cx - 1, cx + 1, cy - 1, cy + 1)
-    st.cross_t[i], st.cross_dir[i] = cross_time(st.disc, st.cell, st.fpar, st.ipar, i)
-    schedule(st, i)
+        sched[i, S_EVENT] = now + best
+        info[i, I_KIND] = EV_PAIR
+        info[i, I_PARTNER] = partner
+        info[i, I_COUNT] = counter[partner]
 
 
 @inline_kernel
-def schedule(st, i):
+def schedule(sched, tree_t, tree_i, i):
     """Put disc i's earliest event (pair/wall or cell crossing) in the queue."""
-    queue_update(st.tree_t, st.tree_i, i, min(st.ev_t[i], st.cross_t[i]))
+    queue_update(tree_t, tree_i, i, min(sched[i, S_EVENT], sched[i, S_CROSS]))
+
+
+@inline_kernel
+def predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, now):
+    """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
+    around it, and the moment it leaves its cell. Disc i must be at `now`."""
+    t_wall, wall = wall_time(disc, fpar, i)
+    sched[i, S_EVENT] = t_wall
+    info[i, I_KIND] = EV_WALL if wall >= 0 else EV_NONE
+    info[i, I_PARTNER] = wall
+    ncx = ipar[Q_NCX]
+    c = links[i, L_CELL]
+    cx = c % ncx
+    cy = c // ncx
+    scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy - 1, cy + 1)
+    sched[i, S_CROSS], info[i, I_SIDE] = cross_time(disc, links, fpar, ipar, i)
+    schedule(sched, tree_t, tree_i, i)

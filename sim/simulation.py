@@ -18,11 +18,19 @@ from .placement import overlapping_pairs
 from .state import (
     C_CROSS,
     C_EVENTS,
+    C_LOGGED,
     C_PAIR,
     C_SORTS,
     C_STALE,
     C_TC,
     C_WALL,
+    F_IMPULSE,
+    F_PX,
+    F_PY,
+    F_TIME,
+    G_I,
+    G_J,
+    G_KIND,
     K_BASE,
     K_KE,
     K_NOW,
@@ -101,10 +109,14 @@ class Events:
         return len(self.t)
 
     @classmethod
+    def from_log(cls, logf, logi):
+        return cls(logf[:, F_TIME].copy(), logi[:, G_KIND].astype(np.int8), logi[:, G_I].copy(),
+                   logi[:, G_J].copy(), logf[:, [F_PX, F_PY]].copy(), logf[:, F_IMPULSE].copy())
+
+    @classmethod
     def concatenate(cls, parts):
         if not parts:
-            log = empty_log(0)
-            return cls(log.t, log.kind, log.i, log.j, log.point, log.impulse)
+            return cls.from_log(*empty_log(0))
         return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in
                      ("t", "kind", "i", "j", "point", "impulse")))
 
@@ -218,7 +230,8 @@ class Simulation:
             cell_size = contact if n else max(lx, ly)
         cell_size = float(cell_size)
         if not (cell_size >= contact):
-            raise ValueError(f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
+            raise ValueError(
+                f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
         ncx, ncy = grid_shape((lx, ly), cell_size)
         if sort_interval is None:
             sort_interval = 4 * max(n, 1024)
@@ -399,10 +412,12 @@ class Simulation:
             t_stop = np.inf if until_time is None else until_time - st.clock[K_BASE]
             chunk = CHUNK_EVENTS if max_events is None else min(CHUNK_EVENTS, max_events - done)
             before = st.counts[C_EVENTS]
-            code = engine.advance(st, log, t_stop, pair_target, ke_target, chunk)
+            code = engine.advance(st, *log, t_stop, pair_target, ke_target, chunk)
             done += int(st.counts[C_EVENTS] - before)
-            if log.n[0]:
-                logged.append(_take(log))
+            if st.counts[C_LOGGED]:
+                k = int(st.counts[C_LOGGED])
+                logged.append(Events.from_log(log[0][:k], log[1][:k]))
+                st.counts[C_LOGGED] = 0
             if progress is not None:
                 progress(self)
             if code == engine.STOP_LOG_FULL:
@@ -467,11 +482,3 @@ class Simulation:
     def _frame(self, index, logged):
         return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged))
 
-
-def _take(log):
-    """Copy the filled rows out of the event log and empty it."""
-    k = int(log.n[0])
-    part = Events(log.t[:k].copy(), log.kind[:k].copy(), log.i[:k].copy(), log.j[:k].copy(),
-                  log.point[:k].copy(), log.impulse[:k].copy())
-    log.n[0] = 0
-    return part
