@@ -10,6 +10,7 @@ from .jit import inline_kernel
 from .state import (
     C_TC,
     K_KE,
+    K_OVERLAP,
     K_VIRIAL,
     K_WALL_IMPULSE,
     P_LX,
@@ -80,6 +81,9 @@ def collide_pair(disc, fpar, counts, clock, i, j, now):
     ke_after = 0.5 * (mi * (disc[i, VX] ** 2 + disc[i, VY] ** 2) + mj * (disc[j, VX] ** 2 + disc[j, VY] ** 2))
     clock[K_KE] += ke_after - ke_before
     dist = math.sqrt(dist2)
+    overlap = 1.0 - dist / (disc[i, R] + disc[j, R])
+    if overlap > clock[K_OVERLAP]:
+        clock[K_OVERLAP] = overlap
     impulse = -f * mi * mj * dist  # >= 0: the pair was approaching
     clock[K_VIRIAL] += impulse * dist
     s = disc[i, R] / dist

@@ -11,7 +11,7 @@ import numpy as np
 from .cells import cell_insert, cell_order, cell_remove, cells_build, cells_link, cross_time
 from .collide import advance_disc, collide_pair, collide_wall
 from .jit import inline_kernel, kernel
-from .predict import predict, scan_cells, schedule
+from .predict import predict, scan_cells, schedule, schedule_wall
 from .queue import queue_build
 from .state import (
     C_CROSS,
@@ -83,6 +83,7 @@ def cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ip
     cell_insert(head, links, i, c)
     cx = c % ncx
     cy = c // ncx
+    schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy)
     if side == 0:
         scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx - 1, cy - 1, cy + 1)
     elif side == 1:

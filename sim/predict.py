@@ -118,6 +118,19 @@ def scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx0, cx1, 
 
 
 @inline_kernel
+def schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy):
+    """Schedule disc i's wall event if it comes first. Only discs in the outer
+    ring of cells need one: a centre reaches x = r only inside the first cell
+    (cells are wider than any radius), so elsewhere a crossing comes first."""
+    if cx == 0 or cy == 0 or cx == ipar[Q_NCX] - 1 or cy == ipar[Q_NCY] - 1:
+        t_wall, wall = wall_time(disc, fpar, i)
+        if t_wall < sched[i, S_EVENT]:
+            sched[i, S_EVENT] = t_wall
+            info[i, I_KIND] = EV_WALL
+            info[i, I_PARTNER] = wall
+
+
+@inline_kernel
 def schedule(sched, tree_t, tree_i, i):
     """Put disc i's earliest event (pair/wall or cell crossing) in the queue."""
     queue_update(tree_t, tree_i, i, min(sched[i, S_EVENT], sched[i, S_CROSS]))
@@ -127,14 +140,13 @@ def schedule(sched, tree_t, tree_i, i):
 def predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, now):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it, and the moment it leaves its cell. Disc i must be at `now`."""
-    t_wall, wall = wall_time(disc, fpar, i)
-    sched[i, S_EVENT] = t_wall
-    info[i, I_KIND] = EV_WALL if wall >= 0 else EV_NONE
-    info[i, I_PARTNER] = wall
     ncx = ipar[Q_NCX]
     c = links[i, L_CELL]
     cx = c % ncx
     cy = c // ncx
+    sched[i, S_EVENT] = np.inf
+    info[i, I_KIND] = EV_NONE
+    schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy)
     scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy - 1, cy + 1)
     sched[i, S_CROSS], info[i, I_SIDE] = cross_time(disc, links, fpar, ipar, i)
     schedule(sched, tree_t, tree_i, i)

@@ -34,6 +34,7 @@ from .state import (
     K_BASE,
     K_KE,
     K_NOW,
+    K_OVERLAP,
     K_VIRIAL,
     K_WALL_IMPULSE,
     LOG_PAIR,
@@ -65,6 +66,9 @@ from .state import (
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
 CHUNK_EVENTS = 1 << 18
+
+# Discs per cell the default cell size aims at (measured best: benchmarks/engine.py).
+CELL_OCCUPANCY = 0.4
 
 
 class StopReason(str, Enum):
@@ -177,7 +181,8 @@ class Simulation:
     applies to pair collisions, wall_restitution (default: the same) to walls;
     tc is the TC-model contact duration (0 switches it off); species an integer
     label per disc. Engine settings: cell_size (default: the largest contact
-    distance; never smaller) and sort_interval (events between re-basing the
+    distance or the size that holds about 0.4 discs per cell, whichever is larger; never
+    below the contact distance) and sort_interval (events between re-basing the
     clock and renumbering discs in cell order; default 4 N).
     """
 
@@ -227,7 +232,10 @@ class Simulation:
         largest = np.sort(radii)[-2:] if n else np.zeros(1)
         contact = float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
         if cell_size is None:
-            cell_size = contact if n else max(lx, ly)
+            # Cells of about CELL_OCCUPANCY discs each: at low density, larger
+            # cells than the contact distance save more crossings than they
+            # cost in partners to check.
+            cell_size = max(contact, math.sqrt(CELL_OCCUPANCY * lx * ly / n)) if n else max(lx, ly)
         cell_size = float(cell_size)
         if not (cell_size >= contact):
             raise ValueError(
@@ -363,6 +371,12 @@ class Simulation:
         """Sum over pair collisions of r_ij . dp_i (r_ij = x_i - x_j, dp_i the
         momentum change of i): the collisional part of the pressure."""
         return float(self._st.clock[K_VIRIAL])
+
+    @property
+    def max_overlap(self):
+        """Largest overlap of a colliding pair at its collision, as a fraction of
+        its contact distance (0 if no pair ever came closer than contact)."""
+        return float(self._st.clock[K_OVERLAP])
 
     @property
     def memory_bytes(self):

@@ -34,8 +34,9 @@ N_COUNTS = 9
 
 # Slots of State.clock (float64). Times inside the engine are measured from
 # `base`; absolute time is base + now. Re-basing keeps `now` small.
-K_NOW, K_BASE, K_KE, K_WALL_IMPULSE, K_VIRIAL = range(5)
-N_CLOCK = 5
+# K_OVERLAP: the largest overlap seen at a pair collision, relative to the contact distance.
+K_NOW, K_BASE, K_KE, K_WALL_IMPULSE, K_VIRIAL, K_OVERLAP = range(6)
+N_CLOCK = 6
 
 # Slots of State.fpar (float64) and State.ipar (int64): fixed run parameters.
 P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H = range(7)

@@ -101,3 +101,15 @@ def test_clock_rebasing_keeps_absolute_time_and_sorting_keeps_caller_order():
     assert np.array_equal(s.radii, ids_radius)
     s.run(until_time=1e6 + 0.5, max_events=2000)
     assert s.time <= 1e6 + 0.5
+
+
+@pytest.mark.slow
+def test_ten_million_elastic_collisions_keep_energy_and_never_overlap():
+    s = gas(2000, 0.005, seed=2)
+    e0 = s.kinetic_energy()
+    s.run(collisions_per_disc=10_000)
+    assert s.pair_collisions == 10_000_000
+    assert s.sorts > 1000  # the clock was re-based and discs renumbered many times
+    assert abs(s.kinetic_energy() / e0 - 1) < 1e-12
+    assert s.max_overlap < 1e-9
+    assert sim.overlapping_pairs(s.positions, s.radii, s.box, tolerance=1e-9)[1] == 0
