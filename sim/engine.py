@@ -11,8 +11,8 @@ import numpy as np
 from .cells import cell_insert, cell_order, cell_remove, cells_build, cells_link, cross_time
 from .collide import advance_disc, collide_pair, collide_wall
 from .jit import inline_kernel, kernel
-from .predict import predict, scan_cells, schedule, schedule_wall
-from .queue import queue_build
+from .predict import nearest_pair, on_ring, predict, wall_time
+from .queue import queue_build, queue_update
 from .state import (
     C_CROSS,
     C_EVENTS,
@@ -66,7 +66,8 @@ def initialize(st):
 @inline_kernel
 def cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, now):
     """Disc i's centre leaves its cell: move it to the next cell and look for
-    partners in the row or column of cells that just came into reach."""
+    a wall (in the outer ring) and partners in the row or column of cells that
+    just came into reach, earlier than its scheduled event."""
     advance_disc(disc, i, now)
     ncx = ipar[Q_NCX]
     side = info[i, I_SIDE]
@@ -83,17 +84,33 @@ def cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ip
     cell_insert(head, links, i, c)
     cx = c % ncx
     cy = c // ncx
-    schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy)
+    best = sched[i, S_EVENT]
+    if on_ring(ipar, cx, cy):
+        t_wall, wall = wall_time(disc, fpar, i)
+        if t_wall < best:
+            best = t_wall
+            info[i, I_KIND] = EV_WALL
+            info[i, I_PARTNER] = wall
+    # The new row or column of neighbour cells, on the side the disc moved to.
     if side == 0:
-        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx - 1, cy - 1, cy + 1)
+        x0, x1, y0, y1 = cx - 1, cx - 1, cy - 1, cy + 1
     elif side == 1:
-        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx + 1, cx + 1, cy - 1, cy + 1)
+        x0, x1, y0, y1 = cx + 1, cx + 1, cy - 1, cy + 1
     elif side == 2:
-        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy - 1, cy - 1)
+        x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
     else:
-        scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy + 1, cy + 1)
-    sched[i, S_CROSS], info[i, I_SIDE] = cross_time(disc, links, fpar, ipar, i)
-    schedule(sched, tree_t, tree_i, i)
+        x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
+    dt, j = nearest_pair(disc, head, links, ipar, i, now, best - now, x0, x1, y0, y1)
+    if j >= 0:
+        best = now + dt
+        info[i, I_KIND] = EV_PAIR
+        info[i, I_PARTNER] = j
+        info[i, I_COUNT] = counter[j]
+    t_cross, side = cross_time(disc, links, fpar, ipar, i)
+    sched[i, S_EVENT] = best
+    sched[i, S_CROSS] = t_cross
+    info[i, I_SIDE] = side
+    queue_update(tree_t, tree_i, i, min(best, t_cross))
 
 
 @kernel

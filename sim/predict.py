@@ -94,12 +94,13 @@ def wall_time(disc, fpar, i):
 
 
 @inline_kernel
-def scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx0, cx1, cy0, cy1):
-    """Look for a pair event of disc i with the discs in cells [cx0, cx1] x [cy0, cy1]
-    that comes before its scheduled one, and schedule the earliest found."""
+def nearest_pair(disc, head, links, ipar, i, now, limit, cx0, cx1, cy0, cy1):
+    """The earliest pair event of disc i with the discs in cells [cx0, cx1] x
+    [cy0, cy1], if it comes less than `limit` after `now`: (time from now, partner),
+    partner -1 if none. Reads only: callers write the result once."""
     ncx = ipar[Q_NCX]
     ncy = ipar[Q_NCY]
-    best = sched[i, S_EVENT] - now
+    best = limit
     partner = -1
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
@@ -110,30 +111,15 @@ def scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx0, cx1, 
                     best = dt
                     partner = j
                 j = links[j, L_NEXT]
-    if partner >= 0:
-        sched[i, S_EVENT] = now + best
-        info[i, I_KIND] = EV_PAIR
-        info[i, I_PARTNER] = partner
-        info[i, I_COUNT] = counter[partner]
+    return best, partner
 
 
 @inline_kernel
-def schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy):
-    """Schedule disc i's wall event if it comes first. Only discs in the outer
-    ring of cells need one: a centre reaches x = r only inside the first cell
-    (cells are wider than any radius), so elsewhere a crossing comes first."""
-    if cx == 0 or cy == 0 or cx == ipar[Q_NCX] - 1 or cy == ipar[Q_NCY] - 1:
-        t_wall, wall = wall_time(disc, fpar, i)
-        if t_wall < sched[i, S_EVENT]:
-            sched[i, S_EVENT] = t_wall
-            info[i, I_KIND] = EV_WALL
-            info[i, I_PARTNER] = wall
-
-
-@inline_kernel
-def schedule(sched, tree_t, tree_i, i):
-    """Put disc i's earliest event (pair/wall or cell crossing) in the queue."""
-    queue_update(tree_t, tree_i, i, min(sched[i, S_EVENT], sched[i, S_CROSS]))
+def on_ring(ipar, cx, cy):
+    """Whether cell (cx, cy) touches a wall. A centre reaches x = r only inside
+    the first cell (cells are wider than any radius), so discs elsewhere meet
+    a cell boundary before any wall and need no wall prediction."""
+    return cx == 0 or cy == 0 or cx == ipar[Q_NCX] - 1 or cy == ipar[Q_NCY] - 1
 
 
 @inline_kernel
@@ -144,9 +130,22 @@ def predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar,
     c = links[i, L_CELL]
     cx = c % ncx
     cy = c // ncx
-    sched[i, S_EVENT] = np.inf
-    info[i, I_KIND] = EV_NONE
-    schedule_wall(disc, sched, info, fpar, ipar, i, cx, cy)
-    scan_cells(disc, head, links, sched, info, counter, ipar, i, now, cx - 1, cx + 1, cy - 1, cy + 1)
-    sched[i, S_CROSS], info[i, I_SIDE] = cross_time(disc, links, fpar, ipar, i)
-    schedule(sched, tree_t, tree_i, i)
+    best = np.inf
+    kind = EV_NONE
+    partner = -1
+    if on_ring(ipar, cx, cy):
+        best, partner = wall_time(disc, fpar, i)
+        kind = EV_WALL if partner >= 0 else EV_NONE
+    dt, j = nearest_pair(disc, head, links, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1)
+    if j >= 0:
+        best = now + dt
+        kind = EV_PAIR
+        partner = j
+        info[i, I_COUNT] = counter[j]
+    t_cross, side = cross_time(disc, links, fpar, ipar, i)
+    sched[i, S_EVENT] = best
+    sched[i, S_CROSS] = t_cross
+    info[i, I_KIND] = kind
+    info[i, I_PARTNER] = partner
+    info[i, I_SIDE] = side
+    queue_update(tree_t, tree_i, i, min(best, t_cross))

@@ -45,7 +45,7 @@ def test_a_pair_collision_conserves_momentum_and_loses_the_predicted_energy(m1, 
 @given(n=st.integers(2, 60), seed=st.integers(0, 10_000), xi=st.sampled_from([1.0, 0.9, 0.5, 0.0]),
        fill=st.floats(0.05, 0.5), mass_spread=st.floats(0.0, 3.0), events=st.integers(1, 3000))
 def test_random_runs_keep_discs_apart_inside_the_box_with_energy_never_rising(n, seed, xi, fill, mass_spread, events):
-    radius = np.sqrt(fill / (n * np.pi)) * 0.8
+    radius = min(np.sqrt(fill / (n * np.pi)) * 0.8, 0.1)  # few large discs can jam random placement
     masses = np.exp(mass_spread * np.random.default_rng(seed).uniform(-1, 1, n))
     s = gas(n, radius, seed=seed, masses=masses, restitution=xi)
     e0 = s.kinetic_energy()
