@@ -174,69 +174,89 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     have room. Returns one of the STOP_ codes.
     """
     # The state's arrays, taken out once: each read of a named tuple's field
-    # costs a reference-count update in Numba.
+    # costs a reference-count update in Numba. Counters live in locals (LLVM
+    # keeps them in registers) and are written back on the way out.
     disc, sched, info, counter, links, head = st.disc, st.sched, st.info, st.counter, st.links, st.head
     tree_t, tree_i, fpar, ipar, counts, clock = st.tree_t, st.tree_i, st.fpar, st.ipar, st.counts, st.clock
     ident = st.ident
     capacity = logf.shape[0]
     interval = ipar[Q_SORT_INTERVAL]
+    n_pair = counts[C_PAIR]
+    n_wall = counts[C_WALL]
+    n_cross = counts[C_CROSS]
+    n_stale = counts[C_STALE]
+    since_sort = counts[C_SINCE_SORT]
+    logged = counts[C_LOGGED]
     done = 0
-    while True:
-        if done >= max_events:
-            return STOP_MAX_EVENTS
+    code = STOP_MAX_EVENTS
+    while done < max_events:
         t = tree_t[1]
         if t == np.inf:
-            return STOP_NO_EVENTS
+            code = STOP_NO_EVENTS
+            break
         if t > t_stop:
             clock[K_NOW] = t_stop
-            return STOP_TIME
+            code = STOP_TIME
+            break
         i = tree_i[1]
         clock[K_NOW] = t
         done += 1
-        counts[C_EVENTS] += 1
-        counts[C_SINCE_SORT] += 1
-        collided = False
+        since_sort += 1
         if sched[i, S_CROSS] < sched[i, S_EVENT]:
-            counts[C_CROSS] += 1
+            n_cross += 1
             cross_cell(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
         elif info[i, I_KIND] == EV_PAIR:
             j = info[i, I_PARTNER]
             advance_disc(disc, i, t)
             if counter[j] != info[i, I_COUNT]:
-                counts[C_STALE] += 1
+                n_stale += 1
                 predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
             else:
                 advance_disc(disc, j, t)
                 contact = collide_pair(disc, fpar, counts, clock, i, j, t)
                 counter[i] += 1
                 counter[j] += 1
-                counts[C_PAIR] += 1
+                n_pair += 1
                 predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
                 predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, j, t)
-                collided = True
                 if capacity > 0:
-                    log_event(logf, logi, counts[C_LOGGED], t + clock[K_BASE], LOG_PAIR, ident[i], ident[j], contact)
+                    log_event(logf, logi, logged, t + clock[K_BASE], LOG_PAIR, ident[i], ident[j], contact)
+                    logged += 1
+                if n_pair >= pair_target:
+                    code = STOP_COLLISIONS
+                    break
+                if clock[K_KE] <= ke_target:
+                    code = STOP_ENERGY
+                    break
+                if logged >= capacity > 0:
+                    code = STOP_LOG_FULL
+                    break
         elif info[i, I_KIND] == EV_WALL:
             advance_disc(disc, i, t)
             wall = info[i, I_PARTNER]
             contact = collide_wall(disc, fpar, counts, clock, i, wall, t)
             counter[i] += 1
-            counts[C_WALL] += 1
+            n_wall += 1
             predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, t)
-            collided = True
             if capacity > 0:
-                log_event(logf, logi, counts[C_LOGGED], t + clock[K_BASE], LOG_WALL, ident[i], wall, contact)
-
-        if collided:
-            if capacity > 0:
-                counts[C_LOGGED] += 1
-            if counts[C_PAIR] >= pair_target:
-                return STOP_COLLISIONS
+                log_event(logf, logi, logged, t + clock[K_BASE], LOG_WALL, ident[i], wall, contact)
+                logged += 1
             if clock[K_KE] <= ke_target:
-                return STOP_ENERGY
-            if capacity > 0 and counts[C_LOGGED] >= capacity:
-                return STOP_LOG_FULL
-        if interval > 0 and counts[C_SINCE_SORT] >= interval:
+                code = STOP_ENERGY
+                break
+            if logged >= capacity > 0:
+                code = STOP_LOG_FULL
+                break
+        if interval > 0 and since_sort >= interval:
             shift = clock[K_NOW]
             rebase_and_sort(st)
+            since_sort = 0
             t_stop -= shift
+    counts[C_EVENTS] += done
+    counts[C_PAIR] = n_pair
+    counts[C_WALL] = n_wall
+    counts[C_CROSS] = n_cross
+    counts[C_STALE] = n_stale
+    counts[C_SINCE_SORT] = since_sort
+    counts[C_LOGGED] = logged
+    return code
