@@ -19,37 +19,32 @@ from .state import (
     P_XI,
     P_XI_WALL,
     T_LAST,
-    VX,
-    VY,
     WALL_LEFT,
     WALL_RIGHT,
     WALL_TOP,
     M,
-    R,
-    T,
-    X,
-    Y,
 )
 
 
 @inline_kernel
 def advance_disc(disc, i, now):
     """Move disc i along its straight line to time `now`."""
-    dt = now - disc[i, T]
-    disc[i, X] += disc[i, VX] * dt
-    disc[i, Y] += disc[i, VY] * dt
-    disc[i, T] = now
+    d = disc[i]
+    dt = now - d.t
+    d.x += d.vx * dt
+    d.y += d.vy * dt
+    d.t = now
 
 
 @inline_kernel
-def restitution(disc, fpar, counts, xi, now, i, j):
+def restitution(body, fpar, counts, xi, now, i, j):
     """Restitution for a collision of i (and j >= 0) at `now` under the TC model."""
     tc = fpar[P_TC]
     if tc > 0.0:
-        recent = now - disc[i, T_LAST] < tc or (j >= 0 and now - disc[j, T_LAST] < tc)
-        disc[i, T_LAST] = now
+        recent = now - body[i, T_LAST] < tc or (j >= 0 and now - body[j, T_LAST] < tc)
+        body[i, T_LAST] = now
         if j >= 0:
-            disc[j, T_LAST] = now
+            body[j, T_LAST] = now
         if recent and xi < 1.0:
             counts[C_TC] += 1
             return 1.0
@@ -57,7 +52,7 @@ def restitution(disc, fpar, counts, xi, now, i, j):
 
 
 @inline_kernel
-def collide_pair(disc, fpar, counts, clock, i, j, now):
+def collide_pair(disc, body, fpar, counts, clock, i, j, now):
     """Apply the pair law to discs i and j, both at `now` and touching.
     Returns the contact point and the size of the normal impulse.
 
@@ -65,55 +60,58 @@ def collide_pair(disc, fpar, counts, clock, i, j, now):
     At contact |dx|^2 = R_ij^2; using |dx|^2 makes the elastic map conserve
     energy exactly even where round-off leaves |dx| a hair off R_ij.
     """
-    dx = disc[j, X] - disc[i, X]
-    dy = disc[j, Y] - disc[i, Y]
-    b = dx * (disc[j, VX] - disc[i, VX]) + dy * (disc[j, VY] - disc[i, VY])
+    a = disc[i]
+    b = disc[j]
+    dx = b.x - a.x
+    dy = b.y - a.y
+    approach = dx * (b.vx - a.vx) + dy * (b.vy - a.vy)
     dist2 = dx * dx + dy * dy
-    xi = restitution(disc, fpar, counts, fpar[P_XI], now, i, j)
-    mi = disc[i, M]
-    mj = disc[j, M]
-    f = (1.0 + xi) * b / (dist2 * (mi + mj))
-    ke_before = 0.5 * (mi * (disc[i, VX] ** 2 + disc[i, VY] ** 2) + mj * (disc[j, VX] ** 2 + disc[j, VY] ** 2))
-    disc[i, VX] += f * mj * dx
-    disc[i, VY] += f * mj * dy
-    disc[j, VX] -= f * mi * dx
-    disc[j, VY] -= f * mi * dy
-    ke_after = 0.5 * (mi * (disc[i, VX] ** 2 + disc[i, VY] ** 2) + mj * (disc[j, VX] ** 2 + disc[j, VY] ** 2))
+    xi = restitution(body, fpar, counts, fpar[P_XI], now, i, j)
+    mi = body[i, M]
+    mj = body[j, M]
+    f = (1.0 + xi) * approach / (dist2 * (mi + mj))
+    ke_before = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
+    a.vx += f * mj * dx
+    a.vy += f * mj * dy
+    b.vx -= f * mi * dx
+    b.vy -= f * mi * dy
+    ke_after = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
     clock[K_KE] += ke_after - ke_before
     dist = math.sqrt(dist2)
-    overlap = 1.0 - dist / (disc[i, R] + disc[j, R])
+    overlap = 1.0 - dist / (a.r + b.r)
     if overlap > clock[K_OVERLAP]:
         clock[K_OVERLAP] = overlap
     impulse = -f * mi * mj * dist  # >= 0: the pair was approaching
     clock[K_VIRIAL] += impulse * dist
-    s = disc[i, R] / dist
-    return disc[i, X] + s * dx, disc[i, Y] + s * dy, impulse
+    s = a.r / dist
+    return a.x + s * dx, a.y + s * dy, impulse
 
 
 @inline_kernel
-def collide_wall(disc, fpar, counts, clock, i, wall, now):
+def collide_wall(disc, body, fpar, counts, clock, i, wall, now):
     """Apply the exercise's wall law to disc i, at `now` and touching `wall`:
     the normal component is reversed and both are scaled by xi.
     Returns the contact point and the normal impulse given to the wall."""
-    xi = restitution(disc, fpar, counts, fpar[P_XI_WALL], now, i, -1)
-    m = disc[i, M]
-    vx = disc[i, VX]
-    vy = disc[i, VY]
+    xi = restitution(body, fpar, counts, fpar[P_XI_WALL], now, i, -1)
+    d = disc[i]
+    m = body[i, M]
+    vx = d.vx
+    vy = d.vy
     ke_before = 0.5 * m * (vx * vx + vy * vy)
     if wall == WALL_LEFT or wall == WALL_RIGHT:
         impulse = (1.0 + xi) * m * abs(vx)
         vx = -xi * vx
         vy = xi * vy
         px = 0.0 if wall == WALL_LEFT else fpar[P_LX]
-        py = disc[i, Y]
+        py = d.y
     else:
         impulse = (1.0 + xi) * m * abs(vy)
         vx = xi * vx
         vy = -xi * vy
-        px = disc[i, X]
+        px = d.x
         py = fpar[P_LY] if wall == WALL_TOP else 0.0
-    disc[i, VX] = vx
-    disc[i, VY] = vy
+    d.vx = vx
+    d.vy = vy
     clock[K_KE] += 0.5 * m * (vx * vx + vy * vy) - ke_before
     clock[K_WALL_IMPULSE] += impulse
     return px, py, impulse

@@ -10,33 +10,7 @@ import numpy as np
 from .cells import cross_time
 from .jit import inline_kernel
 from .queue import queue_update
-from .state import (
-    EV_NONE,
-    EV_PAIR,
-    EV_WALL,
-    I_COUNT,
-    I_KIND,
-    I_PARTNER,
-    I_SIDE,
-    L_CELL,
-    L_NEXT,
-    P_LX,
-    P_LY,
-    Q_NCX,
-    Q_NCY,
-    S_CROSS,
-    S_EVENT,
-    VX,
-    VY,
-    WALL_BOTTOM,
-    WALL_LEFT,
-    WALL_RIGHT,
-    WALL_TOP,
-    R,
-    T,
-    X,
-    Y,
-)
+from .state import EV_NONE, EV_PAIR, EV_WALL, P_LX, P_LY, Q_NCX, Q_NCY, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
 
 
 @inline_kernel
@@ -47,14 +21,16 @@ def pair_time(disc, i, j, now):
     round-off and is approaching gets 0: it collides at once, never skipped.
     Written without branches: a mispredicted branch costs more than the root.
     """
-    ti = now - disc[i, T]
-    tj = now - disc[j, T]
-    dx = (disc[j, X] + disc[j, VX] * tj) - (disc[i, X] + disc[i, VX] * ti)
-    dy = (disc[j, Y] + disc[j, VY] * tj) - (disc[i, Y] + disc[i, VY] * ti)
-    dvx = disc[j, VX] - disc[i, VX]
-    dvy = disc[j, VY] - disc[i, VY]
+    a = disc[i]
+    o = disc[j]
+    ta = now - a.t
+    to = now - o.t
+    dx = (o.x + o.vx * to) - (a.x + a.vx * ta)
+    dy = (o.y + o.vy * to) - (a.y + a.vy * ta)
+    dvx = o.vx - a.vx
+    dvy = o.vy - a.vy
     b = dx * dvx + dy * dvy
-    contact = disc[i, R] + disc[j, R]
+    contact = a.r + o.r
     c = dx * dx + dy * dy - contact * contact
     d = b * b - (dvx * dvx + dvy * dvy) * c
     # With c < 0 (overlap) and b < 0, d > b^2 and the root is negative: clamp to 0.
@@ -69,32 +45,30 @@ def wall_time(disc, fpar, i):
     The exercise's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
     never for vx = 0, and likewise in y.
     """
-    r = disc[i, R]
+    d = disc[i]
     best = np.inf
     wall = -1
-    vx = disc[i, VX]
-    vy = disc[i, VY]
-    if vx > 0.0:
-        best = (fpar[P_LX] - r - disc[i, X]) / vx
+    if d.vx > 0.0:
+        best = (fpar[P_LX] - d.r - d.x) / d.vx
         wall = WALL_RIGHT
-    elif vx < 0.0:
-        best = (r - disc[i, X]) / vx
+    elif d.vx < 0.0:
+        best = (d.r - d.x) / d.vx
         wall = WALL_LEFT
-    if vy > 0.0:
-        t = (fpar[P_LY] - r - disc[i, Y]) / vy
+    if d.vy > 0.0:
+        t = (fpar[P_LY] - d.r - d.y) / d.vy
         if t < best:
             best = t
             wall = WALL_TOP
-    elif vy < 0.0:
-        t = (r - disc[i, Y]) / vy
+    elif d.vy < 0.0:
+        t = (d.r - d.y) / d.vy
         if t < best:
             best = t
             wall = WALL_BOTTOM
-    return disc[i, T] + max(best, 0.0), wall
+    return d.t + max(best, 0.0), wall
 
 
 @inline_kernel
-def nearest_pair(disc, head, links, ipar, i, now, limit, cx0, cx1, cy0, cy1):
+def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1):
     """The earliest pair event of disc i with the discs in cells [cx0, cx1] x
     [cy0, cy1], if it comes less than `limit` after `now`: (time from now, partner),
     partner -1 if none. Reads only: callers write the result once."""
@@ -110,7 +84,7 @@ def nearest_pair(disc, head, links, ipar, i, now, limit, cx0, cx1, cy0, cy1):
                 if dt < best and j != i:
                     best = dt
                     partner = j
-                j = links[j, L_NEXT]
+                j = disc[j].next
     return best, partner
 
 
@@ -123,11 +97,11 @@ def on_ring(ipar, cx, cy):
 
 
 @inline_kernel
-def predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar, i, now):
+def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it, and the moment it leaves its cell. Disc i must be at `now`."""
     ncx = ipar[Q_NCX]
-    c = links[i, L_CELL]
+    c = disc[i].cell
     cx = c % ncx
     cy = c // ncx
     best = np.inf
@@ -136,16 +110,17 @@ def predict(disc, head, links, sched, info, counter, tree_t, tree_i, fpar, ipar,
     if on_ring(ipar, cx, cy):
         best, partner = wall_time(disc, fpar, i)
         kind = EV_WALL if partner >= 0 else EV_NONE
-    dt, j = nearest_pair(disc, head, links, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1)
+    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1)
+    e = event[i]
     if j >= 0:
         best = now + dt
         kind = EV_PAIR
         partner = j
-        info[i, I_COUNT] = counter[j]
-    t_cross, side = cross_time(disc, links, fpar, ipar, i)
-    sched[i, S_EVENT] = best
-    sched[i, S_CROSS] = t_cross
-    info[i, I_KIND] = kind
-    info[i, I_PARTNER] = partner
-    info[i, I_SIDE] = side
-    queue_update(tree_t, tree_i, i, min(best, t_cross))
+        e.count = event[j].counter
+    t_cross, side = cross_time(disc, fpar, ipar, i)
+    e.t = best
+    e.t_cross = t_cross
+    e.kind = kind
+    e.partner = partner
+    e.side = side
+    queue_update(tree_t, tree_i, tree_off, i, min(best, t_cross))

@@ -1,47 +1,83 @@
-"""Event queue: a tournament tree over one leaf per disc.
+"""Event queue: a tournament tree with 8 children per node over one leaf per disc.
 
-Leaf P + i holds the time of disc i's next event; each inner node holds the
-earlier of its two children, so the root (node 1) is the next event of the
-system. Changing one leaf walks up at most log2(P) levels, and stops as soon as
-a node's winner is unchanged. Ties go to the lower disc index, which keeps the
-order of simultaneous events deterministic.
+Level 0 is the root; the last level holds one leaf per disc (the time of its
+next event). Each inner node holds the earliest of its 8 children and which
+disc that is, so the root is the next event of the system. Changing a leaf
+walks up one node per level and stops as soon as a node is unchanged.
+
+Why 8 children: at large N the lower levels of the tree are not in cache, and
+each level visited costs a cache miss. Eight times fill one 64-byte line, and
+8 children need a third of the levels of a binary tree.
+
+Ties go to the lower disc index, which keeps simultaneous events in a fixed order.
 """
 
+import numpy as np
 
 from .jit import inline_kernel, kernel
 
+FAN = 8
+SHIFT = 3  # log2(FAN)
+
+
+def tree_levels(n):
+    """Offsets of each level in the flat tree arrays (root first) and their total size.
+
+    Every level is padded to a multiple of FAN entries so that each node's
+    children start on a cache-line boundary.
+    """
+    sizes = [max(-(-n // FAN) * FAN, FAN)]
+    while sizes[-1] > FAN:
+        sizes.append(-(-(sizes[-1] // FAN) // FAN) * FAN)
+    sizes.append(1)  # the root
+    sizes.reverse()
+    offsets = np.zeros(len(sizes) + 1, np.int64)
+    for level, size in enumerate(sizes):
+        # Children blocks start on multiples of FAN entries.
+        offsets[level + 1] = -(-(offsets[level] + size) // FAN) * FAN
+    return offsets[:-1], int(offsets[-1])
+
 
 @inline_kernel
-def _play(tree_t, tree_i, k):
-    left = 2 * k
-    right = left + 1
-    if tree_t[right] < tree_t[left]:
-        return tree_t[right], tree_i[right]
-    return tree_t[left], tree_i[left]
+def _winner(tree_t, tree_i, first):
+    """The earliest of the FAN entries from `first` on: (time, disc)."""
+    best = tree_t[first]
+    k = first
+    for c in range(first + 1, first + FAN):
+        if tree_t[c] < best:
+            best = tree_t[c]
+            k = c
+    return best, tree_i[k]
 
 
 @kernel
-def queue_build(tree_t, tree_i, keys):
+def queue_build(tree_t, tree_i, tree_off, keys):
     """Fill the tree from the event time of every disc."""
-    leaves = tree_t.shape[0] // 2
-    n = keys.shape[0]
-    for k in range(leaves):
-        tree_t[leaves + k] = keys[k] if k < n else float("inf")
-        tree_i[leaves + k] = k
-    for k in range(leaves - 1, 0, -1):
-        tree_t[k], tree_i[k] = _play(tree_t, tree_i, k)
+    tree_t[:] = np.inf
+    tree_i[:] = 0
+    depth = tree_off.shape[0] - 1
+    for k in range(keys.shape[0]):
+        tree_t[tree_off[depth] + k] = keys[k]
+        tree_i[tree_off[depth] + k] = k
+    for level in range(depth - 1, -1, -1):
+        below = tree_off[level + 1]
+        below_end = tree_off[level + 2] if level + 2 <= depth else tree_t.shape[0]
+        for k in range((below_end - below) // FAN):
+            tree_t[tree_off[level] + k], tree_i[tree_off[level] + k] = _winner(tree_t, tree_i, below + k * FAN)
 
 
 @inline_kernel
-def queue_update(tree_t, tree_i, i, t):
+def queue_update(tree_t, tree_i, tree_off, i, t):
     """Set disc i's event time to t."""
-    k = tree_t.shape[0] // 2 + i
-    tree_t[k] = t
-    k >>= 1
-    while k >= 1:
-        wt, wi = _play(tree_t, tree_i, k)
-        if wt == tree_t[k] and wi == tree_i[k]:
+    level = tree_off.shape[0] - 1
+    tree_t[tree_off[level] + i] = t
+    pos = i
+    while level > 0:
+        pos >>= SHIFT
+        level -= 1
+        wt, wi = _winner(tree_t, tree_i, tree_off[level + 1] + (pos << SHIFT))
+        node = tree_off[level] + pos
+        if wt == tree_t[node] and wi == tree_i[node]:
             return
-        tree_t[k] = wt
-        tree_i[k] = wi
-        k >>= 1
+        tree_t[node] = wt
+        tree_i[node] = wi

@@ -15,6 +15,7 @@ from . import engine
 from .cells import grid_shape
 from .observables import kinetic_energies, sum_by_species
 from .placement import overlapping_pairs
+from .rebase import rebase_and_sort
 from .state import (
     C_CROSS,
     C_EVENTS,
@@ -46,18 +47,11 @@ from .state import (
     P_TC,
     P_XI,
     P_XI_WALL,
-    Q_LEAVES,
     Q_NCX,
     Q_NCY,
     Q_SORT_INTERVAL,
     T_LAST,
-    VX,
-    VY,
     M,
-    R,
-    T,
-    X,
-    Y,
     allocate,
     empty_log,
     nbytes,
@@ -183,7 +177,7 @@ class Simulation:
     label per disc. Engine settings: cell_size (default: the largest contact
     distance or the size that holds about 0.4 discs per cell, whichever is larger; never
     below the contact distance) and sort_interval (events between re-basing the
-    clock and renumbering discs in cell order; default 4 N).
+    clock and renumbering discs in cell order; default 16 N).
     """
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
@@ -242,25 +236,21 @@ class Simulation:
                 f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
         ncx, ncy = grid_shape((lx, ly), cell_size)
         if sort_interval is None:
-            sort_interval = 4 * max(n, 1024)
+            sort_interval = 16 * max(n, 1024)
         sort_interval = int(sort_interval)
         if sort_interval < 0:
             raise ValueError(f"sort_interval must be >= 0 (0: never), got {sort_interval}")
 
-        leaves = 1 << max(n - 1, 0).bit_length()
-        st = allocate(n, ncx * ncy, leaves)
-        st.disc[:, X] = positions[:, 0]
-        st.disc[:, Y] = positions[:, 1]
-        st.disc[:, VX] = velocities[:, 0]
-        st.disc[:, VY] = velocities[:, 1]
-        st.disc[:, T] = 0.0
-        st.disc[:, R] = radii
-        st.disc[:, M] = masses
-        st.disc[:, T_LAST] = -np.inf
+        st = allocate(n, ncx * ncy)
+        st.disc["x"], st.disc["y"] = positions.T
+        st.disc["vx"], st.disc["vy"] = velocities.T
+        st.disc["r"] = radii
+        st.body[:, M] = masses
+        st.body[:, T_LAST] = -np.inf
         st.species[:] = species
         st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
             lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy)
-        st.ipar[[Q_NCX, Q_NCY, Q_LEAVES, Q_SORT_INTERVAL]] = (ncx, ncy, leaves, sort_interval)
+        st.ipar[[Q_NCX, Q_NCY, Q_SORT_INTERVAL]] = (ncx, ncy, sort_interval)
         st.clock[K_KE] = kinetic_energies(velocities, masses).sum()
         engine.initialize(st)
         self._st = st
@@ -302,20 +292,20 @@ class Simulation:
     def positions(self):
         """Positions at `time` (a copy)."""
         d = self._st.disc
-        dt = self._st.clock[K_NOW] - d[:, T]
-        return self._external(np.column_stack([d[:, X] + d[:, VX] * dt, d[:, Y] + d[:, VY] * dt]))
+        lag = self._st.clock[K_NOW] - d["t"]
+        return self._external(np.column_stack([d["x"] + d["vx"] * lag, d["y"] + d["vy"] * lag]))
 
     @property
     def velocities(self):
-        return self._external(self._st.disc[:, [VX, VY]].copy())
+        return self._external(np.column_stack([self._st.disc["vx"], self._st.disc["vy"]]))
 
     @property
     def radii(self):
-        return self._external(self._st.disc[:, R].copy())
+        return self._external(self._st.disc["r"].copy())
 
     @property
     def masses(self):
-        return self._external(self._st.disc[:, M].copy())
+        return self._external(self._st.body[:, M].copy())
 
     @property
     def species(self):
@@ -324,7 +314,7 @@ class Simulation:
     @property
     def collision_counts(self):
         """Number of collisions (pair and wall) of each disc."""
-        return self._external(self._st.counter.copy())
+        return self._external(self._st.event["counter"].copy())
 
     @property
     def events(self):
@@ -385,7 +375,7 @@ class Simulation:
     def kinetic_energy(self, by_species=False):
         """Total kinetic energy, or {species: kinetic energy}."""
         d = self._st.disc
-        ke = kinetic_energies(d[:, [VX, VY]], d[:, M])
+        ke = 0.5 * self._st.body[:, M] * (d["vx"] ** 2 + d["vy"] ** 2)
         if by_species:
             return sum_by_species(ke, self._st.species)
         return float(ke.sum())
@@ -434,6 +424,9 @@ class Simulation:
                 st.counts[C_LOGGED] = 0
             if progress is not None:
                 progress(self)
+            if code == engine.STOP_SORT:
+                rebase_and_sort(st)
+                continue
             if code == engine.STOP_LOG_FULL:
                 continue
             if code == engine.STOP_MAX_EVENTS and (max_events is None or done < max_events):

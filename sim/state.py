@@ -1,9 +1,11 @@
 """The engine's state: flat arrays in a named tuple, shared by every kernel.
 
-Each disc's hot data (what a pair prediction reads) sits in one 64-byte row of
-``disc`` so that checking a neighbour costs one cache line. Positions are kept
-at each disc's own local time ``disc[:, T]``; nothing is moved unless it takes
-part in an event or the state is read.
+What a pair prediction reads of a neighbour (position, velocity, local time,
+radius, and the link to the next disc of its cell) sits in one 64-byte record
+of ``disc``, and what an event needs of a disc in one record of ``event``: at
+large N each cache line touched costs more than the arithmetic. Positions are
+kept at each disc's own local time ``disc["t"]``; nothing is moved unless it
+takes part in an event or the state is read.
 
 Hot kernels take the arrays they need as arguments: in Numba, every read of a
 named tuple's field costs a reference-count update, far more than the physics.
@@ -13,19 +15,34 @@ from collections import namedtuple
 
 import numpy as np
 
-# Columns of State.disc.
-X, Y, VX, VY, T, R, M, T_LAST = range(8)
-DISC_COLUMNS = 8
+from .queue import tree_levels
 
-# Columns of State.sched, State.info and State.links.
-S_EVENT, S_CROSS = 0, 1
-I_KIND, I_PARTNER, I_COUNT, I_SIDE = range(4)
-L_CELL, L_NEXT, L_PREV = range(3)
+DISC = np.dtype([
+    ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"),
+    ("t", "f8"),      # local time of the position
+    ("r", "f8"),      # radius
+    ("next", "i8"),   # next disc listed in the same cell, -1 at the end
+    ("cell", "i8"),   # the cell the disc is listed in
+], align=True)
 
-# What a disc's scheduled event (info[:, I_KIND]) is; a cell crossing is kept apart.
+EVENT = np.dtype([
+    ("t", "f8"),        # time of the next pair or wall event
+    ("t_cross", "f8"),  # time the centre leaves its cell
+    ("kind", "i8"),     # EV_NONE, EV_PAIR or EV_WALL
+    ("partner", "i8"),  # partner disc, or wall id
+    ("count", "i8"),    # partner's counter when the event was predicted
+    ("side", "i8"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
+    ("counter", "i8"),  # number of velocity changes of this disc
+    ("prev", "i8"),     # previous disc listed in the same cell, -1 at the start
+], align=True)
+
+# Columns of State.body: what only a collision reads.
+M, T_LAST = 0, 1
+
+# What a disc's scheduled event (event["kind"]) is; a cell crossing is kept apart.
 EV_NONE, EV_PAIR, EV_WALL = 0, 1, 2
 
-# Walls, as stored in info[:, I_PARTNER] for wall events: x = 0, x = Lx, y = 0, y = Ly.
+# Walls, as stored in event["partner"] for wall events: x = 0, x = Lx, y = 0, y = Ly.
 WALL_LEFT, WALL_RIGHT, WALL_BOTTOM, WALL_TOP = 0, 1, 2, 3
 
 # Slots of State.counts (int64).
@@ -41,8 +58,8 @@ N_CLOCK = 6
 # Slots of State.fpar (float64) and State.ipar (int64): fixed run parameters.
 P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H = range(7)
 N_FPAR = 7
-Q_NCX, Q_NCY, Q_LEAVES, Q_SORT_INTERVAL = range(4)
-N_IPAR = 4
+Q_NCX, Q_NCY, Q_SORT_INTERVAL = range(3)
+N_IPAR = 3
 
 # Event kinds in the event log handed to recorders.
 LOG_PAIR, LOG_WALL = 0, 1
@@ -50,14 +67,13 @@ LOG_PAIR, LOG_WALL = 0, 1
 State = namedtuple(
     "State",
     [
-        "disc",     # (N, 8) float64: x, y, vx, vy, local time, radius, mass, last collision time
-        "sched",    # (N, 2) float64: time of the next pair or wall event, time of leaving the cell
-        "info",     # (N, 4) int64: event kind, partner (disc or wall), partner's counter, side of exit
-        "counter",  # (N,) int64: number of velocity changes of each disc
-        "links",    # (N, 3) int64: cell, next and previous disc in the same cell (-1: none)
+        "disc",     # (N,) DISC records
+        "event",    # (N,) EVENT records
+        "body",     # (N, 2) float64: mass, time of the last collision (TC model)
         "head",     # (ncells,) int64: first disc in each cell, -1 if empty
-        "tree_t",   # (2P,) float64: tournament tree of event times
-        "tree_i",   # (2P,) int64: disc that wins each node of the tree
+        "tree_t",   # float64: tournament tree of event times (sim.queue)
+        "tree_i",   # int64: disc that wins each node of the tree
+        "tree_off", # int64: where each level of the tree starts, root first
         "ident",    # (N,) int64: the caller's index of each disc (discs are kept in cell order)
         "species",  # (N,) int64: species label
         "fpar",     # (N_FPAR,) float64
@@ -80,17 +96,31 @@ def empty_log(capacity):
     return np.empty((capacity, 4)), np.empty((capacity, 3), np.int64)
 
 
-def allocate(n, ncells, leaves):
-    """Arrays for `n` discs, `ncells` cells and a tree with `leaves` leaves."""
+def records(n, dtype):
+    """n zeroed records of `dtype`, each within one 64-byte cache line."""
+    raw = np.zeros(n * dtype.itemsize + 64, np.uint8)
+    skip = -raw.ctypes.data % 64
+    return raw[skip: skip + n * dtype.itemsize].view(dtype)
+
+
+def allocate(n, ncells):
+    """Arrays for `n` discs and `ncells` cells."""
+    tree_off, tree_size = tree_levels(n)
+    disc = records(n, DISC)
+    disc["next"] = -1
+    event = records(n, EVENT)
+    event["t"] = event["t_cross"] = np.inf
+    event["partner"] = event["prev"] = -1
+    tree_t = records(tree_size, np.dtype(np.float64))
+    tree_t[:] = np.inf
     return State(
-        disc=np.zeros((n, DISC_COLUMNS)),
-        sched=np.full((n, 2), np.inf),
-        info=np.zeros((n, 4), np.int64),
-        counter=np.zeros(n, np.int64),
-        links=np.full((n, 3), -1, np.int64),
+        disc=disc,
+        event=event,
+        body=np.zeros((n, 2)),
         head=np.full(ncells, -1, np.int64),
-        tree_t=np.full(2 * leaves, np.inf),
-        tree_i=np.zeros(2 * leaves, np.int64),
+        tree_t=tree_t,
+        tree_i=records(tree_size, np.dtype(np.int64)),
+        tree_off=tree_off,
         ident=np.arange(n, dtype=np.int64),
         species=np.zeros(n, np.int64),
         fpar=np.zeros(N_FPAR),
