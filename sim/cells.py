@@ -3,8 +3,8 @@
 Cells are at least as wide as the largest contact distance, so a disc can only
 touch discs in its own and the 8 surrounding cells. A disc's cell is a logical
 label changed only by cell-crossing events, never recomputed from a position
-that round-off may have put a hair across a boundary. The lists are doubly
-linked through disc["next"] and event["prev"].
+that round-off may have put a hair across a boundary. Each cell's list is
+linked through disc["next"]; a disc's label is event["cell"].
 """
 
 import numpy as np
@@ -27,25 +27,23 @@ def grid_shape(box, cell_size):
 
 @inline_kernel
 def cell_insert(disc, event, head, i, c):
-    disc[i].cell = c
-    event[i].prev = -1
-    first = head[c]
-    disc[i].next = first
-    if first >= 0:
-        event[first].prev = i
+    event[i].cell = c
+    disc[i].next = head[c]
     head[c] = i
 
 
 @inline_kernel
 def cell_remove(disc, event, head, i):
-    prev = event[i].prev
-    nxt = disc[i].next
-    if prev >= 0:
-        disc[prev].next = nxt
-    else:
-        head[disc[i].cell] = nxt
-    if nxt >= 0:
-        event[nxt].prev = prev
+    # Singly linked: walk the (short) list rather than keep back links, whose
+    # upkeep would touch a neighbour's record at every insertion.
+    c = event[i].cell
+    k = head[c]
+    if k == i:
+        head[c] = disc[i].next
+        return
+    while disc[k].next != i:
+        k = disc[k].next
+    disc[k].next = disc[i].next
 
 
 @kernel
@@ -54,7 +52,7 @@ def cells_link(disc, event, head):
     head[:] = -1
     # Insert in reverse so each cell lists its discs in increasing index order.
     for i in range(disc.shape[0] - 1, -1, -1):
-        cell_insert(disc, event, head, i, disc[i].cell)
+        cell_insert(disc, event, head, i, event[i].cell)
 
 
 @kernel
@@ -65,12 +63,12 @@ def cells_build(disc, event, head, fpar, ipar):
     for i in range(disc.shape[0]):
         cx = min(max(int(disc[i].x / fpar[P_CELL_W]), 0), ncx - 1)
         cy = min(max(int(disc[i].y / fpar[P_CELL_H]), 0), ncy - 1)
-        disc[i].cell = cy * ncx + cx
+        event[i].cell = cy * ncx + cx
     cells_link(disc, event, head)
 
 
 @inline_kernel
-def cross_time(disc, fpar, ipar, i):
+def cross_time(disc, event, fpar, ipar, i):
     """Time at which disc i's centre leaves its cell, and through which side.
 
     Sides: 0 towards -x, 1 towards +x, 2 towards -y, 3 towards +y. Cells on the
@@ -78,7 +76,7 @@ def cross_time(disc, fpar, ipar, i):
     """
     ncx = ipar[Q_NCX]
     d = disc[i]
-    c = d.cell
+    c = event[i].cell
     cx = c % ncx
     cy = c // ncx
     best = np.inf

@@ -62,7 +62,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     ncx = ipar[Q_NCX]
     e = event[i]
     side = e.side
-    c = disc[i].cell
+    c = e.cell
     if side == 0:
         c -= 1
     elif side == 1:
@@ -96,8 +96,8 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
         best = now + dt
         e.kind = EV_PAIR
         e.partner = j
-        e.count = event[j].counter
-    t_cross, side = cross_time(disc, fpar, ipar, i)
+        e.count = disc[j].counter
+    t_cross, side = cross_time(disc, event, fpar, ipar, i)
     e.t = best
     e.t_cross = t_cross
     e.side = side
@@ -164,7 +164,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         j = e.partner
         advance_disc(disc, i, t)
         if e.kind == EV_PAIR:
-            if event[j].counter != e.count:
+            if disc[j].counter != e.count:
                 n_stale += 1
                 predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
                 continue
@@ -172,15 +172,15 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             contact = collide_pair(disc, body, fpar, counts, clock, i, j, t)
             kind = LOG_PAIR
             n_pair += 1
-            e.counter += 1
-            event[j].counter += 1
+            disc[i].counter += 1
+            disc[j].counter += 1
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t)
         elif e.kind == EV_WALL:
             contact = collide_wall(disc, body, fpar, counts, clock, i, j, t)
             kind = LOG_WALL
             n_wall += 1
-            e.counter += 1
+            disc[i].counter += 1
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
         else:
             continue

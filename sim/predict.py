@@ -101,7 +101,7 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it, and the moment it leaves its cell. Disc i must be at `now`."""
     ncx = ipar[Q_NCX]
-    c = disc[i].cell
+    c = event[i].cell
     cx = c % ncx
     cy = c // ncx
     best = np.inf
@@ -116,8 +116,8 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
         best = now + dt
         kind = EV_PAIR
         partner = j
-        e.count = event[j].counter
-    t_cross, side = cross_time(disc, fpar, ipar, i)
+        e.count = disc[j].counter
+    t_cross, side = cross_time(disc, event, fpar, ipar, i)
     e.t = best
     e.t_cross = t_cross
     e.kind = kind

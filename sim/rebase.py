@@ -28,7 +28,7 @@ def rebase_and_sort(st):
     st.clock[K_BASE] += now
     st.clock[K_NOW] = 0.0
 
-    order = np.argsort(disc["cell"], kind="stable")
+    order = np.argsort(event["cell"], kind="stable")
     new_index = np.empty(n, np.int64)
     new_index[order] = np.arange(n)
     for a in (disc, event, st.body, st.ident, st.species):
@@ -37,13 +37,11 @@ def rebase_and_sort(st):
     event["partner"][pair] = new_index[event["partner"][pair]]
 
     # Discs of a cell are now consecutive: link each to the one after it.
-    cell = disc["cell"]
+    cell = event["cell"]
     same = cell[1:] == cell[:-1]
     following = np.arange(1, n)
     disc["next"] = -1
     disc["next"][:-1][same] = following[same]
-    event["prev"] = -1
-    event["prev"][1:][same] = following[same] - 1
     st.head[:] = -1
     first = np.flatnonzero(np.r_[True, ~same]) if n else np.empty(0, np.int64)
     st.head[cell[first]] = first

@@ -314,7 +314,7 @@ class Simulation:
     @property
     def collision_counts(self):
         """Number of collisions (pair and wall) of each disc."""
-        return self._external(self._st.event["counter"].copy())
+        return self._external(self._st.disc["counter"].copy())
 
     @property
     def events(self):

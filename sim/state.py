@@ -1,7 +1,7 @@
 """The engine's state: flat arrays in a named tuple, shared by every kernel.
 
 What a pair prediction reads of a neighbour (position, velocity, local time,
-radius, and the link to the next disc of its cell) sits in one 64-byte record
+radius, link to the next disc of its cell, collision counter) sits in one 64-byte record
 of ``disc``, and what an event needs of a disc in one record of ``event``: at
 large N each cache line touched costs more than the arithmetic. Positions are
 kept at each disc's own local time ``disc["t"]``; nothing is moved unless it
@@ -22,7 +22,7 @@ DISC = np.dtype([
     ("t", "f8"),      # local time of the position
     ("r", "f8"),      # radius
     ("next", "i8"),   # next disc listed in the same cell, -1 at the end
-    ("cell", "i8"),   # the cell the disc is listed in
+    ("counter", "i8"),  # number of velocity changes: partners read it to spot stale events
 ], align=True)
 
 EVENT = np.dtype([
@@ -32,8 +32,8 @@ EVENT = np.dtype([
     ("partner", "i8"),  # partner disc, or wall id
     ("count", "i8"),    # partner's counter when the event was predicted
     ("side", "i8"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
-    ("counter", "i8"),  # number of velocity changes of this disc
-    ("prev", "i8"),     # previous disc listed in the same cell, -1 at the start
+    ("cell", "i8"),     # the cell the disc is listed in
+    ("spare", "i8"),    # pads the record to 64 bytes
 ], align=True)
 
 # Columns of State.body: what only a collision reads.
@@ -110,7 +110,7 @@ def allocate(n, ncells):
     disc["next"] = -1
     event = records(n, EVENT)
     event["t"] = event["t_cross"] = np.inf
-    event["partner"] = event["prev"] = -1
+    event["partner"] = -1
     tree_t = records(tree_size, np.dtype(np.float64))
     tree_t[:] = np.inf
     return State(
