@@ -8,21 +8,8 @@ import math
 
 from .jit import inline_kernel
 from .state import (
-    C_TC,
-    K_KE,
-    K_OVERLAP,
-    K_VIRIAL,
-    K_WALL_IMPULSE,
-    P_LX,
-    P_LY,
-    P_TC,
-    P_XI,
-    P_XI_WALL,
-    T_LAST,
-    WALL_LEFT,
-    WALL_RIGHT,
-    WALL_TOP,
-    M,
+    C_TC, K_KE, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, M, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, T_LAST, WALL_LEFT,
+    WALL_RIGHT, WALL_TOP,
 )
 
 

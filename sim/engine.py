@@ -14,34 +14,22 @@ from .jit import inline_kernel, kernel
 from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import queue_build, queue_update
 from .state import (
-    C_CROSS,
-    C_EVENTS,
-    C_LOGGED,
-    C_PAIR,
-    C_SINCE_SORT,
-    C_STALE,
-    C_WALL,
-    EV_PAIR,
-    EV_WALL,
-    F_IMPULSE,
-    F_PX,
-    F_PY,
-    F_TIME,
-    G_I,
-    G_J,
-    G_KIND,
-    K_BASE,
-    K_KE,
-    K_NOW,
-    LOG_PAIR,
-    LOG_WALL,
-    Q_NCX,
+    C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SINCE_SORT, C_STALE, C_WALL, C_WINDOW, EV_PAIR, EV_WALL, F_IMPULSE,
+    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_NCX,
     Q_SORT_INTERVAL,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
-# discs renumbered (done by the caller, then the run goes on).
-STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_LOG_FULL, STOP_SORT = range(7)
+# discs renumbered (done by the caller, then the run goes on). STOP_STALLED:
+# a whole window of events left the clock where it was (inelastic collapse).
+(STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_LOG_FULL, STOP_SORT,
+ STOP_STALLED) = range(8)
+
+# Events per window of the stall check, and how little the clock may advance
+# in one (relative to the time) before the run is called stalled. A healthy
+# run advances by about one mean free time per N events.
+STALL_WINDOW = 1 << 20
+STALL_ADVANCE = 1e-12
 
 
 @kernel
@@ -138,6 +126,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     n_stale = counts[C_STALE]
     since_sort = counts[C_SINCE_SORT]
     logged = counts[C_LOGGED]
+    window = counts[C_WINDOW]
     done = 0
     code = STOP_MAX_EVENTS
     while done < max_events:
@@ -156,6 +145,14 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         clock[K_NOW] = t
         done += 1
         since_sort += 1
+        window += 1
+        if window >= STALL_WINDOW:
+            absolute = t + clock[K_BASE]
+            if absolute - clock[K_WINDOW] <= STALL_ADVANCE * abs(absolute):
+                code = STOP_STALLED
+                break
+            clock[K_WINDOW] = absolute
+            window = 0
         e = event[i]
         if e.t_cross < e.t:
             n_cross += 1
@@ -204,4 +201,5 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     counts[C_STALE] = n_stale
     counts[C_SINCE_SORT] = since_sort
     counts[C_LOGGED] = logged
+    counts[C_WINDOW] = window
     return code

@@ -17,43 +17,9 @@ from .observables import kinetic_energies, sum_by_species
 from .placement import overlapping_pairs
 from .rebase import rebase_and_sort
 from .state import (
-    C_CROSS,
-    C_EVENTS,
-    C_LOGGED,
-    C_PAIR,
-    C_SORTS,
-    C_STALE,
-    C_TC,
-    C_WALL,
-    F_IMPULSE,
-    F_PX,
-    F_PY,
-    F_TIME,
-    G_I,
-    G_J,
-    G_KIND,
-    K_BASE,
-    K_KE,
-    K_NOW,
-    K_OVERLAP,
-    K_VIRIAL,
-    K_WALL_IMPULSE,
-    LOG_PAIR,
-    LOG_WALL,
-    P_CELL_H,
-    P_CELL_W,
-    P_LX,
-    P_LY,
-    P_TC,
-    P_XI,
-    P_XI_WALL,
-    Q_NCX,
-    Q_NCY,
-    Q_SORT_INTERVAL,
-    T_LAST,
-    M,
-    allocate,
-    empty_log,
+    C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SORTS, C_STALE, C_TC, C_WALL, F_IMPULSE, F_PX, F_PY, F_TIME, G_I,
+    G_J, G_KIND, K_BASE, K_KE, K_NOW, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, LOG_PAIR, LOG_WALL, M, P_CELL_H,
+    P_CELL_W, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, Q_NCX, Q_NCY, Q_SORT_INTERVAL, T_LAST, allocate, empty_log,
     nbytes,
 )
 
@@ -73,6 +39,7 @@ class StopReason(str, Enum):
     ENERGY = "energy_fraction"
     MAX_EVENTS = "max_events"
     NO_EVENTS = "no_events"  # nothing left to happen: every disc at rest
+    STALLED = "stalled"  # 2^20 events without the clock moving: inelastic collapse; use tc > 0
 
 
 _REASONS = {
@@ -81,6 +48,7 @@ _REASONS = {
     engine.STOP_ENERGY: StopReason.ENERGY,
     engine.STOP_MAX_EVENTS: StopReason.MAX_EVENTS,
     engine.STOP_NO_EVENTS: StopReason.NO_EVENTS,
+    engine.STOP_STALLED: StopReason.STALLED,
 }
 
 

@@ -46,14 +46,15 @@ EV_NONE, EV_PAIR, EV_WALL = 0, 1, 2
 WALL_LEFT, WALL_RIGHT, WALL_BOTTOM, WALL_TOP = 0, 1, 2, 3
 
 # Slots of State.counts (int64).
-C_EVENTS, C_PAIR, C_WALL, C_CROSS, C_STALE, C_TC, C_SINCE_SORT, C_SORTS, C_LOGGED = range(9)
-N_COUNTS = 9
+C_EVENTS, C_PAIR, C_WALL, C_CROSS, C_STALE, C_TC, C_SINCE_SORT, C_SORTS, C_LOGGED, C_WINDOW = range(10)
+N_COUNTS = 10
 
 # Slots of State.clock (float64). Times inside the engine are measured from
 # `base`; absolute time is base + now. Re-basing keeps `now` small.
 # K_OVERLAP: the largest overlap seen at a pair collision, relative to the contact distance.
-K_NOW, K_BASE, K_KE, K_WALL_IMPULSE, K_VIRIAL, K_OVERLAP = range(6)
-N_CLOCK = 6
+# K_WINDOW: absolute time when the current window of STALL_WINDOW events began.
+K_NOW, K_BASE, K_KE, K_WALL_IMPULSE, K_VIRIAL, K_OVERLAP, K_WINDOW = range(7)
+N_CLOCK = 7
 
 # Slots of State.fpar (float64) and State.ipar (int64): fixed run parameters.
 P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H = range(7)

@@ -81,3 +81,23 @@ def test_nothing_to_simulate_ends_cleanly():
     assert rest.run(collisions_per_disc=5) is StopReason.NO_EVENTS
     frames = list(rest.frames(0.1, until_time=1.0))
     assert len(frames) == 2 and rest.stop_reason is StopReason.NO_EVENTS
+
+
+def crater_bed(tc):
+    """The exercise's crater at 1 000 bed discs: collapses without the TC model."""
+    n = 1000
+    r = np.sqrt(0.5 * 0.5 / (n * np.pi))
+    pos = np.vstack([sim.random_positions(n, r, region=(0, 0, 1, 0.5), seed=1), [[0.5, 0.75]]])
+    vel = np.zeros((n + 1, 2))
+    vel[-1] = (0.0, -5.0)
+    return sim.Simulation(pos, vel, np.r_[np.full(n, r), 5 * r], np.r_[np.ones(n), 25.0], restitution=0.5, tc=tc)
+
+
+def test_inelastic_collapse_stops_as_stalled_and_the_tc_model_prevents_it():
+    collapsing = crater_bed(tc=0.0)
+    assert collapsing.run(energy_fraction=0.1, max_events=5_000_000) is StopReason.STALLED
+    assert collapsing.kinetic_energy() > 0.1 * collapsing.initial_kinetic_energy
+    held = crater_bed(tc=1e-5)
+    assert held.run(energy_fraction=0.1, max_events=5_000_000) is StopReason.ENERGY
+    assert 10_000 < held.pair_collisions < 40_000  # the exercise saw 16 000 - 31 000
+    assert held.tc_elastic > 0
