@@ -10,7 +10,7 @@ import numpy as np
 
 from .cells import cell_insert, cell_remove, cells_build, cross_time
 from .collide import advance_disc, collide_pair, collide_wall
-from .jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel, unowned
 from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import queue_build, queue_update
 from .state import (
@@ -115,9 +115,10 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     # The state's arrays, taken out once: each read of a named tuple's field
     # costs a reference-count update in Numba. Counters live in locals (LLVM
     # keeps them in registers) and are written back on the way out.
-    disc, event, body, head = st.disc, st.event, st.body, st.head
-    tree_t, tree_i, tree_off = st.tree_t, st.tree_i, st.tree_off
-    fpar, ipar, counts, clock, ident = st.fpar, st.ipar, st.counts, st.clock, st.ident
+    disc, event, body, head = unowned(st.disc), unowned(st.event), unowned(st.body), unowned(st.head)
+    tree_t, tree_i, tree_off = unowned(st.tree_t), unowned(st.tree_i), unowned(st.tree_off)
+    fpar, ipar, counts, clock, ident = (unowned(st.fpar), unowned(st.ipar), unowned(st.counts), unowned(st.clock),
+                                        unowned(st.ident))
     capacity = logf.shape[0]
     interval = ipar[Q_SORT_INTERVAL]
     n_pair = counts[C_PAIR]
