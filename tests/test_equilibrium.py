@@ -35,19 +35,22 @@ def test_a_mixture_shares_kT_between_light_and_heavy_discs():
     masses = np.where(species == 0, 1.0, 4.0)
     s = gas(n, 0.004, seed=22, masses=masses, speed=1.0, species=species)
     assert s.kinetic_energy(by_species=True)[1] == pytest.approx(4 * s.kinetic_energy(by_species=True)[0])
-    light, heavy = [], []
+    light, heavy, ratio = [], [], []
     for target in range(20, 70, 5):
         s.run(collisions_per_disc=target)
         ke = s.kinetic_energy(by_species=True)
         light.append(ke[0] / (n // 2))
         heavy.append(ke[1] / (n // 2))
+        speed = sim.speeds(s.velocities)
+        ratio.append(speed[species == 0].mean() / speed[species == 1].mean())
     kT = s.kinetic_energy() / n
     # Mean kinetic energy per disc: exponential with mean kT, so the relative
     # error of the pooled mean is about 1/sqrt(10 * 1000 / 2) per species.
     assert np.mean(light) == pytest.approx(kT, rel=0.04)
     assert np.mean(heavy) == pytest.approx(kT, rel=0.04)
-    speed = sim.speeds(s.velocities)
-    assert speed[species == 0].mean() / speed[species == 1].mean() == pytest.approx(2.0, rel=0.05)
+    # Mean speed goes as 1/sqrt(m): light discs twice as fast. One snapshot's
+    # ratio has a relative error of about 2.3 %; ten pooled, under 1 %.
+    assert np.mean(ratio) == pytest.approx(2.0, rel=0.03)
 
 
 def test_wall_pressure_agrees_with_the_collision_virial():
