@@ -342,10 +342,9 @@ class Simulation:
 
     def kinetic_energy(self, by_species=False):
         """Total kinetic energy, or {species: kinetic energy}."""
-        d = self._st.disc
-        ke = 0.5 * self._st.body[:, M] * (d["vx"] ** 2 + d["vy"] ** 2)
+        ke = kinetic_energies(self.velocities, self.masses)
         if by_species:
-            return sum_by_species(ke, self._st.species)
+            return sum_by_species(ke, self.species)
         return float(ke.sum())
 
     # ---- running ----
