@@ -101,3 +101,12 @@ def test_inelastic_collapse_stops_as_stalled_and_the_tc_model_prevents_it():
     assert held.run(energy_fraction=0.1, max_events=5_000_000) is StopReason.ENERGY
     assert 10_000 < held.pair_collisions < 40_000  # the exercise saw 16 000 - 31 000
     assert held.tc_elastic > 0
+
+
+def test_progress_is_reported_during_long_runs():
+    from .helpers import gas
+    seen = []
+    s = gas(2000, 0.004, seed=3)
+    s.run(collisions_per_disc=300, progress=lambda sim_: seen.append(sim_.pair_collisions))
+    assert len(seen) >= 3  # one call per chunk of 2^18 events
+    assert seen == sorted(seen) and seen[-1] == s.pair_collisions
