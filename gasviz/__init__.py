@@ -1,0 +1,1 @@
+"""gasviz: scenes of a hard-disc gas, recorded for the rerun viewer."""

@@ -1,0 +1,199 @@
+"""The `gasviz` command: one sub-command per scene, and `view`."""
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from .scenes import CraterScene, EquilibriumScene, MixtureScene, run_scene
+
+app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer.",
+                  no_args_is_help=True, add_completion=False)
+console = Console(stderr=True)
+
+RECORDINGS = Path("recordings")
+
+# Options every scene takes.
+N_HELP = "number of discs (for the crater: of the bed)"
+SEED_HELP = "random seed: the same seed and options give the same run and recording"
+SAVE_HELP = "where to write the recording (.rrd); default recordings/<scene>-seed<seed>.rrd"
+NO_SAVE_HELP = "do not write a recording (the run is faster)"
+SUMMARY_HELP = "write the run's summary as JSON to this file"
+SPAWN_HELP = "also show the run live in the rerun viewer (needs a display)"
+FPS_HELP = "frames recorded per unit of simulated time (default: about 100 frames for the run)"
+
+
+def positive(value):
+    if value is not None and not value > 0:
+        raise typer.BadParameter(f"must be positive, got {value}")
+    return value
+
+
+def open_fraction(value):
+    if not 0 < value < 1:
+        raise typer.BadParameter(f"must be between 0 and 1 (exclusive), got {value}")
+    return value
+
+
+def bed_packing(value):
+    if not 0 < value <= 0.54:
+        raise typer.BadParameter(f"must be in (0, 0.54]: random placement jams near 0.547, got {value}")
+    return value
+
+
+def has_display():
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def fail(message):
+    console.print(f"[red]Error:[/red] {message}")
+    raise typer.Exit(2)
+
+
+def progress_of(scene):
+    """Fraction of the run done, from the scene's stop rule."""
+    stop = scene.stop
+    if "collisions_per_disc" in stop:
+        target = stop["collisions_per_disc"]
+        return lambda s: s.collisions_per_disc / target, f"{target:g} collisions per disc"
+    left = stop["energy_fraction"]
+    return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
+            f"{left:.0%} of the energy left")
+
+
+def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spawn: bool):
+    from .record import Recorder  # rerun loads only when something is recorded
+
+    path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
+    if spawn and not has_display():
+        console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
+                      + (f"; saving to {path}, open it later with `gasviz view {path}`." if path else "."))
+        spawn = False
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    recorder = Recorder(path, spawn=spawn) if (path is not None or spawn) else None
+    fraction, goal = progress_of(scene)
+    with Progress(TextColumn(f"{scene.name} to {goal}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                  TimeElapsedColumn(), console=console, transient=True) as bar:
+        task = bar.add_task("run", total=1.0)
+        try:
+            result = run_scene(scene, recorder,
+                               progress=lambda s: bar.update(task, completed=min(max(fraction(s), 0.0), 1.0)))
+        except ValueError as error:
+            fail(str(error))
+    if path is not None:
+        result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": result["frames"],
+                               "share_of_wall_time": result["recording_time"] / result["wall_time"]}
+    report(result)
+    if summary is not None:
+        summary.parent.mkdir(parents=True, exist_ok=True)
+        summary.write_text(json.dumps(result, indent=2))
+
+
+def report(result):
+    energy = result["energy"]
+    console.print(f"[bold]{result['scene']}[/bold]: stopped on {result['stop_reason']} at t = "
+                  f"{result['simulated_time']:.4g} after {result['pair_collisions']:,} pair collisions "
+                  f"({result['collisions_per_disc']:.1f} per disc), {result['events']:,} events, "
+                  f"{result['pair_collisions_per_second'] / 1e6:.2f} M pair collisions/s")
+    console.print(f"kinetic energy {energy['initial']:.6g} -> {energy['final']:.6g} "
+                  f"({energy['fraction'] - 1:+.3e} relative)")
+    for name, s in result["species"].items():
+        if s["n"]:
+            console.print(f"  {name}: {s['n']} discs, mean speed {s['mean_speed']:.6g}, "
+                          f"mean kinetic energy {s['mean_kinetic_energy']:.6g}")
+    if "crater" in result:
+        c = result["crater"]
+        console.print(f"crater: {c['size']} bed discs displaced by more than {c['displaced_threshold']:.3g}, "
+                      f"depth {c['depth']:.3g}, excavated area {c['area']:.3g}; "
+                      f"{result['tc_elastic']:,} collisions made elastic by the TC model")
+    if "recording" in result:
+        r = result["recording"]
+        console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB, "
+                      f"{r['share_of_wall_time']:.0%} of the wall time")
+
+
+@app.command()
+def equilibrium(
+    n: int = typer.Option(50_000, min=2, help=N_HELP),
+    seed: int = typer.Option(0, min=0, help=SEED_HELP),
+    radius: float = typer.Option(0.0005, callback=positive, help="disc radius (unit box)"),
+    mass: float = typer.Option(10.0, callback=positive, help="disc mass"),
+    v0: float = typer.Option(1.0, callback=positive, help="initial speed of every disc"),
+    collisions: float = typer.Option(50.0, callback=positive, help="stop at this many pair collisions per disc"),
+    fps: Optional[float] = typer.Option(None, callback=positive, help=FPS_HELP),
+    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
+    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
+    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
+    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+):
+    """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
+    run(EquilibriumScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions),
+        save, no_save, summary, spawn)
+
+
+@app.command()
+def mixture(
+    n: int = typer.Option(50_000, min=2, help=N_HELP),
+    seed: int = typer.Option(0, min=0, help=SEED_HELP),
+    radius: float = typer.Option(0.0005, callback=positive, help="disc radius (unit box)"),
+    mass: float = typer.Option(10.0, callback=positive, help="mass m0 of the light discs"),
+    mass_ratio: float = typer.Option(4.0, callback=positive, help="mass of the heavy discs over m0"),
+    v0: float = typer.Option(5.0, callback=positive, help="initial speed of every disc"),
+    collisions: float = typer.Option(50.0, callback=positive, help="stop at this many pair collisions per disc"),
+    fps: Optional[float] = typer.Option(None, callback=positive, help=FPS_HELP),
+    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
+    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
+    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
+    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+):
+    """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
+    run(MixtureScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
+                     mass_ratio=mass_ratio), save, no_save, summary, spawn)
+
+
+@app.command()
+def crater(
+    n: int = typer.Option(2000, min=1, help=N_HELP),
+    seed: int = typer.Option(0, min=0, help=SEED_HELP),
+    packing: float = typer.Option(0.5, callback=bed_packing, help="packing fraction of the bed"),
+    mass_ratio: float = typer.Option(25.0, callback=positive, help="projectile mass over a bed disc's"),
+    radius_ratio: float = typer.Option(5.0, callback=positive, help="projectile radius over a bed disc's"),
+    speed: float = typer.Option(5.0, callback=positive, help="projectile speed (straight down)"),
+    xi: float = typer.Option(0.5, min=0.0, max=1.0, help="restitution coefficient, walls included"),
+    tc: float = typer.Option(1e-6, min=0.0, help="TC-model contact duration (0: off; the bed then collapses)"),
+    energy_left: float = typer.Option(0.1, callback=open_fraction,
+                                      help="stop when this fraction of the initial energy is left"),
+    threshold: float = typer.Option(1.0, min=0.0, help="a bed disc counts as displaced beyond this many radii"),
+    fps: float = typer.Option(300.0, callback=positive, help="frames recorded per unit of simulated time"),
+    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
+    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
+    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
+    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+):
+    """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
+    run(CraterScene(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
+                    speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold),
+        save, no_save, summary, spawn)
+
+
+@app.command()
+def view(path: Path = typer.Argument(..., exists=True, dir_okay=False, help="a recording (.rrd)")):
+    """Open a recording in the rerun viewer."""
+    if not has_display():
+        fail(f"no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset). Serve it to a browser "
+             f"instead: rerun --serve-web --bind 127.0.0.1 {path}  (then open http://127.0.0.1:9090)")
+    viewer = shutil.which("rerun")
+    if viewer is None:
+        fail("the rerun viewer is not on PATH; install rerun-sdk")
+    raise typer.Exit(subprocess.call([viewer, str(path)]))
+
+
+def main():
+    app()

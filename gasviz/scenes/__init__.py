@@ -1,0 +1,7 @@
+"""The scenes of the study, one per problem."""
+
+from .base import Scene, run_scene
+from .crater import CraterScene
+from .gas import EquilibriumScene, MixtureScene
+
+__all__ = ["CraterScene", "EquilibriumScene", "MixtureScene", "Scene", "run_scene"]

@@ -1,0 +1,117 @@
+"""What every scene shares: build a Simulation, run it frame by frame to its
+stop rule, hand each frame to a recorder, and sum up the run."""
+
+import time
+
+import numpy as np
+
+import sim
+
+
+class Scene:
+    """A scene: `build()` makes the Simulation; `stop` holds its stop rule (keyword
+    arguments of Simulation.frames); `fps` frames per unit of simulated time;
+    `species` names each species label; `observe()` adds the scene's own scalars
+    to each frame; `summary()` its headline numbers."""
+
+    name = "scene"
+    species = {0: "discs"}
+    records_events = True  # whether recordings of this scene show collision points
+    plots = ()  # entity roots of the scene's own time series, shown in the default layout
+
+    def __init__(self, n, seed, fps):
+        self.n = n
+        self.seed = seed
+        self.fps = fps
+
+    def parameters(self):
+        return {"n": self.n, "seed": self.seed, "fps": self.fps}
+
+    def build(self):
+        raise NotImplementedError
+
+    @property
+    def stop(self):
+        raise NotImplementedError
+
+    def top_speed(self, simulation):
+        """Upper end of the speed histograms: 3 x the equilibrium rms speed of
+        the lightest discs (Maxwell: P(v > 3 v_rms) = exp(-9))."""
+        kT = simulation.kinetic_energy() / max(simulation.n, 1)
+        return 3.0 * np.sqrt(2.0 * kT / simulation.masses.min()) if kT > 0 else 1.0
+
+    def observe(self, frame, simulation):
+        """The scene's scalars at a frame, as {name: value}."""
+        return {}
+
+    def summary(self, simulation):
+        return {}
+
+
+def species_summary(scene, simulation):
+    speeds = sim.speeds(simulation.velocities)
+    energy = sim.kinetic_energies(simulation.velocities, simulation.masses)
+    labels = simulation.species
+    out = {}
+    for label, name in scene.species.items():
+        mask = labels == label
+        out[name] = {
+            "n": int(mask.sum()),
+            "mean_speed": float(speeds[mask].mean()) if mask.any() else None,
+            "mean_kinetic_energy": float(energy[mask].mean()) if mask.any() else None,
+        }
+    return out
+
+
+def run_scene(scene, recorder=None, progress=None):
+    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing)
+    and return the summary (a JSON-ready dict)."""
+    start = time.perf_counter()
+    simulation = scene.build()
+    built = time.perf_counter()
+    recording = 0.0
+    if recorder is not None:
+        t = time.perf_counter()
+        recorder.begin(scene, simulation)
+        recording += time.perf_counter() - t
+    frames = 0
+    events = recorder is not None and scene.records_events
+    for frame in simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop):
+        frames += 1
+        observed = scene.observe(frame, simulation)
+        if recorder is not None:
+            t = time.perf_counter()
+            recorder.frame(frame, simulation, observed)
+            recording += time.perf_counter() - t
+    if recorder is not None:
+        t = time.perf_counter()
+        recorder.end()
+        recording += time.perf_counter() - t
+    wall = time.perf_counter() - start
+    e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
+    summary = {
+        "scene": scene.name,
+        "parameters": scene.parameters(),
+        "n": simulation.n,
+        "simulated_time": simulation.time,
+        "wall_time": wall,
+        "setup_time": built - start,
+        "recording_time": recording,
+        "frames": frames,
+        "events": simulation.events,
+        "pair_collisions": simulation.pair_collisions,
+        "wall_collisions": simulation.wall_collisions,
+        "collisions_per_disc": simulation.collisions_per_disc,
+        "tc_elastic": simulation.tc_elastic,
+        "pair_collisions_per_second": simulation.pair_collisions / max(wall - (built - start) - recording, 1e-12),
+        "stop_reason": simulation.stop_reason.value,
+        "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
+        "species": species_summary(scene, simulation),
+    }
+    summary.update(scene.summary(simulation))
+    return summary
+
+
+def random_directions(n, speed, rng):
+    angle = rng.uniform(0.0, 2.0 * np.pi, n)
+    return speed * np.column_stack([np.cos(angle), np.sin(angle)])

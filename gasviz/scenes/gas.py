@@ -1,0 +1,103 @@
+"""Problems 1 and 2: a gas relaxing from equal speeds to Maxwell-Boltzmann,
+alone (EquilibriumScene) or as a mixture of light and heavy discs (MixtureScene).
+
+N discs of radius `radius` placed at random in the unit box, all with speed
+`v0` in random directions, elastic; the run stops at `collisions` pair
+collisions per disc (2 x pairs / N).
+"""
+
+import math
+
+import numpy as np
+
+import sim
+
+from ..analysis import maxwell_ks
+from .base import Scene, random_directions
+
+
+def mean_free_time(n, radius, speed):
+    """Kinetic-theory time between collisions of a disc (dilute 2D gas)."""
+    density = n  # discs per unit area of the unit box
+    return 1.0 / (2.0 * math.sqrt(2.0) * density * 2.0 * radius * speed)
+
+
+class EquilibriumScene(Scene):
+    name = "equilibrium"
+    species = {0: "discs"}
+    records_events = False  # 50 000 discs: the collision points of a frame are a blur
+    plots = ("quality",)
+
+    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=1.0, collisions=50.0,
+                 frames=100):
+        # Frames spread over the expected duration unless fps is given.
+        expected = collisions * mean_free_time(n, radius, 0.886 * v0)
+        super().__init__(n, seed, fps if fps is not None else frames / expected)
+        self.radius = radius
+        self.mass = mass
+        self.v0 = v0
+        self.collisions = collisions
+
+    def parameters(self):
+        return {**super().parameters(), "radius": self.radius, "mass": self.mass, "v0": self.v0,
+                "collisions": self.collisions}
+
+    def masses(self):
+        return np.full(self.n, self.mass)
+
+    def labels(self):
+        return np.zeros(self.n, np.int64)
+
+    def build(self):
+        rng = np.random.default_rng(self.seed)
+        positions = sim.random_positions(self.n, self.radius, seed=rng)
+        velocities = random_directions(self.n, self.v0, rng)
+        return sim.Simulation(positions, velocities, self.radius, self.masses(), species=self.labels())
+
+    @property
+    def stop(self):
+        return {"collisions_per_disc": self.collisions}
+
+    def observe(self, frame, simulation):
+        """Distance of each species' speeds from its Maxwell-Boltzmann law at
+        the run's kT (mean kinetic energy per disc)."""
+        speeds = sim.speeds(frame.velocities)
+        masses = simulation.masses
+        kT = 0.5 * np.mean(masses * speeds**2)
+        labels = simulation.species
+        return {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
+                for s, name in self.species.items()}
+
+    def summary(self, simulation):
+        speeds = sim.speeds(simulation.velocities)
+        kT = simulation.kinetic_energy() / simulation.n
+        return {"kT": kT, "maxwell_ks": maxwell_ks(speeds, self.mass, kT)}
+
+
+class MixtureScene(EquilibriumScene):
+    name = "mixture"
+    species = {0: "light", 1: "heavy"}
+
+    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=5.0, collisions=50.0,
+                 frames=100, mass_ratio=4.0):
+        super().__init__(n, seed, fps, radius, mass, v0, collisions, frames)
+        self.mass_ratio = mass_ratio
+
+    def parameters(self):
+        return {**super().parameters(), "mass_ratio": self.mass_ratio}
+
+    def labels(self):
+        return np.arange(self.n) % 2
+
+    def masses(self):
+        return np.where(self.labels() == 0, self.mass, self.mass * self.mass_ratio)
+
+    def summary(self, simulation):
+        energies = simulation.kinetic_energy(by_species=True)
+        counts = np.bincount(simulation.species, minlength=2)
+        kT = simulation.kinetic_energy() / simulation.n
+        return {"kT": kT,
+                "temperature_ratio": (energies[1] / counts[1]) / (energies[0] / counts[0]),
+                "theory": {name: {"mean_kinetic_energy": kT,
+                                  "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
+                           for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))}}

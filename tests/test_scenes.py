@@ -1,0 +1,103 @@
+"""The scenes, run small and headless through the `gasviz` command."""
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+from typer.testing import CliRunner
+
+from gasviz.cli import app
+
+runner = CliRunner()
+
+
+def column(path, entity, component):
+    """All logged rows of one component, in frame order."""
+    store = RrdReader(str(path)).store()
+    rows = []
+    for chunk in store.stream().filter(content=entity, components=component, is_static=False):
+        batch = chunk.to_record_batch()
+        rows += list(zip(batch.column("frame").to_pylist(), batch.column(component).to_pylist()))
+    return [value for _, value in sorted(rows, key=lambda r: r[0])]
+
+
+def crater(tmp_path, *extra):
+    save, summary = tmp_path / "crater.rrd", tmp_path / "crater.json"
+    result = runner.invoke(app, ["crater", "--n", "400", "--save", str(save), "--summary", str(summary), *extra])
+    assert result.exit_code == 0, result.output
+    return save, json.loads(summary.read_text())
+
+
+def test_crater_stops_at_a_tenth_of_the_energy_and_its_recording_matches_the_run(tmp_path):
+    save, summary = crater(tmp_path)
+    assert summary["stop_reason"] == "energy_fraction"
+    assert 0.09 < summary["energy"]["fraction"] <= 0.1
+    assert summary["crater"]["size"] > 50 and summary["crater"]["depth"] > 0 and summary["crater"]["area"] > 0
+    assert summary["tc_elastic"] > 0 and summary["species"]["bed"]["n"] == 400
+    if shutil.which("rerun"):
+        verify = subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True, text=True)
+        assert verify.returncode == 0, verify.stderr
+    paths = RrdReader(str(save)).store().schema().entity_paths()
+    for entity in ("/box/walls", "/box/discs", "/box/collisions", "/energy/total", "/energy/bed",
+                   "/speed/bed", "/crater/displaced"):
+        assert entity in paths
+    energy = column(save, "/energy/total", "Scalars:scalars")
+    assert len(energy) == summary["frames"]
+    assert energy[0][0] == pytest.approx(summary["energy"]["initial"], rel=1e-12)
+    assert energy[-1][0] == pytest.approx(summary["energy"]["final"], rel=1e-12)
+    bars = column(save, "/speed/bed", "BarChart:values")
+    assert all(sum(b[0]["buffer"]) == 400 for b in bars)  # every bed disc in a bin
+
+
+def test_the_same_seed_gives_the_same_recording_content(tmp_path):
+    a_dir, b_dir = tmp_path / "a", tmp_path / "b"
+    a_dir.mkdir()
+    b_dir.mkdir()
+    a, sa = crater(a_dir)
+    b, sb = crater(b_dir)
+    assert sa["pair_collisions"] == sb["pair_collisions"] and sa["crater"] == sb["crater"]
+    for entity, component in (("/box/discs", "Points2D:positions"), ("/energy/total", "Scalars:scalars")):
+        assert column(a, entity, component) == column(b, entity, component)
+
+
+def test_mixture_reaches_equal_kT(tmp_path):
+    summary = tmp_path / "mixture.json"
+    result = runner.invoke(app, ["mixture", "--n", "2000", "--radius", "0.004", "--collisions", "40", "--no-save",
+                                 "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    s = json.loads(summary.read_text())
+    assert s["temperature_ratio"] == pytest.approx(1.0, abs=0.1)
+    light, heavy = s["species"]["light"], s["species"]["heavy"]
+    assert light["mean_speed"] / heavy["mean_speed"] == pytest.approx(2.0, rel=0.08)
+
+
+def test_equilibrium_records_its_distance_from_maxwell(tmp_path):
+    save = tmp_path / "eq.rrd"
+    result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions", "30",
+                                 "--save", str(save)])
+    assert result.exit_code == 0, result.output
+    ks = np.array(column(save, "/quality/maxwell_ks/discs", "Scalars:scalars")).ravel()
+    assert ks[0] > 0.3 and ks[-1] < 0.05  # a delta at the start, Maxwell at the end
+
+
+@pytest.mark.parametrize("args, option", [
+    (["crater", "--xi", "1.5"], "--xi"),
+    (["crater", "--speed", "-1"], "--speed"),
+    (["crater", "--energy-left", "1"], "--energy-left"),
+    (["crater", "--packing", "0.7"], "--packing"),
+    (["equilibrium", "--n", "1"], "--n"),
+    (["mixture", "--mass-ratio", "0"], "--mass-ratio"),
+])
+def test_bad_options_fail_cleanly_naming_the_option(args, option):
+    result = runner.invoke(app, args + ["--no-save"])
+    assert result.exit_code == 2
+    assert option in result.output and "Traceback" not in result.output
+
+
+def test_impossible_scene_fails_with_a_one_line_error(tmp_path):
+    result = runner.invoke(app, ["crater", "--radius-ratio", "40", "--no-save"])
+    assert result.exit_code == 2
+    assert "does not fit" in result.output and "Traceback" not in result.output
