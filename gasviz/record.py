@@ -23,6 +23,7 @@ import sim
 COLOURS = [(80, 150, 230), (240, 140, 40), (90, 200, 120), (200, 80, 160)]
 FLUSH_EVERY = 10  # frames; a killed run keeps all but the last few
 BINS = 40
+MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 
 
 def recording_id(scene):
@@ -31,8 +32,8 @@ def recording_id(scene):
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
-def blueprint(scene):
-    species = [f"/speed/{name}" for name in scene.species.values()]
+def blueprint(scene, histograms):
+    species = [f"/speed/{name}" for name in histograms]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial2DView(origin="/box", name="box",
@@ -59,8 +60,13 @@ class Recorder:
 
     def begin(self, scene, simulation):
         self.scene = scene
+        self.labels = simulation.species
+        self.masses = simulation.masses
+        # Histograms only for species with enough discs to make one (not the projectile).
+        self.histograms = [(label, name) for label, name in scene.species.items()
+                           if (self.labels == label).sum() >= MIN_HISTOGRAM]
         self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene), send_properties=False)
-        bp = blueprint(scene)
+        bp = blueprint(scene, [name for _, name in self.histograms])
         if self.path is not None:
             self.rec.save(str(self.path), default_blueprint=bp)
         if self.spawn:
@@ -71,12 +77,17 @@ class Recorder:
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
             for label, name in scene.species.items()]), static=True)
-        self.rec.log("box/discs", rr.Points2D.from_fields(radii=simulation.radii, class_ids=simulation.species),
+        self.rec.log("box/discs", rr.Points2D.from_fields(radii=simulation.radii, class_ids=self.labels),
                      static=True)
-        self.labels = simulation.species
-        self.masses = simulation.masses
         self.edges = np.linspace(0.0, scene.top_speed(simulation), BINS + 1)  # fixed for the run
-        self.centres = 0.5 * (self.edges[1:] + self.edges[:-1])
+        centres = 0.5 * (self.edges[1:] + self.edges[:-1])
+        # The bin centres once, statically; each frame then logs only the counts.
+        # (BarChart.from_fields(abscissa=...) fails to convert in rerun 0.41, so
+        # the abscissa batch is taken from a whole BarChart.)
+        abscissa = [batch for batch in rr.BarChart(np.zeros(BINS), abscissa=centres).as_component_batches()
+                    if "abscissa" in str(batch.component_descriptor())]
+        for _, name in self.histograms:
+            self.rec.log(f"speed/{name}", abscissa, static=True)
 
     def frame(self, frame, simulation, observed):
         rec = self.rec
@@ -89,11 +100,11 @@ class Recorder:
         rec.log("energy/total", rr.Scalars(energy.sum()))
         speeds = sim.speeds(frame.velocities)
         for label, name in self.scene.species.items():
-            mask = self.labels == label
-            rec.log(f"energy/{name}", rr.Scalars(energy[mask].sum()))
+            rec.log(f"energy/{name}", rr.Scalars(energy[self.labels == label].sum()))
+        for label, name in self.histograms:
             # The last bin also holds every speed above the range, so each histogram counts every disc.
-            counts, _ = np.histogram(np.minimum(speeds[mask], self.edges[-1]), bins=self.edges)
-            rec.log(f"speed/{name}", rr.BarChart(counts, abscissa=self.centres))
+            counts, _ = np.histogram(np.minimum(speeds[self.labels == label], self.edges[-1]), bins=self.edges)
+            rec.log(f"speed/{name}", rr.BarChart.from_fields(values=counts))
         rec.log("collisions_per_disc", rr.Scalars(simulation.collisions_per_disc))
         for key, value in observed.items():
             rec.log(key, rr.Scalars(value))

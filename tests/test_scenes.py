@@ -101,3 +101,12 @@ def test_impossible_scene_fails_with_a_one_line_error(tmp_path):
     result = runner.invoke(app, ["crater", "--radius-ratio", "40", "--no-save"])
     assert result.exit_code == 2
     assert "does not fit" in result.output and "Traceback" not in result.output
+
+
+def test_speed_histograms_keep_their_bins_static_and_counts_per_frame(tmp_path):
+    save, _ = crater(tmp_path)
+    store = RrdReader(str(save)).store()
+    static = [c.to_record_batch().schema.names for c in store.stream().filter(content="/speed/bed", is_static=True)]
+    assert static and all("BarChart:values" not in names for names in static)  # static values would hide the counts
+    assert any("BarChart:abscissa" in names for names in static)
+    assert "/speed/projectile" not in store.schema().entity_paths()  # one disc makes no histogram
