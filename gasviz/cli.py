@@ -5,7 +5,7 @@ import os
 import shutil
 import subprocess
 from pathlib import Path
-from typing import Optional
+from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
@@ -119,19 +119,27 @@ def report(result):
                       f"{r['share_of_wall_time']:.0%} of the wall time")
 
 
+# Options several scenes take, defined once (defaults stay with each command).
+Seed = Annotated[int, typer.Option(min=0, help=SEED_HELP)]
+Fps = Annotated[Optional[float], typer.Option(callback=positive, help=FPS_HELP)]
+Save = Annotated[Optional[Path], typer.Option(help=SAVE_HELP)]
+NoSave = Annotated[bool, typer.Option("--no-save", help=NO_SAVE_HELP)]
+Summary = Annotated[Optional[Path], typer.Option(help=SUMMARY_HELP)]
+Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
+Radius = Annotated[float, typer.Option(callback=positive, help="disc radius (unit box)")]
+V0 = Annotated[float, typer.Option(callback=positive, help="initial speed of every disc")]
+Collisions = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
+
+
 @app.command()
 def equilibrium(
-    n: int = typer.Option(50_000, min=2, help=N_HELP),
-    seed: int = typer.Option(0, min=0, help=SEED_HELP),
-    radius: float = typer.Option(0.0005, callback=positive, help="disc radius (unit box)"),
-    mass: float = typer.Option(10.0, callback=positive, help="disc mass"),
-    v0: float = typer.Option(1.0, callback=positive, help="initial speed of every disc"),
-    collisions: float = typer.Option(50.0, callback=positive, help="stop at this many pair collisions per disc"),
-    fps: Optional[float] = typer.Option(None, callback=positive, help=FPS_HELP),
-    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
-    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
-    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
-    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
+    seed: Seed = 0,
+    radius: Radius = 0.0005,
+    mass: Annotated[float, typer.Option(callback=positive, help="disc mass")] = 10.0,
+    v0: V0 = 1.0,
+    collisions: Collisions = 50.0,
+    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
 ):
     """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
     run(EquilibriumScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions),
@@ -140,18 +148,14 @@ def equilibrium(
 
 @app.command()
 def mixture(
-    n: int = typer.Option(50_000, min=2, help=N_HELP),
-    seed: int = typer.Option(0, min=0, help=SEED_HELP),
-    radius: float = typer.Option(0.0005, callback=positive, help="disc radius (unit box)"),
-    mass: float = typer.Option(10.0, callback=positive, help="mass m0 of the light discs"),
-    mass_ratio: float = typer.Option(4.0, callback=positive, help="mass of the heavy discs over m0"),
-    v0: float = typer.Option(5.0, callback=positive, help="initial speed of every disc"),
-    collisions: float = typer.Option(50.0, callback=positive, help="stop at this many pair collisions per disc"),
-    fps: Optional[float] = typer.Option(None, callback=positive, help=FPS_HELP),
-    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
-    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
-    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
-    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
+    seed: Seed = 0,
+    radius: Radius = 0.0005,
+    mass: Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")] = 10.0,
+    mass_ratio: Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")] = 4.0,
+    v0: V0 = 5.0,
+    collisions: Collisions = 50.0,
+    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
 ):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
     run(MixtureScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
@@ -160,22 +164,20 @@ def mixture(
 
 @app.command()
 def crater(
-    n: int = typer.Option(2000, min=1, help=N_HELP),
-    seed: int = typer.Option(0, min=0, help=SEED_HELP),
-    packing: float = typer.Option(0.5, callback=bed_packing, help="packing fraction of the bed"),
-    mass_ratio: float = typer.Option(25.0, callback=positive, help="projectile mass over a bed disc's"),
-    radius_ratio: float = typer.Option(5.0, callback=positive, help="projectile radius over a bed disc's"),
-    speed: float = typer.Option(5.0, callback=positive, help="projectile speed (straight down)"),
-    xi: float = typer.Option(0.5, min=0.0, max=1.0, help="restitution coefficient, walls included"),
-    tc: float = typer.Option(1e-6, min=0.0, help="TC-model contact duration (0: off; the bed then collapses)"),
-    energy_left: float = typer.Option(0.1, callback=open_fraction,
-                                      help="stop when this fraction of the initial energy is left"),
-    threshold: float = typer.Option(1.0, min=0.0, help="a bed disc counts as displaced beyond this many radii"),
-    fps: float = typer.Option(300.0, callback=positive, help="frames recorded per unit of simulated time"),
-    save: Optional[Path] = typer.Option(None, help=SAVE_HELP),
-    no_save: bool = typer.Option(False, "--no-save", help=NO_SAVE_HELP),
-    summary: Optional[Path] = typer.Option(None, help=SUMMARY_HELP),
-    spawn: bool = typer.Option(False, "--spawn", help=SPAWN_HELP),
+    n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
+    seed: Seed = 0,
+    packing: Annotated[float, typer.Option(callback=bed_packing, help="packing fraction of the bed")] = 0.5,
+    mass_ratio: Annotated[float, typer.Option(callback=positive, help="projectile mass over a bed disc's")] = 25.0,
+    radius_ratio: Annotated[float, typer.Option(callback=positive, help="projectile radius over a bed disc's")] = 5.0,
+    speed: Annotated[float, typer.Option(callback=positive, help="projectile speed (straight down)")] = 5.0,
+    xi: Annotated[float, typer.Option(min=0.0, max=1.0, help="restitution coefficient, walls included")] = 0.5,
+    tc: Annotated[float, typer.Option(min=0.0, help="TC-model contact duration (0: off; the bed collapses)")] = 1e-6,
+    energy_left: Annotated[float, typer.Option(callback=open_fraction,
+                                               help="stop when this fraction of the initial energy is left")] = 0.1,
+    threshold: Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many "
+                                                             "radii")] = 1.0,
+    fps: Annotated[float, typer.Option(callback=positive, help="frames recorded per unit of simulated time")] = 300.0,
+    save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
     run(CraterScene(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
