@@ -31,7 +31,9 @@ def test_a_pair_collision_conserves_momentum_and_loses_the_predicted_energy(m1, 
     frames = list(s.frames(1.0, collisions_per_disc=1))
     assert s.pair_collisions == 1
     after = (s.masses[:, None] * s.velocities).sum(axis=0)
-    assert after == pytest.approx(momentum, rel=1e-12, abs=1e-15 * np.abs(momentum).max() + 1e-300)
+    # Round-off is relative to the discs' own momenta, which can dwarf the total.
+    scale = max(np.abs(s.masses[:, None] * s.velocities).max(), np.abs(s.masses[:, None] * vel).max())
+    assert np.abs(after - momentum).max() <= 1e-14 * scale
     # Energy lost: (1 - xi^2) / 2 * reduced mass * (normal relative speed)^2.
     pos = frames[-1].positions
     normal = (pos[1] - pos[0]) / np.linalg.norm(pos[1] - pos[0])
