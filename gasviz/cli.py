@@ -11,7 +11,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from .scenes import CraterScene, EquilibriumScene, MixtureScene, run_scene
+from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
 app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer.",
                   no_args_is_help=True, add_completion=False)
@@ -45,6 +45,13 @@ def bed_packing(value):
     if not 0 < value <= 0.54:
         raise typer.BadParameter(f"must be in (0, 0.54]: random placement jams near 0.547, got {value}")
     return value
+
+
+def restitutions(values):
+    bad = [v for v in values if not 0.0 <= v <= 1.0]
+    if bad:
+        raise typer.BadParameter(f"restitution coefficients must be between 0 and 1, got {bad}")
+    return values
 
 
 def has_display():
@@ -97,26 +104,33 @@ def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spa
 
 
 def report(result):
+    for prefix, run_result in (result["runs"].items() if "runs" in result else [("", result)]):
+        report_run(run_result, prefix)
+    if "recording" in result:
+        r = result["recording"]
+        console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB, "
+                      f"{r['share_of_wall_time']:.0%} of the wall time")
+
+
+def report_run(result, prefix):
     energy = result["energy"]
-    console.print(f"[bold]{result['scene']}[/bold]: stopped on {result['stop_reason']} at t = "
-                  f"{result['simulated_time']:.4g} after {result['pair_collisions']:,} pair collisions "
-                  f"({result['collisions_per_disc']:.1f} per disc), {result['events']:,} events, "
-                  f"{result['pair_collisions_per_second'] / 1e6:.2f} M pair collisions/s")
+    console.print(f"[bold]{result['scene']}{' ' + prefix.rstrip('/') if prefix else ''}[/bold]: stopped on "
+                  f"{result['stop_reason']} at t = {result['simulated_time']:.4g} after "
+                  f"{result['pair_collisions']:,} pair collisions ({result['collisions_per_disc']:.1f} per disc), "
+                  f"{result['events']:,} events, {result['pair_collisions_per_second'] / 1e6:.2f} M pair collisions/s")
     console.print(f"kinetic energy {energy['initial']:.6g} -> {energy['final']:.6g} "
                   f"({energy['fraction'] - 1:+.3e} relative)")
     for name, s in result["species"].items():
         if s["n"]:
             console.print(f"  {name}: {s['n']} discs, mean speed {s['mean_speed']:.6g}, "
                           f"mean kinetic energy {s['mean_kinetic_energy']:.6g}")
+    if "temperature_ratio" in result:
+        console.print(f"  heavy / light temperature: {result['temperature_ratio']:.4f}")
     if "crater" in result:
         c = result["crater"]
         console.print(f"crater: {c['size']} bed discs displaced by more than {c['displaced_threshold']:.3g}, "
                       f"depth {c['depth']:.3g}, excavated area {c['area']:.3g}; "
                       f"{result['tc_elastic']:,} collisions made elastic by the TC model")
-    if "recording" in result:
-        r = result["recording"]
-        console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB, "
-                      f"{r['share_of_wall_time']:.0%} of the wall time")
 
 
 # Options several scenes take, defined once (defaults stay with each command).
@@ -160,6 +174,24 @@ def mixture(
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
     run(MixtureScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
                      mass_ratio=mass_ratio), save, no_save, summary, spawn)
+
+
+@app.command()
+def dissipation(
+    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 4000,
+    seed: Seed = 0,
+    radius: Radius = 0.001,
+    mass: Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")] = 1.0,
+    mass_ratio: Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")] = 4.0,
+    v0: V0 = 2.0,
+    collisions: Collisions = 15.0,
+    xi: Annotated[list[float], typer.Option(callback=restitutions, help="restitution coefficient, walls "
+                                            "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
+    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
+):
+    """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
+    run(DissipationScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
+                         mass_ratio=mass_ratio, xis=tuple(xi)), save, no_save, summary, spawn)
 
 
 @app.command()

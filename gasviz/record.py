@@ -32,22 +32,21 @@ def recording_id(scene):
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
-def blueprint(scene, histograms):
-    species = [f"/speed/{name}" for name in histograms]
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial2DView(origin="/box", name="box",
+def blueprint(scene, prefixes, histograms):
+    """The default layout: for each part (one simulation) its box, its energies,
+    its speed histograms and the scene's own plots, side by side."""
+    columns = []
+    for prefix in prefixes:
+        columns.append(rrb.Vertical(
+            rrb.Spatial2DView(origin=f"/{prefix}box", name=f"{prefix}box",
                               visual_bounds=rrb.VisualBounds2D(x_range=[0, 1], y_range=[0, 1])),
-            rrb.Vertical(
-                rrb.TimeSeriesView(origin="/energy", name="kinetic energy"),
-                rrb.Horizontal(*(rrb.BarChartView(origin=path, name=path.split("/")[-1] + " speeds")
-                                 for path in species)),
-                *(rrb.TimeSeriesView(origin=f"/{root}", name=root) for root in scene.plots),
-            ),
-            column_shares=[3, 2],
-        ),
-        rrb.TimePanel(state="collapsed"),
-    )
+            rrb.TimeSeriesView(origin=f"/{prefix}energy", name=f"{prefix}kinetic energy"),
+            rrb.Horizontal(*(rrb.BarChartView(origin=f"/{prefix}speed/{name}", name=f"{prefix}{name} speeds")
+                             for name in histograms)),
+            *(rrb.TimeSeriesView(origin=f"/{prefix}{root}", name=f"{prefix}{root}") for root in scene.plots),
+            row_shares=[3, 2, 2] + [2] * len(scene.plots),
+        ))
+    return rrb.Blueprint(rrb.Horizontal(*columns), rrb.TimePanel(state="collapsed"))
 
 
 class Recorder:
@@ -58,56 +57,65 @@ class Recorder:
         self.spawn = spawn
         self.frames = 0
 
-    def begin(self, scene, simulation):
+    def begin(self, scene, parts):
+        """Open the recording for `scene`, whose parts are (entity prefix, Simulation)."""
         self.scene = scene
-        self.labels = simulation.species
-        self.masses = simulation.masses
+        first = parts[0][1]
         # Histograms only for species with enough discs to make one (not the projectile).
         self.histograms = [(label, name) for label, name in scene.species.items()
-                           if (self.labels == label).sum() >= MIN_HISTOGRAM]
+                           if (first.species == label).sum() >= MIN_HISTOGRAM]
         self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene), send_properties=False)
-        bp = blueprint(scene, [name for _, name in self.histograms])
+        bp = blueprint(scene, [prefix for prefix, _ in parts], [name for _, name in self.histograms])
         if self.path is not None:
             self.rec.save(str(self.path), default_blueprint=bp)
         if self.spawn:
             self.rec.spawn(default_blueprint=bp)
-        lx, ly = simulation.box
-        self.rec.log("box/walls", rr.LineStrips2D([[[0, 0], [lx, 0], [lx, ly], [0, ly], [0, 0]]],
-                                                  colors=[(200, 200, 200)]), static=True)
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
             for label, name in scene.species.items()]), static=True)
-        self.rec.log("box/discs", rr.Points2D.from_fields(radii=simulation.radii, class_ids=self.labels),
-                     static=True)
-        self.edges = np.linspace(0.0, scene.top_speed(simulation), BINS + 1)  # fixed for the run
-        centres = 0.5 * (self.edges[1:] + self.edges[:-1])
+        self.parts = {}
+        for prefix, simulation in parts:
+            self.add(prefix, simulation)
+
+    def add(self, prefix, simulation):
+        """Static entities of one part: walls, disc radii and species, histogram bins."""
+        lx, ly = simulation.box
+        self.rec.log(f"{prefix}box/walls", rr.LineStrips2D([[[0, 0], [lx, 0], [lx, ly], [0, ly], [0, 0]]],
+                                                           colors=[(200, 200, 200)]), static=True)
+        self.rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(radii=simulation.radii,
+                                                                   class_ids=simulation.species), static=True)
+        edges = np.linspace(0.0, self.scene.top_speed(simulation), BINS + 1)  # fixed for the run
         # The bin centres once, statically; each frame then logs only the counts.
         # (BarChart.from_fields(abscissa=...) fails to convert in rerun 0.41, so
         # the abscissa batch is taken from a whole BarChart.)
-        abscissa = [batch for batch in rr.BarChart(np.zeros(BINS), abscissa=centres).as_component_batches()
+        abscissa = [batch for batch in
+                    rr.BarChart(np.zeros(BINS), abscissa=0.5 * (edges[1:] + edges[:-1])).as_component_batches()
                     if "abscissa" in str(batch.component_descriptor())]
         for _, name in self.histograms:
-            self.rec.log(f"speed/{name}", abscissa, static=True)
+            self.rec.log(f"{prefix}speed/{name}", abscissa, static=True)
+        self.parts[prefix] = (simulation.species, simulation.masses, edges)
 
-    def frame(self, frame, simulation, observed):
+    def frame(self, frame, simulation, observed, prefix=""):
         rec = self.rec
+        labels, masses, edges = self.parts[prefix]
         rec.set_time("frame", sequence=frame.index)
         rec.set_time("sim_time", duration=frame.time)
-        rec.log("box/discs", rr.Points2D.from_fields(positions=frame.positions))
+        rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(positions=frame.positions))
         pair = frame.events.kind == sim.Events.PAIR
-        rec.log("box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002, colors=[(255, 255, 255)]))
-        energy = sim.kinetic_energies(frame.velocities, self.masses)
-        rec.log("energy/total", rr.Scalars(energy.sum()))
+        rec.log(f"{prefix}box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002,
+                                                       colors=[(255, 255, 255)]))
+        energy = sim.kinetic_energies(frame.velocities, masses)
+        rec.log(f"{prefix}energy/total", rr.Scalars(energy.sum()))
         speeds = sim.speeds(frame.velocities)
         for label, name in self.scene.species.items():
-            rec.log(f"energy/{name}", rr.Scalars(energy[self.labels == label].sum()))
+            rec.log(f"{prefix}energy/{name}", rr.Scalars(energy[labels == label].sum()))
         for label, name in self.histograms:
             # The last bin also holds every speed above the range, so each histogram counts every disc.
-            counts, _ = np.histogram(np.minimum(speeds[self.labels == label], self.edges[-1]), bins=self.edges)
-            rec.log(f"speed/{name}", rr.BarChart.from_fields(values=counts))
-        rec.log("collisions_per_disc", rr.Scalars(simulation.collisions_per_disc))
+            counts, _ = np.histogram(np.minimum(speeds[labels == label], edges[-1]), bins=edges)
+            rec.log(f"{prefix}speed/{name}", rr.BarChart.from_fields(values=counts))
+        rec.log(f"{prefix}collisions_per_disc", rr.Scalars(simulation.collisions_per_disc))
         for key, value in observed.items():
-            rec.log(key, rr.Scalars(value))
+            rec.log(f"{prefix}{key}", rr.Scalars(value))
         self.frames += 1
         if self.frames % FLUSH_EVERY == 0:
             rec.flush()

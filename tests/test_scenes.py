@@ -110,3 +110,19 @@ def test_speed_histograms_keep_their_bins_static_and_counts_per_frame(tmp_path):
     assert static and all("BarChart:values" not in names for names in static)  # static values would hide the counts
     assert any("BarChart:abscissa" in names for names in static)
     assert "/speed/projectile" not in store.schema().entity_paths()  # one disc makes no histogram
+
+
+def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tmp_path):
+    save, summary = tmp_path / "d.rrd", tmp_path / "d.json"
+    result = runner.invoke(app, ["dissipation", "--n", "1000", "--collisions", "8", "--xi", "1", "--xi", "0.8",
+                                 "--save", str(save), "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    runs = json.loads(summary.read_text())["runs"]
+    elastic, lossy = runs["xi_1/"], runs["xi_0.8/"]
+    assert elastic["energy"]["fraction"] == pytest.approx(1.0, rel=1e-12)
+    assert lossy["energy"]["fraction"] < 0.5
+    # Inelastic collisions leave the heavy discs hotter than the light ones.
+    assert lossy["temperature_ratio"] > elastic["temperature_ratio"] + 0.1
+    paths = RrdReader(str(save)).store().schema().entity_paths()
+    for prefix in ("/xi_1", "/xi_0.8"):
+        assert f"{prefix}/box/discs" in paths and f"{prefix}/energy/heavy" in paths

@@ -2,6 +2,6 @@
 
 from .base import Scene, run_scene
 from .crater import CraterScene
-from .gas import EquilibriumScene, MixtureScene
+from .gas import DissipationScene, EquilibriumScene, MixtureScene
 
-__all__ = ["CraterScene", "EquilibriumScene", "MixtureScene", "Scene", "run_scene"]
+__all__ = ["CraterScene", "DissipationScene", "EquilibriumScene", "MixtureScene", "Scene", "run_scene"]

@@ -27,6 +27,10 @@ class Scene:
     def parameters(self):
         return {"n": self.n, "seed": self.seed, "fps": self.fps}
 
+    def parts(self):
+        """(entity prefix, scene) for each simulation the scene runs: itself, by default."""
+        return [("", self)]
+
     def build(self):
         raise NotImplementedError
 
@@ -63,31 +67,23 @@ def species_summary(scene, simulation):
     return out
 
 
-def run_scene(scene, recorder=None, progress=None):
-    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing)
-    and return the summary (a JSON-ready dict)."""
-    start = time.perf_counter()
-    simulation = scene.build()
-    built = time.perf_counter()
-    recording = 0.0
-    if recorder is not None:
-        t = time.perf_counter()
-        recorder.begin(scene, simulation)
-        recording += time.perf_counter() - t
+def run_part(scene, simulation, recorder, prefix, progress):
+    """Run one simulation of `scene` to its stop rule, logging under `prefix`.
+    Returns (frames, seconds spent recording)."""
     frames = 0
+    recording = 0.0
     events = recorder is not None and scene.records_events
     for frame in simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop):
         frames += 1
         observed = scene.observe(frame, simulation)
         if recorder is not None:
             t = time.perf_counter()
-            recorder.frame(frame, simulation, observed)
+            recorder.frame(frame, simulation, observed, prefix)
             recording += time.perf_counter() - t
-    if recorder is not None:
-        t = time.perf_counter()
-        recorder.end()
-        recording += time.perf_counter() - t
-    wall = time.perf_counter() - start
+    return frames, recording
+
+
+def part_summary(scene, simulation, frames, wall, setup, recording):
     e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
     summary = {
         "scene": scene.name,
@@ -95,7 +91,7 @@ def run_scene(scene, recorder=None, progress=None):
         "n": simulation.n,
         "simulated_time": simulation.time,
         "wall_time": wall,
-        "setup_time": built - start,
+        "setup_time": setup,
         "recording_time": recording,
         "frames": frames,
         "events": simulation.events,
@@ -103,13 +99,49 @@ def run_scene(scene, recorder=None, progress=None):
         "wall_collisions": simulation.wall_collisions,
         "collisions_per_disc": simulation.collisions_per_disc,
         "tc_elastic": simulation.tc_elastic,
-        "pair_collisions_per_second": simulation.pair_collisions / max(wall - (built - start) - recording, 1e-12),
+        "pair_collisions_per_second": simulation.pair_collisions / max(wall - setup - recording, 1e-12),
         "stop_reason": simulation.stop_reason.value,
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
         "species": species_summary(scene, simulation),
     }
     summary.update(scene.summary(simulation))
     return summary
+
+
+def run_scene(scene, recorder=None, progress=None):
+    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing)
+    and return the summary (a JSON-ready dict). A scene made of parts (one
+    simulation each, see `Scene.parts`) runs them one after the other into
+    one recording, each under its own entity subtree, and its summary holds
+    each part's under "runs"."""
+    parts = scene.parts()
+    start = time.perf_counter()
+    built = [(prefix, part, part.build()) for prefix, part in parts]
+    setup = time.perf_counter() - start
+    recording = 0.0
+    if recorder is not None:
+        t = time.perf_counter()
+        recorder.begin(scene, [(prefix, simulation) for prefix, _, simulation in built])
+        recording += time.perf_counter() - t
+    summaries = {}
+    for prefix, part, simulation in built:
+        t = time.perf_counter()
+        frames, seconds = run_part(part, simulation, recorder, prefix, progress)
+        summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, 0.0, seconds)
+        recording += seconds
+    if recorder is not None:
+        t = time.perf_counter()
+        recorder.end()
+        recording += time.perf_counter() - t
+    wall = time.perf_counter() - start
+    if len(built) == 1:
+        summary = summaries[built[0][0]]
+        summary.update(wall_time=wall, setup_time=setup, recording_time=recording,
+                       pair_collisions_per_second=summary["pair_collisions"] / max(wall - setup - recording, 1e-12))
+        return summary
+    return {"scene": scene.name, "parameters": scene.parameters(), "wall_time": wall, "setup_time": setup,
+            "recording_time": recording, "frames": sum(s["frames"] for s in summaries.values()),
+            "runs": summaries}
 
 
 def random_directions(n, speed, rng):

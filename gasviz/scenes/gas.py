@@ -45,6 +45,9 @@ class EquilibriumScene(Scene):
     def masses(self):
         return np.full(self.n, self.mass)
 
+    def restitution(self):
+        return 1.0
+
     def labels(self):
         return np.zeros(self.n, np.int64)
 
@@ -52,7 +55,8 @@ class EquilibriumScene(Scene):
         rng = np.random.default_rng(self.seed)
         positions = sim.random_positions(self.n, self.radius, seed=rng)
         velocities = random_directions(self.n, self.v0, rng)
-        return sim.Simulation(positions, velocities, self.radius, self.masses(), species=self.labels())
+        return sim.Simulation(positions, velocities, self.radius, self.masses(), species=self.labels(),
+                              restitution=self.restitution())
 
     @property
     def stop(self):
@@ -79,12 +83,16 @@ class MixtureScene(EquilibriumScene):
     species = {0: "light", 1: "heavy"}
 
     def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=5.0, collisions=50.0,
-                 frames=100, mass_ratio=4.0):
+                 frames=100, mass_ratio=4.0, xi=1.0):
         super().__init__(n, seed, fps, radius, mass, v0, collisions, frames)
         self.mass_ratio = mass_ratio
+        self.xi = xi
 
     def parameters(self):
-        return {**super().parameters(), "mass_ratio": self.mass_ratio}
+        return {**super().parameters(), "mass_ratio": self.mass_ratio, "xi": self.xi}
+
+    def restitution(self):
+        return self.xi
 
     def labels(self):
         return np.arange(self.n) % 2
@@ -101,3 +109,37 @@ class MixtureScene(EquilibriumScene):
                 "theory": {name: {"mean_kinetic_energy": kT,
                                   "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
                            for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))}}
+
+
+class DissipationScene(Scene):
+    """Problem 3: the mixture with restitution xi < 1 for every collision, walls
+    included, for several xi side by side (one simulation each, same seed, each
+    under the entity subtree `xi_<value>/`). Output at short intervals: 100
+    frames over the run, well under one collision per disc between frames."""
+
+    name = "dissipation"
+    species = MixtureScene.species
+    records_events = False
+    plots = ()
+
+    def __init__(self, n=4000, seed=0, fps=None, radius=0.001, mass=1.0, v0=2.0, collisions=15.0,
+                 frames=100, mass_ratio=4.0, xis=(1.0, 0.9, 0.8)):
+        super().__init__(n, seed, fps)
+        if not xis:
+            raise ValueError("give at least one restitution coefficient")
+        self.runs = [MixtureScene(n, seed, fps, radius, mass, v0, collisions, frames, mass_ratio, xi) for xi in xis]
+        self.fps = self.runs[0].fps
+        self.xis = tuple(xis)
+
+    def parameters(self):
+        return {**self.runs[0].parameters(), "xis": list(self.xis)}
+
+    def parts(self):
+        return [(f"xi_{run.xi:g}/", run) for run in self.runs]
+
+    @property
+    def stop(self):
+        return self.runs[0].stop
+
+    def top_speed(self, simulation):
+        return self.runs[0].top_speed(simulation)
