@@ -44,8 +44,11 @@ class Scene:
         kT = simulation.kinetic_energy() / max(simulation.n, 1)
         return 3.0 * np.sqrt(2.0 * kT / simulation.masses.min()) if kT > 0 else 1.0
 
+    def track(self, frame, simulation):
+        """Follow what the summary needs from every frame (recorded or not)."""
+
     def observe(self, frame, simulation):
-        """The scene's scalars at a frame, as {name: value}."""
+        """The scene's scalars at a frame for the recording, as {name: value}."""
         return {}
 
     def summary(self, simulation):
@@ -75,10 +78,10 @@ def run_part(scene, simulation, recorder, prefix, progress):
     events = recorder is not None and scene.records_events
     for frame in simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop):
         frames += 1
-        observed = scene.observe(frame, simulation)
+        scene.track(frame, simulation)
         if recorder is not None:
             t = time.perf_counter()
-            recorder.frame(frame, simulation, observed, prefix)
+            recorder.frame(frame, simulation, scene.observe(frame, simulation), prefix)
             recording += time.perf_counter() - t
     return frames, recording
 

@@ -77,8 +77,10 @@ class CraterScene(Scene):
         moved = np.linalg.norm(positions[: self.n] - self.bed, axis=1)
         return int((moved > self.threshold * self.radius).sum())
 
+    def track(self, frame, simulation):
+        self.lowest = min(self.lowest, frame.positions[-1, 1])  # the projectile's deepest point at a frame
+
     def observe(self, frame, simulation):
-        self.lowest = min(self.lowest, frame.positions[-1, 1])
         return {"crater/displaced": self.displaced(frame.positions)}
 
     def excavated_area(self, positions):
