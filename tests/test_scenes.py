@@ -126,3 +126,19 @@ def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tm
     paths = RrdReader(str(save)).store().schema().entity_paths()
     for prefix in ("/xi_1", "/xi_0.8"):
         assert f"{prefix}/box/discs" in paths and f"{prefix}/energy/heavy" in paths
+
+
+def test_recorded_positions_are_the_engines(tmp_path):
+    from gasviz.record import Recorder
+    from gasviz.scenes import CraterScene, run_scene
+
+    class Keep(CraterScene):
+        def track(self, frame, simulation):
+            super().track(frame, simulation)
+            self.last = frame.positions
+
+    scene = Keep(n=300)
+    summary = run_scene(scene, Recorder(tmp_path / "c.rrd"))
+    recorded = column(tmp_path / "c.rrd", "/box/discs", "Points2D:positions")
+    assert len(recorded) == summary["frames"]
+    assert np.allclose(np.array(recorded[-1]), scene.last, rtol=0, atol=1e-6)  # stored as float32
