@@ -143,6 +143,8 @@ Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
 Radius = Annotated[float, typer.Option(callback=positive, help="disc radius (unit box)")]
 V0 = Annotated[float, typer.Option(callback=positive, help="initial speed of every disc")]
 Collisions = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
+LightMass = Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")]
+MassRatio = Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")]
 
 
 @app.command()
@@ -165,8 +167,8 @@ def mixture(
     n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
     seed: Seed = 0,
     radius: Radius = 0.0005,
-    mass: Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")] = 10.0,
-    mass_ratio: Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")] = 4.0,
+    mass: LightMass = 10.0,
+    mass_ratio: MassRatio = 4.0,
     v0: V0 = 5.0,
     collisions: Collisions = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
@@ -181,8 +183,8 @@ def dissipation(
     n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 4000,
     seed: Seed = 0,
     radius: Radius = 0.001,
-    mass: Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")] = 1.0,
-    mass_ratio: Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")] = 4.0,
+    mass: LightMass = 1.0,
+    mass_ratio: MassRatio = 4.0,
     v0: V0 = 2.0,
     collisions: Collisions = 15.0,
     xi: Annotated[list[float], typer.Option(callback=restitutions, help="restitution coefficient, walls "
