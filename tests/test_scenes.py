@@ -142,3 +142,29 @@ def test_recorded_positions_are_the_engines(tmp_path):
     recorded = column(tmp_path / "c.rrd", "/box/discs", "Points2D:positions")
     assert len(recorded) == summary["frames"]
     assert np.allclose(np.array(recorded[-1]), scene.last, rtol=0, atol=1e-6)  # stored as float32
+
+
+def test_spawn_without_a_display_says_so_and_keeps_saving(tmp_path, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    save = tmp_path / "c.rrd"
+    result = runner.invoke(app, ["crater", "--n", "200", "--spawn", "--save", str(save)])
+    assert result.exit_code == 0, result.output
+    assert "No display" in result.output and save.exists()
+
+
+def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    save, _ = crater(tmp_path)
+    result = runner.invoke(app, ["view", str(save)])
+    assert result.exit_code == 2 and "--serve-web" in result.output
+
+
+def test_elastic_scenes_record_an_energy_drift_at_round_off(tmp_path):
+    save = tmp_path / "eq.rrd"
+    result = runner.invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.005", "--collisions", "20",
+                                 "--save", str(save)])
+    assert result.exit_code == 0, result.output
+    drift = np.array(column(save, "/quality/energy_drift", "Scalars:scalars")).ravel()
+    assert len(drift) > 10 and np.abs(drift).max() < 1e-13

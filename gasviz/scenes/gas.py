@@ -69,8 +69,12 @@ class EquilibriumScene(Scene):
         masses = simulation.masses
         kT = 0.5 * np.mean(masses * speeds**2)
         labels = simulation.species
-        return {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
-                for s, name in self.species.items()}
+        quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
+                   for s, name in self.species.items()}
+        if self.restitution() == 1.0:  # elastic: the energy must stay put
+            e0 = simulation.initial_kinetic_energy
+            quality["quality/energy_drift"] = (sim.kinetic_energies(frame.velocities, masses).sum() - e0) / e0
+        return quality
 
     def summary(self, simulation):
         speeds = sim.speeds(simulation.velocities)
