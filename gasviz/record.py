@@ -14,8 +14,10 @@ import hashlib
 import json
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
+from rerun._baseclasses import DescribedComponentBatch
 
 import sim
 
@@ -24,6 +26,46 @@ COLOURS = [(80, 150, 230), (240, 140, 40), (90, 200, 120), (200, 80, 160)]
 FLUSH_EVERY = 10  # frames; a killed run keeps all but the last few
 BINS = 40
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
+
+
+class _Arrow:
+    """A component batch that is already an Arrow array."""
+
+    def __init__(self, array):
+        self.array = array
+
+    def as_arrow_array(self):
+        return self.array
+
+
+class BarValues:
+    """BarChart values for fixed-length integer histograms, built straight as
+    Arrow arrays: rerun 0.41's Python conversion of a BarChart costs 0.4-0.5 ms,
+    this 0.1 ms. The layout (shape, names, and which variant of the buffer
+    union holds int64 lists) is taken from a BarChart that rerun itself built,
+    so only the numbers change."""
+
+    def __init__(self, bins):
+        template = next(iter(rr.BarChart.from_fields(values=np.zeros(bins, np.int64)).as_component_batches()))
+        self.descriptor = template.component_descriptor()
+        array = template.as_arrow_array()
+        self.fields = list(array.type)
+        self.shape = array.field("shape")
+        self.names = array.field("names")
+        self.union = array.type.field("buffer").type
+        self.slot = next(k for k in range(self.union.num_fields) if self.union.field(k).name == "I64")
+        self.children = [pa.array([], type=self.union.field(k).type) for k in range(self.union.num_fields)]
+        self.type_ids = pa.array([self.union.type_codes[self.slot]], pa.int8()).buffers()[1]
+        self.offsets = pa.array([0], pa.int32()).buffers()[1]
+        self.list_offsets = pa.array([0, bins], pa.int32())
+
+    def __call__(self, counts):
+        children = list(self.children)
+        children[self.slot] = pa.ListArray.from_arrays(self.list_offsets, pa.array(counts, pa.int64()),
+                                                       type=self.union.field(self.slot).type)
+        buffer = pa.Array.from_buffers(self.union, 1, [None, self.type_ids, self.offsets], children=children)
+        values = pa.StructArray.from_arrays([self.shape, self.names, buffer], fields=self.fields)
+        return [DescribedComponentBatch(_Arrow(values), self.descriptor)]
 
 
 def recording_id(scene):
@@ -73,6 +115,7 @@ class Recorder:
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
             for label, name in scene.species.items()]), static=True)
+        self.bar_values = BarValues(BINS)
         self.parts = {}
         for prefix, simulation in parts:
             self.add(prefix, simulation)
@@ -112,7 +155,7 @@ class Recorder:
         for label, name in self.histograms:
             # The last bin also holds every speed above the range, so each histogram counts every disc.
             counts, _ = np.histogram(np.minimum(speeds[labels == label], edges[-1]), bins=edges)
-            rec.log(f"{prefix}speed/{name}", rr.BarChart.from_fields(values=counts))
+            rec.log(f"{prefix}speed/{name}", self.bar_values(counts))
         rec.log(f"{prefix}collisions_per_disc", rr.Scalars(simulation.collisions_per_disc))
         for key, value in observed.items():
             rec.log(f"{prefix}{key}", rr.Scalars(value))
