@@ -23,7 +23,7 @@ import sim
 
 # Species colours: light blue bed or gas, orange second species / projectile.
 COLOURS = [(80, 150, 230), (240, 140, 40), (90, 200, 120), (200, 80, 160)]
-FLUSH_EVERY = 10  # frames; a killed run keeps all but the last few
+FLUSH_EVERY = 10  # frames between flushes (and between sends of the scalars); a killed run keeps all but these
 BINS = 40
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 
@@ -116,6 +116,7 @@ class Recorder:
             rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
             for label, name in scene.species.items()]), static=True)
         self.bar_values = BarValues(BINS)
+        self.pending = []
         self.parts = {}
         for prefix, simulation in parts:
             self.add(prefix, simulation)
@@ -147,22 +148,36 @@ class Recorder:
         pair = frame.events.kind == sim.Events.PAIR
         rec.log(f"{prefix}box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002,
                                                        colors=[(255, 255, 255)]))
-        energy = sim.kinetic_energies(frame.velocities, masses)
-        rec.log(f"{prefix}energy/total", rr.Scalars(energy.sum()))
         speeds = sim.speeds(frame.velocities)
-        for label, name in self.scene.species.items():
-            rec.log(f"{prefix}energy/{name}", rr.Scalars(energy[labels == label].sum()))
         for label, name in self.histograms:
             # The last bin also holds every speed above the range, so each histogram counts every disc.
             counts, _ = np.histogram(np.minimum(speeds[labels == label], edges[-1]), bins=edges)
             rec.log(f"{prefix}speed/{name}", self.bar_values(counts))
-        rec.log(f"{prefix}collisions_per_disc", rr.Scalars(simulation.collisions_per_disc))
-        for key, value in observed.items():
-            rec.log(f"{prefix}{key}", rr.Scalars(value))
+        energy = sim.kinetic_energies(frame.velocities, masses)
+        scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
+        for label, name in self.scene.species.items():
+            scalars[f"energy/{name}"] = energy[labels == label].sum()
+        self.pending.append((prefix, frame.index, frame.time, scalars))
         self.frames += 1
         if self.frames % FLUSH_EVERY == 0:
-            rec.flush()
+            self.flush()
+
+    def flush(self):
+        """Send the scalars of the frames since the last flush, one column per
+        entity (one call instead of one per frame and entity: a rerun log call
+        costs about 45 us), then flush the stream."""
+        series = {}
+        for prefix, index, t, scalars in self.pending:
+            for key, value in scalars.items():
+                series.setdefault(prefix + key, []).append((index, t, value))
+        for entity, rows in series.items():
+            index, t, value = (np.array(c) for c in zip(*rows))
+            self.rec.send_columns(entity, indexes=[rr.TimeColumn("frame", sequence=index),
+                                                   rr.TimeColumn("sim_time", duration=t)],
+                                  columns=rr.Scalars.columns(scalars=value))
+        self.pending = []
+        self.rec.flush()
 
     def end(self):
-        self.rec.flush()
+        self.flush()
         self.rec.disconnect()
