@@ -168,3 +168,33 @@ def test_elastic_scenes_record_an_energy_drift_at_round_off(tmp_path):
     assert result.exit_code == 0, result.output
     drift = np.array(column(save, "/quality/energy_drift", "Scalars:scalars")).ravel()
     assert len(drift) > 10 and np.abs(drift).max() < 1e-13
+
+
+KILLED_RUN = """
+import os, sys
+from gasviz.record import Recorder
+from gasviz.scenes import CraterScene, base
+
+class Dies(Recorder):
+    def frame(self, *args, **kwargs):
+        super().frame(*args, **kwargs)
+        if self.frames == 25:
+            os._exit(9)  # as a hard kill: no flush, no footer
+
+base.run_scene(CraterScene(n=300), Dies(sys.argv[1]))
+"""
+
+
+def test_a_killed_run_leaves_a_readable_recording(tmp_path):
+    import sys
+    import warnings
+
+    save = tmp_path / "killed.rrd"
+    done = subprocess.run([sys.executable, "-c", KILLED_RUN, str(save)], capture_output=True, text=True)
+    assert done.returncode == 9, done.stderr
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "no footer": expected after a kill
+        store = RrdReader(str(save)).stream().collect()
+    frames = sum(c.to_record_batch().num_rows
+                 for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
+    assert frames >= 20  # everything up to the last flush (every 10 frames)
