@@ -7,7 +7,11 @@ Entity paths:
 - energy/total, energy/<species>   kinetic energy (Scalars)
 - speed/<species>    speed histogram (BarChart), running; fixed bins, the last one open-ended
 - quality/..., crater/..., collisions_per_disc   the scene's own numbers
+A scene made of several simulations (dissipation) logs each under its own
+prefix, e.g. `xi_0.8/box/discs`.
 Timelines: `sim_time` (simulated time, as a duration in seconds) and `frame`.
+Per-disc constants and the histogram bins are logged once, statically; the
+scalars go in columns every FLUSH_EVERY frames, when the stream is flushed.
 """
 
 import hashlib
