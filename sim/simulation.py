@@ -136,6 +136,66 @@ def _check_fraction(value, name):
     return value
 
 
+def _validated(positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species):
+    """The inputs as arrays, or a ValueError naming what is wrong (and which discs)."""
+    positions = _vectors(positions, "positions")
+    n = len(positions)
+    velocities = _vectors(velocities, "velocities")
+    if len(velocities) != n:
+        raise ValueError(f"velocities has {len(velocities)} rows but positions has {n}")
+    radii = _per_disc(radii, n, "radii")
+    masses = _per_disc(masses, n, "masses")
+    species = _per_disc(0 if species is None else species, n, "species", dtype=np.int64)
+    for arr, name in ((positions, "positions"), (velocities, "velocities"), (radii, "radii"), (masses, "masses")):
+        _check_finite(arr, name)
+    if (radii <= 0).any():
+        raise ValueError(f"radii must be positive; not so for disc(s) {_first(radii <= 0)}")
+    if (masses <= 0).any():
+        raise ValueError(f"masses must be positive; not so for disc(s) {_first(masses <= 0)}")
+    try:
+        lx, ly = (float(v) for v in box)
+    except (TypeError, ValueError):
+        raise ValueError(f"box must be (Lx, Ly), got {box!r}") from None
+    if not (math.isfinite(lx) and math.isfinite(ly) and lx > 0 and ly > 0):
+        raise ValueError(f"box sides must be positive and finite, got {box!r}")
+    xi = _check_fraction(restitution, "restitution")
+    xi_wall = xi if wall_restitution is None else _check_fraction(wall_restitution, "wall_restitution")
+    tc = float(tc)
+    if not (math.isfinite(tc) and tc >= 0):
+        raise ValueError(f"tc must be non-negative and finite, got {tc!r}")
+
+    # A disc may touch a wall; round-off of a few ulps past it is tolerated.
+    slack = 1e-12 * max(lx, ly)
+    outside = ((positions[:, 0] < radii - slack) | (positions[:, 0] > lx - radii + slack)
+               | (positions[:, 1] < radii - slack) | (positions[:, 1] > ly - radii + slack))
+    if outside.any():
+        raise ValueError(f"disc(s) {_first(outside)} reach outside the box (0, 0)-({lx}, {ly})")
+    pairs, count = overlapping_pairs(positions, radii, (lx, ly))
+    if count:
+        i, j = pairs[0]
+        gap = np.hypot(*(positions[j] - positions[i])) - (radii[i] + radii[j])
+        shown = ", ".join(f"({a}, {b})" for a, b in pairs)
+        raise ValueError(f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
+                         f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})")
+    return positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc
+
+
+def _cell_size(radii, box, cell_size):
+    """The cell size asked for, or the default; never below the largest contact distance."""
+    n = len(radii)
+    largest = np.sort(radii)[-2:] if n else np.zeros(1)
+    contact = float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
+    if cell_size is None:
+        # Cells of about CELL_OCCUPANCY discs each: at low density, larger
+        # cells than the contact distance save more crossings than they
+        # cost in partners to check.
+        return max(contact, math.sqrt(CELL_OCCUPANCY * box[0] * box[1] / n)) if n else max(box)
+    cell_size = float(cell_size)
+    if not (cell_size >= contact):
+        raise ValueError(f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
+    return cell_size
+
+
 class Simulation:
     """Hard discs in the box [0, Lx] x [0, Ly] with hard walls.
 
@@ -150,59 +210,10 @@ class Simulation:
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
                  wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None):
-        positions = _vectors(positions, "positions")
+        positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc = _validated(
+            positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species)
         n = len(positions)
-        velocities = _vectors(velocities, "velocities")
-        if len(velocities) != n:
-            raise ValueError(f"velocities has {len(velocities)} rows but positions has {n}")
-        radii = _per_disc(radii, n, "radii")
-        masses = _per_disc(masses, n, "masses")
-        species = _per_disc(0 if species is None else species, n, "species", dtype=np.int64)
-        for arr, name in ((positions, "positions"), (velocities, "velocities"),
-                          (radii, "radii"), (masses, "masses")):
-            _check_finite(arr, name)
-        if (radii <= 0).any():
-            raise ValueError(f"radii must be positive; not so for disc(s) {_first(radii <= 0)}")
-        if (masses <= 0).any():
-            raise ValueError(f"masses must be positive; not so for disc(s) {_first(masses <= 0)}")
-        try:
-            lx, ly = (float(v) for v in box)
-        except (TypeError, ValueError):
-            raise ValueError(f"box must be (Lx, Ly), got {box!r}") from None
-        if not (math.isfinite(lx) and math.isfinite(ly) and lx > 0 and ly > 0):
-            raise ValueError(f"box sides must be positive and finite, got {box!r}")
-        xi = _check_fraction(restitution, "restitution")
-        xi_wall = xi if wall_restitution is None else _check_fraction(wall_restitution, "wall_restitution")
-        tc = float(tc)
-        if not (math.isfinite(tc) and tc >= 0):
-            raise ValueError(f"tc must be non-negative and finite, got {tc!r}")
-
-        # A disc may touch a wall; round-off of a few ulps past it is tolerated.
-        slack = 1e-12 * max(lx, ly)
-        outside = ((positions[:, 0] < radii - slack) | (positions[:, 0] > lx - radii + slack)
-                   | (positions[:, 1] < radii - slack) | (positions[:, 1] > ly - radii + slack))
-        if outside.any():
-            raise ValueError(f"disc(s) {_first(outside)} reach outside the box (0, 0)-({lx}, {ly})")
-        pairs, count = overlapping_pairs(positions, radii, (lx, ly))
-        if count:
-            i, j = pairs[0]
-            gap = np.hypot(*(positions[j] - positions[i])) - (radii[i] + radii[j])
-            shown = ", ".join(f"({a}, {b})" for a, b in pairs)
-            raise ValueError(f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
-                             f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})")
-
-        largest = np.sort(radii)[-2:] if n else np.zeros(1)
-        contact = float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
-        if cell_size is None:
-            # Cells of about CELL_OCCUPANCY discs each: at low density, larger
-            # cells than the contact distance save more crossings than they
-            # cost in partners to check.
-            cell_size = max(contact, math.sqrt(CELL_OCCUPANCY * lx * ly / n)) if n else max(lx, ly)
-        cell_size = float(cell_size)
-        if not (cell_size >= contact):
-            raise ValueError(
-                f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
-        ncx, ncy = grid_shape((lx, ly), cell_size)
+        ncx, ncy = grid_shape((lx, ly), _cell_size(radii, (lx, ly), cell_size))
         if sort_interval is None:
             sort_interval = 16 * max(n, 1024)
         sort_interval = int(sort_interval)
