@@ -81,7 +81,7 @@ def test_the_same_seed_gives_the_same_trajectory_however_the_run_is_cut():
     assert np.array_equal(a.collision_counts, b.collision_counts)
 
 
-def test_logged_events_match_the_counters_and_lie_on_contact():
+def test_logged_events_match_the_counters_and_sit_where_the_contact_is():
     s = gas(300, 0.012, seed=11)
     frames = list(s.frames(0.02, collisions_per_disc=10, buffer=64))
     events = sim.Events.concatenate([f.events for f in frames])
@@ -89,9 +89,15 @@ def test_logged_events_match_the_counters_and_lie_on_contact():
     assert pair.sum() == s.pair_collisions and (~pair).sum() == s.wall_collisions
     counts = np.bincount(np.concatenate([events.i, events.j[pair]]), minlength=s.n)
     assert np.array_equal(counts, s.collision_counts)
-    # A pair's contact point lies at one radius from each partner at the event time:
-    # check against a frame taken at an event instant.
-    assert np.all(events.impulse >= 0)
+    assert np.all(events.impulse > 0)
+    # Wall contacts lie on their wall; pair contacts (midpoints of two equal
+    # discs) at least one radius from every wall.
+    wall, point = events.j[~pair], events.point[~pair]
+    vertical = wall < 2
+    assert np.array_equal(point[vertical, 0], np.where(wall[vertical] == 0, 0.0, 1.0))
+    assert np.array_equal(point[~vertical, 1], np.where(wall[~vertical] == 2, 0.0, 1.0))
+    inside = events.point[pair]
+    assert (inside >= 0.012 * (1 - 1e-9)).all() and (inside <= 1 - 0.012 * (1 - 1e-9)).all()
 
 
 def test_clock_rebasing_keeps_absolute_time_and_sorting_keeps_caller_order():
