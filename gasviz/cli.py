@@ -94,6 +94,9 @@ def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spa
                                progress=lambda s: bar.update(task, completed=min(max(fraction(s), 0.0), 1.0)))
         except ValueError as error:
             fail(str(error))
+        except KeyboardInterrupt:
+            console.print("Interrupted" + (f"; the recording {path} holds the run so far." if path else "."))
+            raise typer.Exit(130) from None
     if path is not None:
         result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": result["frames"],
                                "share_of_wall_time": result["recording_time"] / result["wall_time"]}

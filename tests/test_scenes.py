@@ -198,3 +198,21 @@ def test_a_killed_run_leaves_a_readable_recording(tmp_path):
     frames = sum(c.to_record_batch().num_rows
                  for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
     assert frames >= 20  # everything up to the last flush (every 10 frames)
+
+
+def test_an_interrupted_run_still_closes_its_recording(tmp_path):
+    from gasviz.record import Recorder
+    from gasviz.scenes import CraterScene, run_scene
+
+    class Interrupted(CraterScene):
+        def track(self, frame, simulation):
+            super().track(frame, simulation)
+            if frame.index == 30:
+                raise KeyboardInterrupt
+
+    save = tmp_path / "c.rrd"
+    with pytest.raises(KeyboardInterrupt):
+        run_scene(Interrupted(n=300), Recorder(save))
+    if shutil.which("rerun"):
+        assert subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True).returncode == 0
+    assert len(column(save, "/box/discs", "Points2D:positions")) == 30  # frames 0-29 were logged

@@ -127,15 +127,18 @@ def run_scene(scene, recorder=None, progress=None):
         recorder.begin(scene, [(prefix, simulation) for prefix, _, simulation in built])
         recording += time.perf_counter() - t
     summaries = {}
-    for prefix, part, simulation in built:
-        t = time.perf_counter()
-        frames, seconds = run_part(part, simulation, recorder, prefix, progress)
-        summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, 0.0, seconds)
-        recording += seconds
-    if recorder is not None:
-        t = time.perf_counter()
-        recorder.end()
-        recording += time.perf_counter() - t
+    try:
+        for prefix, part, simulation in built:
+            t = time.perf_counter()
+            frames, seconds = run_part(part, simulation, recorder, prefix, progress)
+            summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, 0.0, seconds)
+            recording += seconds
+    finally:
+        # Also on Ctrl-C or an error: the recording gets what was logged, and its footer.
+        if recorder is not None:
+            t = time.perf_counter()
+            recorder.end()
+            recording += time.perf_counter() - t
     wall = time.perf_counter() - start
     if len(built) == 1:
         summary = summaries[built[0][0]]
