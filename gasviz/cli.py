@@ -213,7 +213,7 @@ def crater(
                                                help="stop when this fraction of the initial energy is left")] = 0.1,
     threshold: Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many "
                                                              "radii")] = 1.0,
-    fps: Annotated[float, typer.Option(callback=positive, help="frames recorded per unit of simulated time")] = 300.0,
+    fps: Annotated[float, typer.Option(callback=positive, help="frames recorded per unit of simulated time")] = 200.0,
     save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""

@@ -30,7 +30,7 @@ class CraterScene(Scene):
     species = {BED: "bed", PROJECTILE: "projectile"}
     plots = ("crater",)
 
-    def __init__(self, n=2000, seed=0, fps=300.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
+    def __init__(self, n=2000, seed=0, fps=200.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
                  speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0):
         super().__init__(n, seed, fps)
         self.packing = packing
