@@ -74,13 +74,15 @@ def test_mixture_reaches_equal_kT(tmp_path):
     assert light["mean_speed"] / heavy["mean_speed"] == pytest.approx(2.0, rel=0.08)
 
 
-def test_equilibrium_records_its_distance_from_maxwell(tmp_path):
+def test_equilibrium_records_its_distance_from_maxwell_and_an_energy_drift_at_round_off(tmp_path):
     save = tmp_path / "eq.rrd"
     result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions", "30",
                                  "--save", str(save)])
     assert result.exit_code == 0, result.output
     ks = np.array(column(save, "/quality/maxwell_ks/discs", "Scalars:scalars")).ravel()
     assert ks[0] > 0.3 and ks[-1] < 0.05  # a delta at the start, Maxwell at the end
+    drift = np.array(column(save, "/quality/energy_drift", "Scalars:scalars")).ravel()
+    assert len(drift) > 10 and np.abs(drift).max() < 1e-13
 
 
 @pytest.mark.parametrize("args, option", [
@@ -159,15 +161,6 @@ def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
     save, _ = crater(tmp_path)
     result = runner.invoke(app, ["view", str(save)])
     assert result.exit_code == 2 and "--serve-web" in result.output
-
-
-def test_elastic_scenes_record_an_energy_drift_at_round_off(tmp_path):
-    save = tmp_path / "eq.rrd"
-    result = runner.invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.005", "--collisions", "20",
-                                 "--save", str(save)])
-    assert result.exit_code == 0, result.output
-    drift = np.array(column(save, "/quality/energy_drift", "Scalars:scalars")).ravel()
-    assert len(drift) > 10 and np.abs(drift).max() < 1e-13
 
 
 KILLED_RUN = """
