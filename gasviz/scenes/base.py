@@ -86,7 +86,7 @@ def run_part(scene, simulation, recorder, prefix, progress):
     return frames, recording
 
 
-def part_summary(scene, simulation, frames, wall, setup, recording):
+def part_summary(scene, simulation, frames, wall, recording):
     e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
     summary = {
         "scene": scene.name,
@@ -94,7 +94,6 @@ def part_summary(scene, simulation, frames, wall, setup, recording):
         "n": simulation.n,
         "simulated_time": simulation.time,
         "wall_time": wall,
-        "setup_time": setup,
         "recording_time": recording,
         "frames": frames,
         "events": simulation.events,
@@ -102,7 +101,7 @@ def part_summary(scene, simulation, frames, wall, setup, recording):
         "wall_collisions": simulation.wall_collisions,
         "collisions_per_disc": simulation.collisions_per_disc,
         "tc_elastic": simulation.tc_elastic,
-        "pair_collisions_per_second": simulation.pair_collisions / max(wall - setup - recording, 1e-12),
+        "pair_collisions_per_second": simulation.pair_collisions / max(wall - recording, 1e-12),
         "stop_reason": simulation.stop_reason.value,
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
         "species": species_summary(scene, simulation),
@@ -131,7 +130,7 @@ def run_scene(scene, recorder=None, progress=None):
         for prefix, part, simulation in built:
             t = time.perf_counter()
             frames, seconds = run_part(part, simulation, recorder, prefix, progress)
-            summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, 0.0, seconds)
+            summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, seconds)
             recording += seconds
     finally:
         # Also on Ctrl-C or an error: the recording gets what was logged, and its footer.

@@ -67,13 +67,14 @@ class EquilibriumScene(Scene):
         the run's kT (mean kinetic energy per disc)."""
         speeds = sim.speeds(frame.velocities)
         masses = simulation.masses
-        kT = 0.5 * np.mean(masses * speeds**2)
+        energy = sim.kinetic_energies(frame.velocities, masses).sum()
+        kT = energy / simulation.n
         labels = simulation.species
         quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
                    for s, name in self.species.items()}
         if self.restitution() == 1.0:  # elastic: the energy must stay put
             e0 = simulation.initial_kinetic_energy
-            quality["quality/energy_drift"] = (sim.kinetic_energies(frame.velocities, masses).sum() - e0) / e0
+            quality["quality/energy_drift"] = (energy - e0) / e0
         return quality
 
     def summary(self, simulation):
