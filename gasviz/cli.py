@@ -27,6 +27,8 @@ NO_SAVE_HELP = "do not write a recording (the run is faster)"
 SUMMARY_HELP = "write the run's summary as JSON to this file"
 SPAWN_HELP = "also show the run live in the rerun viewer (needs a display)"
 FPS_HELP = "frames recorded per unit of simulated time (default: about 100 frames for the run)"
+BOX_EVERY_HELP = ("record the discs and speed histograms every K-th frame, the energies and other scalars every "
+                  "frame (default: 1; dissipation 5)")
 
 
 def positive(value):
@@ -74,7 +76,7 @@ def progress_of(scene):
             f"{left:.0%} of the energy left")
 
 
-def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spawn: bool):
+def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spawn: bool, box_every: Optional[int]):
     from .record import Recorder  # rerun loads only when something is recorded
 
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
@@ -84,7 +86,7 @@ def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spa
         spawn = False
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
-    recorder = Recorder(path, spawn=spawn) if (path is not None or spawn) else None
+    recorder = Recorder(path, spawn=spawn, box_every=box_every) if (path is not None or spawn) else None
     fraction, goal = progress_of(scene)
     with Progress(TextColumn(f"{scene.name} to {goal}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                   TimeElapsedColumn(), console=console, transient=True) as bar:
@@ -143,6 +145,7 @@ Save = Annotated[Optional[Path], typer.Option(help=SAVE_HELP)]
 NoSave = Annotated[bool, typer.Option("--no-save", help=NO_SAVE_HELP)]
 Summary = Annotated[Optional[Path], typer.Option(help=SUMMARY_HELP)]
 Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
+BoxEvery = Annotated[Optional[int], typer.Option(min=1, metavar="K", help=BOX_EVERY_HELP)]
 Radius = Annotated[float, typer.Option(callback=positive, help="disc radius (unit box)")]
 V0 = Annotated[float, typer.Option(callback=positive, help="initial speed of every disc")]
 Collisions = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
@@ -159,10 +162,11 @@ def equilibrium(
     v0: V0 = 1.0,
     collisions: Collisions = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
+    box_every: BoxEvery = None,
 ):
     """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
     run(EquilibriumScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions),
-        save, no_save, summary, spawn)
+        save, no_save, summary, spawn, box_every)
 
 
 @app.command()
@@ -175,10 +179,11 @@ def mixture(
     v0: V0 = 5.0,
     collisions: Collisions = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
+    box_every: BoxEvery = None,
 ):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
     run(MixtureScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
-                     mass_ratio=mass_ratio), save, no_save, summary, spawn)
+                     mass_ratio=mass_ratio), save, no_save, summary, spawn, box_every)
 
 
 @app.command()
@@ -193,10 +198,11 @@ def dissipation(
     xi: Annotated[list[float], typer.Option(callback=restitutions, help="restitution coefficient, walls "
                                             "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
+    box_every: BoxEvery = None,
 ):
     """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
     run(DissipationScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
-                         mass_ratio=mass_ratio, xis=tuple(xi)), save, no_save, summary, spawn)
+                         mass_ratio=mass_ratio, xis=tuple(xi)), save, no_save, summary, spawn, box_every)
 
 
 @app.command()
@@ -215,11 +221,12 @@ def crater(
                                                              "radii")] = 1.0,
     fps: Annotated[float, typer.Option(callback=positive, help="frames recorded per unit of simulated time")] = 200.0,
     save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
+    box_every: BoxEvery = None,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
     run(CraterScene(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
                     speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold),
-        save, no_save, summary, spawn)
+        save, no_save, summary, spawn, box_every)
 
 
 @app.command()

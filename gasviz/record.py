@@ -11,11 +11,13 @@ A scene made of several simulations (dissipation) logs each under its own
 prefix, e.g. `xi_0.8/box/discs`.
 Timelines: `sim_time` (simulated time, as a duration in seconds) and `frame`.
 Per-disc constants and the histogram bins are logged once, statically; the
-scalars go in columns every FLUSH_EVERY frames, when the stream is flushed.
+scalars go in columns when the stream is flushed, every `flush_seconds` of
+wall time (a flush waits for the file: 3-4 ms each).
 """
 
 import hashlib
 import json
+import time
 
 import numpy as np
 import pyarrow as pa
@@ -27,7 +29,7 @@ import sim
 
 # Species colours: light blue bed or gas, orange second species / projectile.
 COLOURS = [(80, 150, 230), (240, 140, 40), (90, 200, 120), (200, 80, 160)]
-FLUSH_EVERY = 10  # frames between flushes (and between sends of the scalars); a killed run keeps all but these
+FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 BINS = 40
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 
@@ -96,11 +98,17 @@ def blueprint(scene, prefixes, histograms):
 
 
 class Recorder:
-    """Logs a scene to `path` (and to a live viewer with `spawn`)."""
+    """Logs a scene to `path` (and to a live viewer with `spawn`): the scalars at
+    every frame, the discs and speed histograms at every `box_every`-th frame
+    (default: the scene's own `box_every`)."""
 
-    def __init__(self, path=None, spawn=False):
+    def __init__(self, path=None, spawn=False, box_every=None, flush_seconds=FLUSH_SECONDS):
+        if box_every is not None and box_every < 1:
+            raise ValueError(f"box_every must be a positive number of frames, got {box_every}")
         self.path = path
         self.spawn = spawn
+        self.box_every = box_every
+        self.flush_seconds = flush_seconds
         self.frames = 0
 
     def begin(self, scene, parts):
@@ -121,6 +129,10 @@ class Recorder:
             for label, name in scene.species.items()]), static=True)
         self.bar_values = BarValues(BINS)
         self.pending = []
+        self.flushed = time.perf_counter()
+        self.events = scene.records_events
+        self.every = self.box_every or scene.box_every
+        self.labels = max(scene.species) + 1
         self.parts = {}
         for prefix, simulation in parts:
             self.add(prefix, simulation)
@@ -144,27 +156,34 @@ class Recorder:
         self.parts[prefix] = (simulation.species, simulation.masses, edges)
 
     def frame(self, frame, simulation, observed, prefix=""):
+        labels, masses, _ = self.parts[prefix]
+        if frame.index % self.every == 0:
+            self.snapshot(frame, prefix)
+        energy = np.bincount(labels, weights=sim.kinetic_energies(frame.velocities, masses), minlength=self.labels)
+        scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
+        for label, name in self.scene.species.items():
+            scalars[f"energy/{name}"] = energy[label]
+        self.pending.append((prefix, frame.index, frame.time, scalars))
+        self.frames += 1
+        if time.perf_counter() - self.flushed >= self.flush_seconds:
+            self.flush()
+
+    def snapshot(self, frame, prefix):
+        """The discs, the collisions since the previous frame (not since the previous
+        snapshot), and the speed histograms."""
         rec = self.rec
-        labels, masses, edges = self.parts[prefix]
+        labels, _, edges = self.parts[prefix]
         rec.set_time("frame", sequence=frame.index)
         rec.set_time("sim_time", duration=frame.time)
         rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(positions=frame.positions))
-        pair = frame.events.kind == sim.Events.PAIR
-        rec.log(f"{prefix}box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002,
-                                                       colors=[(255, 255, 255)]))
-        speeds = sim.speeds(frame.velocities)
+        if self.events:
+            pair = frame.events.kind == sim.Events.PAIR
+            rec.log(f"{prefix}box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002,
+                                                           colors=[(255, 255, 255)]))
         for label, name in self.histograms:
             # The last bin also holds every speed above the range, so each histogram counts every disc.
-            counts, _ = np.histogram(np.minimum(speeds[labels == label], edges[-1]), bins=edges)
+            counts, _ = np.histogram(np.minimum(frame.speeds[labels == label], edges[-1]), bins=edges)
             rec.log(f"{prefix}speed/{name}", self.bar_values(counts))
-        energy = sim.kinetic_energies(frame.velocities, masses)
-        scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
-        for label, name in self.scene.species.items():
-            scalars[f"energy/{name}"] = energy[labels == label].sum()
-        self.pending.append((prefix, frame.index, frame.time, scalars))
-        self.frames += 1
-        if self.frames % FLUSH_EVERY == 0:
-            self.flush()
 
     def flush(self):
         """Send the scalars of the frames since the last flush, one column per
@@ -181,6 +200,7 @@ class Recorder:
                                   columns=rr.Scalars.columns(scalars=value))
         self.pending = []
         self.rec.flush()
+        self.flushed = time.perf_counter()
 
     def end(self):
         self.flush()

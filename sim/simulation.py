@@ -7,13 +7,14 @@ the caller's disc order (inside, discs are kept in cell order).
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from enum import Enum
 
 import numpy as np
 
 from . import engine
 from .cells import grid_shape
-from .observables import kinetic_energies, sum_by_species
+from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .rebase import rebase_and_sort
 from .state import (
@@ -96,6 +97,11 @@ class Frame:
     positions: np.ndarray
     velocities: np.ndarray
     events: Events
+
+    @cached_property
+    def speeds(self):
+        """|v| of each disc (computed once: the recorder and the scenes' observables share it)."""
+        return speeds(self.velocities)
 
 
 def _per_disc(value, n, name, dtype=float):

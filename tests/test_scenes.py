@@ -128,6 +128,21 @@ def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tm
     paths = RrdReader(str(save)).store().schema().entity_paths()
     for prefix in ("/xi_1", "/xi_0.8"):
         assert f"{prefix}/box/discs" in paths and f"{prefix}/energy/heavy" in paths
+    # The energies at every frame, the boxes at every 5th (frames 0, 5, ...); the
+    # temperature ratio starts at 4 x the light discs' (all start at one speed)
+    # and ends where the summary says.
+    frames = lossy["frames"]
+    assert len(column(save, "/xi_0.8/energy/total", "Scalars:scalars")) == frames
+    assert len(column(save, "/xi_0.8/box/discs", "Points2D:positions")) == -(-frames // 5)
+    ratio = column(save, "/xi_0.8/temperature/heavy_over_light", "Scalars:scalars")
+    assert ratio[0][0] == pytest.approx(4.0) and ratio[-1][0] == pytest.approx(lossy["temperature_ratio"])
+
+
+def test_box_every_thins_the_snapshots_but_not_the_scalars(tmp_path):
+    save, summary = crater(tmp_path, "--box-every", "3")
+    frames = summary["frames"]
+    assert len(column(save, "/box/discs", "Points2D:positions")) == -(-frames // 3)
+    assert len(column(save, "/energy/total", "Scalars:scalars")) == frames
 
 
 def test_recorded_positions_are_the_engines(tmp_path):
@@ -174,7 +189,7 @@ class Dies(Recorder):
         if self.frames == 25:
             os._exit(9)  # as a hard kill: no flush, no footer
 
-base.run_scene(CraterScene(n=300), Dies(sys.argv[1]))
+base.run_scene(CraterScene(n=300), Dies(sys.argv[1], flush_seconds=0.0))
 """
 
 
@@ -190,7 +205,7 @@ def test_a_killed_run_leaves_a_readable_recording(tmp_path):
         store = RrdReader(str(save)).stream().collect()
     frames = sum(c.to_record_batch().num_rows
                  for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
-    assert frames >= 20  # everything up to the last flush (every 10 frames)
+    assert frames >= 24  # everything up to the last flush (here after every frame)
 
 
 def test_an_interrupted_run_still_closes_its_recording(tmp_path):

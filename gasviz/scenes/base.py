@@ -18,6 +18,7 @@ class Scene:
     species = {0: "discs"}
     records_events = True  # whether recordings of this scene show collision points
     plots = ()  # entity roots of the scene's own time series, shown in the default layout
+    box_every = 1  # frames between recorded snapshots of the discs and histograms (the scalars: every frame)
 
     def __init__(self, n, seed, fps):
         self.n = n

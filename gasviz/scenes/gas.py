@@ -65,7 +65,7 @@ class EquilibriumScene(Scene):
     def observe(self, frame, simulation):
         """Distance of each species' speeds from its Maxwell-Boltzmann law at
         the run's kT (mean kinetic energy per disc)."""
-        speeds = sim.speeds(frame.velocities)
+        speeds = frame.speeds
         masses = simulation.masses
         energy = sim.kinetic_energies(frame.velocities, masses).sum()
         kT = energy / simulation.n
@@ -106,14 +106,31 @@ class MixtureScene(EquilibriumScene):
         return np.where(self.labels() == 0, self.mass, self.mass * self.mass_ratio)
 
     def summary(self, simulation):
-        energies = simulation.kinetic_energy(by_species=True)
-        counts = np.bincount(simulation.species, minlength=2)
         kT = simulation.kinetic_energy() / simulation.n
         return {"kT": kT,
-                "temperature_ratio": (energies[1] / counts[1]) / (energies[0] / counts[0]),
+                "temperature_ratio": temperature_ratio(simulation.velocities, simulation),
                 "theory": {name: {"mean_kinetic_energy": kT,
                                   "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
                            for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))}}
+
+
+def temperature_ratio(velocities, simulation):
+    """Mean kinetic energy of a heavy disc (species 1) over a light one's (species 0)."""
+    labels = simulation.species
+    energy = np.bincount(labels, weights=sim.kinetic_energies(velocities, simulation.masses), minlength=2)
+    counts = np.bincount(labels, minlength=2)
+    return float((energy[1] / counts[1]) / (energy[0] / counts[0]))
+
+
+class CoolingMixture(MixtureScene):
+    """One run of the dissipation scene: the mixture, with the species'
+    temperature ratio in place of the Maxwell distances (a cooling gas is not
+    Maxwellian, and nothing shows the comparison)."""
+
+    plots = ("temperature",)
+
+    def observe(self, frame, simulation):
+        return {"temperature/heavy_over_light": temperature_ratio(frame.velocities, simulation)}
 
 
 class DissipationScene(Scene):
@@ -125,14 +142,17 @@ class DissipationScene(Scene):
     name = "dissipation"
     species = MixtureScene.species
     records_events = False
-    plots = ()
+    plots = CoolingMixture.plots
+    # The energies are the result: every frame. The boxes of 4 000 discs cost
+    # 10x the simulation per frame, so they are recorded every 5th.
+    box_every = 5
 
     def __init__(self, n=4000, seed=0, fps=None, radius=0.001, mass=1.0, v0=2.0, collisions=15.0,
                  frames=100, mass_ratio=4.0, xis=(1.0, 0.9, 0.8)):
         super().__init__(n, seed, fps)
         if not xis:
             raise ValueError("give at least one restitution coefficient")
-        self.runs = [MixtureScene(n, seed, fps, radius, mass, v0, collisions, frames, mass_ratio, xi) for xi in xis]
+        self.runs = [CoolingMixture(n, seed, fps, radius, mass, v0, collisions, frames, mass_ratio, xi) for xi in xis]
         self.fps = self.runs[0].fps
         self.xis = tuple(xis)
 
