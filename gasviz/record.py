@@ -74,6 +74,15 @@ class BarValues:
         return [DescribedComponentBatch(_Arrow(values), self.descriptor)]
 
 
+VIEWER_PORT = 9876  # rerun's default
+
+
+def launch_viewer(port=VIEWER_PORT):
+    """Start a rerun viewer (or find the one already on `port`); return the URL to stream to."""
+    rr.spawn(port=port, connect=False)
+    return f"rerun+http://127.0.0.1:{port}/proxy"
+
+
 def recording_id(scene):
     """The same scene and parameters give the same recording id."""
     key = json.dumps({"scene": scene.name, **scene.parameters()}, sort_keys=True)
@@ -120,10 +129,11 @@ class Recorder:
                            if (first.species == label).sum() >= MIN_HISTOGRAM]
         self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene), send_properties=False)
         bp = blueprint(scene, [prefix for prefix, _ in parts], [name for _, name in self.histograms])
-        if self.path is not None:
-            self.rec.save(str(self.path), default_blueprint=bp)
+        # One set of sinks: save() and spawn() each replace the sinks before them.
+        sinks = [rr.FileSink(str(self.path))] if self.path is not None else []
         if self.spawn:
-            self.rec.spawn(default_blueprint=bp)
+            sinks.append(rr.GrpcSink(launch_viewer()))
+        self.rec.set_sinks(*sinks, default_blueprint=bp)
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
             for label, name in scene.species.items()]), static=True)

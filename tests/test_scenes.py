@@ -170,6 +170,38 @@ def test_spawn_without_a_display_says_so_and_keeps_saving(tmp_path, monkeypatch)
     assert "No display" in result.output and save.exists()
 
 
+def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(tmp_path, monkeypatch):
+    """This machine has no screen, so a headless rerun gRPC server stands in for
+    the viewer that `--spawn` would start; the recording must not lose a frame."""
+    import socket
+    import sys
+    import time
+
+    from gasviz import record
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-grpc", "--port", str(port)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 20
+        while socket.socket().connect_ex(("127.0.0.1", port)) != 0:
+            assert time.monotonic() < deadline and server.poll() is None, "the gRPC server did not start"
+            time.sleep(0.05)
+        monkeypatch.setenv("DISPLAY", ":99")
+        monkeypatch.setattr(record, "launch_viewer", lambda: f"rerun+http://127.0.0.1:{port}/proxy")
+        (tmp_path / "live").mkdir()
+        live, live_summary = crater(tmp_path / "live", "--spawn")
+        assert server.poll() is None  # the run streamed to the server without bringing it down
+    finally:
+        server.kill()
+    saved, _ = crater(tmp_path)
+    assert len(column(live, "/box/discs", "Points2D:positions")) == live_summary["frames"]
+    for entity, component in (("/box/discs", "Points2D:positions"), ("/energy/total", "Scalars:scalars")):
+        assert column(live, entity, component) == column(saved, entity, component)
+
+
 def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
