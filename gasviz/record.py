@@ -166,10 +166,10 @@ class Recorder:
         self.parts[prefix] = (simulation.species, simulation.masses, edges)
 
     def frame(self, frame, simulation, observed, prefix=""):
-        labels, masses, _ = self.parts[prefix]
+        labels, _, _ = self.parts[prefix]
         if frame.index % self.every == 0:
             self.snapshot(frame, prefix)
-        energy = np.bincount(labels, weights=sim.kinetic_energies(frame.velocities, masses), minlength=self.labels)
+        energy = np.bincount(labels, weights=frame.kinetic_energies, minlength=self.labels)
         scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
         for label, name in self.scene.species.items():
             scalars[f"energy/{name}"] = energy[label]

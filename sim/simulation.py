@@ -97,11 +97,18 @@ class Frame:
     positions: np.ndarray
     velocities: np.ndarray
     events: Events
+    masses: np.ndarray
 
+    # Computed once: the recorder and the scenes' observables share them.
     @cached_property
     def speeds(self):
-        """|v| of each disc (computed once: the recorder and the scenes' observables share it)."""
+        """|v| of each disc."""
         return speeds(self.velocities)
+
+    @cached_property
+    def kinetic_energies(self):
+        """m v^2 / 2 of each disc."""
+        return kinetic_energies(self.velocities, self.masses)
 
 
 def _per_disc(value, n, name, dtype=float):
@@ -471,5 +478,5 @@ class Simulation:
             return
 
     def _frame(self, index, logged):
-        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged))
+        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged), self.masses)
 

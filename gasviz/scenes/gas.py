@@ -66,8 +66,8 @@ class EquilibriumScene(Scene):
         """Distance of each species' speeds from its Maxwell-Boltzmann law at
         the run's kT (mean kinetic energy per disc)."""
         speeds = frame.speeds
-        masses = simulation.masses
-        energy = sim.kinetic_energies(frame.velocities, masses).sum()
+        masses = frame.masses
+        energy = frame.kinetic_energies.sum()
         kT = energy / simulation.n
         labels = simulation.species
         quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
@@ -108,16 +108,16 @@ class MixtureScene(EquilibriumScene):
     def summary(self, simulation):
         kT = simulation.kinetic_energy() / simulation.n
         return {"kT": kT,
-                "temperature_ratio": temperature_ratio(simulation.velocities, simulation),
+                "temperature_ratio": temperature_ratio(sim.kinetic_energies(simulation.velocities, simulation.masses),
+                                                       simulation.species),
                 "theory": {name: {"mean_kinetic_energy": kT,
                                   "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
                            for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))}}
 
 
-def temperature_ratio(velocities, simulation):
+def temperature_ratio(kinetic_energies, labels):
     """Mean kinetic energy of a heavy disc (species 1) over a light one's (species 0)."""
-    labels = simulation.species
-    energy = np.bincount(labels, weights=sim.kinetic_energies(velocities, simulation.masses), minlength=2)
+    energy = np.bincount(labels, weights=kinetic_energies, minlength=2)
     counts = np.bincount(labels, minlength=2)
     return float((energy[1] / counts[1]) / (energy[0] / counts[0]))
 
@@ -130,7 +130,7 @@ class CoolingMixture(MixtureScene):
     plots = ("temperature",)
 
     def observe(self, frame, simulation):
-        return {"temperature/heavy_over_light": temperature_ratio(frame.velocities, simulation)}
+        return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, simulation.species)}
 
 
 class DissipationScene(Scene):
