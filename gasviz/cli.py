@@ -71,6 +71,9 @@ def progress_of(scene):
     if "collisions_per_disc" in stop:
         target = stop["collisions_per_disc"]
         return lambda s: s.collisions_per_disc / target, f"{target:g} collisions per disc"
+    if "until_time" in stop:
+        until = stop["until_time"]
+        return lambda s: s.time / until, f"t = {until:g}"
     left = stop["energy_fraction"]
     return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
             f"{left:.0%} of the energy left")
@@ -205,28 +208,124 @@ def dissipation(
                          mass_ratio=mass_ratio, xis=tuple(xi)), save, no_save, summary, spawn, box_every)
 
 
+# The crater scene's options, shared by `crater` and `scan crater`.
+Packing = Annotated[float, typer.Option(callback=bed_packing, help="packing fraction of the bed")]
+ProjectileMass = Annotated[float, typer.Option(callback=positive, help="projectile mass over a bed disc's")]
+ProjectileRadius = Annotated[float, typer.Option(callback=positive, help="projectile radius over a bed disc's")]
+ProjectileSpeed = Annotated[float, typer.Option(callback=positive, help="projectile speed (straight down)")]
+CraterXi = Annotated[float, typer.Option(min=0.0, max=1.0, help="restitution coefficient, walls included")]
+Tc = Annotated[float, typer.Option(min=0.0, help="TC-model contact duration (0: off; the bed collapses)")]
+EnergyLeft = Annotated[float, typer.Option(callback=open_fraction,
+                                           help="stop when this fraction of the initial energy is left")]
+Until = Annotated[Optional[float], typer.Option(callback=positive, help="stop at this simulated time instead "
+                                                "(a scan in xi: default 0.3)")]
+Threshold = Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many radii")]
+CraterFps = Annotated[float, typer.Option(callback=positive, help="frames per unit of simulated time (recorded, "
+                                          "and where the projectile's depth is sampled)")]
+
+
 @app.command()
 def crater(
     n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
     seed: Seed = 0,
-    packing: Annotated[float, typer.Option(callback=bed_packing, help="packing fraction of the bed")] = 0.5,
-    mass_ratio: Annotated[float, typer.Option(callback=positive, help="projectile mass over a bed disc's")] = 25.0,
-    radius_ratio: Annotated[float, typer.Option(callback=positive, help="projectile radius over a bed disc's")] = 5.0,
-    speed: Annotated[float, typer.Option(callback=positive, help="projectile speed (straight down)")] = 5.0,
-    xi: Annotated[float, typer.Option(min=0.0, max=1.0, help="restitution coefficient, walls included")] = 0.5,
-    tc: Annotated[float, typer.Option(min=0.0, help="TC-model contact duration (0: off; the bed collapses)")] = 1e-6,
-    energy_left: Annotated[float, typer.Option(callback=open_fraction,
-                                               help="stop when this fraction of the initial energy is left")] = 0.1,
-    threshold: Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many "
-                                                             "radii")] = 1.0,
-    fps: Annotated[float, typer.Option(callback=positive, help="frames recorded per unit of simulated time")] = 200.0,
+    packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
+    speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
+    until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
     save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
     run(CraterScene(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
-                    speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold),
+                    speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold, until=until),
         save, no_save, summary, spawn, box_every)
+
+
+# Ensembles: several independent runs, on local processes or a Dask cluster.
+Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask scheduler (tcp://host:8786) to run on; "
+                                                  "needs pip install -e .[cluster]. Default: local processes")]
+Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core)")]
+
+
+def ensemble_progress(label):
+    """A progress bar counting finished runs, and the callback that moves it."""
+    bar = Progress(TextColumn(label), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
+                   TimeElapsedColumn(), console=console, transient=True)
+    task = bar.add_task("runs", total=None)
+    return bar, lambda done, total: bar.update(task, completed=done, total=total)
+
+
+@app.command()
+def figures(
+    out: Annotated[Path, typer.Option(help="directory for the figures (PNG, PDF), tables (Markdown, CSV) and "
+                                      "their side-car JSON")] = Path("figures"),
+    quick: Annotated[bool, typer.Option("--quick", help="small sizes and few seeds (under a minute); the sizes "
+                                        "are stated in every caption")] = False,
+    scheduler: Scheduler = None, workers: Workers = None,
+):
+    """The study's figures and tables: Maxwell, the mixture's Table 1, dissipation, the crater."""
+    from .figures import make_figures
+
+    bar, progress = ensemble_progress("figures")
+    try:
+        with bar:
+            make_figures(out, quick=quick, scheduler=scheduler, workers=workers, progress=progress)
+    except (ValueError, OSError) as error:
+        fail(str(error))
+    console.print(f"figures and tables in {out}/ (captions: {out}/README.md)")
+
+
+scan = typer.Typer(help="Parameter scans over seeds.", no_args_is_help=True)
+app.add_typer(scan, name="scan")
+
+
+def values_list(text):
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"must be numbers separated by commas, got {text!r}") from None
+    if not values:
+        raise typer.BadParameter("give at least one value")
+    return values
+
+
+@scan.command("crater")
+def scan_crater_command(
+    vary: Annotated[str, typer.Option(help="the projectile parameter to scan: mass, speed, radius (ratios to a "
+                                      "bed disc's) or xi")],
+    values: Annotated[str, typer.Option(callback=values_list, help="comma-separated values, e.g. 5,10,20")],
+    seeds: Annotated[int, typer.Option(min=1, help="runs per value, seeds 0 to K-1 (the same beds for every "
+                                       "value)")] = 3,
+    out: Annotated[Path, typer.Option(help="directory for crater-<vary>.csv, .json, .png and .pdf")] = Path("scan"),
+    n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
+    packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
+    speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
+    until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
+    scheduler: Scheduler = None, workers: Workers = None,
+):
+    """Crater size, depth and area against one projectile parameter, mean and spread over seeds."""
+    from .scan import PARAMETERS, scan_crater, write_scan
+
+    if vary not in PARAMETERS:
+        fail(f"--vary must be one of {', '.join(PARAMETERS)}, got {vary!r}")
+    crater_options = dict(n=n, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio, speed=speed,
+                          xi=xi, tc=tc, energy_left=energy_left, until=until, threshold=threshold, fps=fps)
+    bar, progress = ensemble_progress(f"crater scan in {vary}")
+    try:
+        with bar:
+            rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers,
+                                      progress=progress, **crater_options)
+    except ValueError as error:
+        fail(str(error))
+    result = write_scan(rows, fixed, out, vary)
+    for entry in result["statistics"]:
+        console.print(f"{vary} = {entry['value']:g}: size {entry['size']['mean']:.1f} ± {entry['size']['std']:.1f}, "
+                      f"depth {entry['depth']['mean']:.3g}, area {entry['area']['mean']:.3g} "
+                      f"({entry['runs']} runs)")
+    fit = result["fits"].get("size")
+    if fit:
+        console.print(f"size against {vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g}, "
+                      f"R² {fit['r2']:.3f}, change over the scan {fit['relative_change']:.0%}")
+    console.print(f"written: {out}/crater-{vary}.csv, .json, .png, .pdf")
 
 
 @app.command()

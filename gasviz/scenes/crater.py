@@ -4,7 +4,9 @@ Bed: `n` equal discs (mass 1) placed at random in the lower half of the unit
 box at packing fraction `packing`. Projectile: `mass_ratio` x the mass and
 `radius_ratio` x the radius of a bed disc, from (0.5, 0.75) at (0, -speed).
 Restitution `xi` for every collision. The run stops when `energy_left` of the
-initial kinetic energy remains.
+initial kinetic energy remains, or at the simulated time `until` if given (a
+scan in xi needs that: near xi = 1 the energy hardly falls, and the bed boils
+long before it does).
 
 The TC model is on: t_c = 1e-6 by default. Without it the bed collapses
 (2 000 discs, xi = 0.5: the clock stalls at t = 0.19 after 2.1 million pair
@@ -31,7 +33,7 @@ class CraterScene(Scene):
     plots = ("crater",)
 
     def __init__(self, n=2000, seed=0, fps=200.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
-                 speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0):
+                 speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0, until=None):
         super().__init__(n, seed, fps)
         self.packing = packing
         self.mass_ratio = mass_ratio
@@ -41,13 +43,15 @@ class CraterScene(Scene):
         self.tc = tc
         self.energy_left = energy_left
         self.threshold = threshold  # displacement counted, in bed-disc radii
+        self.until = until
         self.radius = math.sqrt(packing * 0.5 / (n * math.pi))
         self.lowest = np.inf
 
     def parameters(self):
         return {**super().parameters(), "packing": self.packing, "mass_ratio": self.mass_ratio,
                 "radius_ratio": self.radius_ratio, "speed": self.speed, "xi": self.xi, "tc": self.tc,
-                "energy_left": self.energy_left, "threshold": self.threshold, "bed_radius": self.radius}
+                "energy_left": self.energy_left, "threshold": self.threshold, "until": self.until,
+                "bed_radius": self.radius}
 
     def build(self):
         r = self.radius
@@ -67,7 +71,7 @@ class CraterScene(Scene):
 
     @property
     def stop(self):
-        return {"energy_fraction": self.energy_left}
+        return {"energy_fraction": self.energy_left} if self.until is None else {"until_time": self.until}
 
     def top_speed(self, simulation):
         # A bed disc struck head-on leaves with (1 + xi) M / (M + m) < 2 times the projectile's speed.

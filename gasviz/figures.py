@@ -1,0 +1,313 @@
+"""`gasviz figures`: the study's figures (PNG and PDF) and tables (Markdown and
+CSV), each with its parameters and seeds in a side-car JSON and in the index
+(DIR/README.md) that lists every caption.
+
+1. speeds-equilibrium: pooled speeds at equilibrium against 2D Maxwell-Boltzmann.
+2. kde-deviation: a Gaussian KDE of them minus the law; its L2 norm; KS tests.
+3. speeds-mixture: speed histograms per species, initial and final.
+4. table1-mixture: mean speed and kinetic energy per species, with errors, beside
+   kinetic theory and the study's Table 1.
+5. dissipation, temperature-ratio: mean kinetic energies against time for several
+   xi (mean and spread over seeds), and the species' temperature ratio.
+6. crater-snapshots, crater-mass: the impact, discs coloured by displacement; the
+   crater against the projectile's mass over seeds.
+"""
+
+import csv
+import json
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only: no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+from scipy import stats  # noqa: E402
+from scipy.integrate import trapezoid  # noqa: E402
+
+from . import experiments  # noqa: E402
+from .analysis import maxwell_cdf, maxwell_ks, maxwell_pdf  # noqa: E402
+from .ensemble import run_all  # noqa: E402
+from .scan import scan_crater, write_scan  # noqa: E402
+
+# The study's Table 1 (m0 = 10, v0 = 5): mean speed and mean kinetic energy per species.
+STUDY_TABLE1 = {"light": (7.004963, 311.848540), "heavy": (3.512830, 313.151460)}
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """How big each part of the study runs."""
+
+    label: str
+    gas_n: int  # problems 1 and 2
+    mixture_seeds: int
+    snapshots_at: tuple  # collisions per disc of the pooled snapshots
+    dissipation_n: int
+    dissipation_seeds: int
+    crater_n: int
+    crater_masses: tuple
+    crater_seeds: int
+
+
+# The study's sizes: N = 50 000, 8 seeds for problem 3, 2 000 bed discs.
+FULL = Sizes("full", 50_000, 4, (30, 35, 40, 45, 50), 4000, 8, 2000,
+             (5, 10, 15, 20, 25, 30, 35, 40, 45, 50), 5)
+QUICK = Sizes("quick", 5000, 4, (30, 35, 40, 45, 50), 1000, 3, 500, (10, 25, 40), 2)
+
+
+def save_figure(fig, stem, caption, parameters):
+    """stem.png, stem.pdf and stem.json (caption and parameters)."""
+    stem = Path(stem)
+    fig.savefig(stem.with_suffix(".png"), dpi=110)
+    fig.savefig(stem.with_suffix(".pdf"))
+    plt.close(fig)
+    stem.with_suffix(".json").write_text(json.dumps({"caption": caption, "parameters": parameters}, indent=2,
+                                                    default=str))
+    return caption
+
+
+def write_table(stem, columns, rows):
+    """stem.csv and stem.md with the same rows (lists of values)."""
+    stem = Path(stem)
+    with open(stem.with_suffix(".csv"), "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(columns)
+        writer.writerows(rows)
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(_cell(v) for v in row) + " |" for row in rows]
+    stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def _cell(value):
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def speed_kde(speeds, grid):
+    """Gaussian KDE (scipy, Scott's bandwidth) of speeds, with the odd reflection
+    at v = 0: p(v) = v g(v^2) vanishes linearly there, its odd extension is
+    smooth, so kde(v) - kde(-v) has no boundary bias (the plain KDE leaks mass
+    below 0, the even reflection doubles it at 0), and it is never negative."""
+    kde = stats.gaussian_kde(speeds)
+    return kde(grid) - kde(-grid)
+
+
+def kde_deviation(speeds, mass, kT, points=400):
+    """(grid, KDE, Maxwell density, L2 norm of KDE - Maxwell)."""
+    grid = np.linspace(0.0, 4.0 * math.sqrt(kT / mass), points)
+    density = speed_kde(speeds, grid)
+    law = maxwell_pdf(grid, mass, kT)
+    return grid, density, law, float(np.sqrt(trapezoid((density - law) ** 2, grid)))
+
+
+def equilibrium(out, sizes, seed=0, **run):
+    """Figures 1 and 2 and their numbers (a small table)."""
+    r = run_all(experiments.gas_snapshots, [dict(scene="equilibrium", seed=seed, n=sizes.gas_n,
+                                                 snapshots_at=sizes.snapshots_at)], **run)[0]
+    p, mass, kT = r["parameters"], r["masses"][0], r["kT"]
+    pooled = r["snapshots"].ravel()
+    where = (f"N = {p['n']}, r = {p['radius']}, m = {p['mass']}, v0 = {p['v0']}, seed {seed}; "
+             f"{len(sizes.snapshots_at)} snapshots pooled at {', '.join(map(str, sizes.snapshots_at))} "
+             f"collisions per disc")
+    parameters = {**p, "seed": seed, "snapshots_at": list(sizes.snapshots_at), "sizes": sizes.label}
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    top = 4.0 * math.sqrt(kT / mass)
+    ax.hist(pooled, bins=80, range=(0, top), density=True, alpha=0.6, label="simulation (pooled)")
+    grid = np.linspace(0, top, 300)
+    ax.plot(grid, maxwell_pdf(grid, mass, kT), "k-", label=f"2D Maxwell-Boltzmann, kT = {kT:.4g}")
+    ax.axvline(p["v0"], color="C3", ls="--", label=f"initial: every speed v0 = {p['v0']:g} (a delta)")
+    ax.set_xlabel("speed v")
+    ax.set_ylabel("p(v)")
+    ax.legend(fontsize=8)
+    captions = [save_figure(fig, out / "speeds-equilibrium",
+                            f"Speeds at equilibrium against the 2D Maxwell-Boltzmann law. {where}.", parameters)]
+
+    grid, density, law, l2 = kde_deviation(pooled, mass, kT)
+    final = r["snapshots"][-1]
+    ks = stats.kstest(final, lambda v: maxwell_cdf(v, mass, kT))
+    pooled_ks = maxwell_ks(pooled, mass, kT)
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    ax.plot(grid, density - law, "C0-")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("speed v")
+    ax.set_ylabel("KDE - p(v)")
+    ax.set_title(f"L2 = {l2:.3g} (law's own L2: {math.sqrt(trapezoid(law**2, grid)):.3g}); "
+                 f"KS p = {ks.pvalue:.3g}", fontsize=9)
+    captions.append(save_figure(
+        fig, out / "kde-deviation",
+        f"Gaussian KDE (scipy, Scott's bandwidth, odd reflection at v = 0) of the pooled speeds minus the Maxwell law: "
+        f"L2 norm {l2:.4g}. KS test of the last snapshot alone (independent speeds): D = {ks.statistic:.4g}, "
+        f"p = {ks.pvalue:.3g}; pooled D = {pooled_ks:.4g}. {where}.", parameters))
+    numbers = [["kT (E/N)", kT], ["KDE L2 deviation", l2], ["KS D, last snapshot", float(ks.statistic)],
+               ["KS p-value, last snapshot", float(ks.pvalue)], ["KS D, pooled", pooled_ks],
+               ["pooled speeds", int(pooled.size)]]
+    write_table(out / "equilibrium", ["quantity", "value"], numbers)
+    return captions, {"kT": kT, "l2": l2, "ks_statistic": float(ks.statistic), "ks_pvalue": float(ks.pvalue)}
+
+
+def mixture(out, sizes, **run):
+    """Figure 3 and Table 1."""
+    tasks = [dict(scene="mixture", seed=seed, n=sizes.gas_n, snapshots_at=sizes.snapshots_at)
+             for seed in range(sizes.mixture_seeds)]
+    results = run_all(experiments.gas_snapshots, tasks, **run)
+    first = results[0]
+    p, kT = first["parameters"], first["kT"]
+    masses = {"light": p["mass"], "heavy": p["mass"] * p["mass_ratio"]}
+    seeds = list(range(sizes.mixture_seeds))
+    where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
+             f"v0 = {p['v0']}, seeds {seeds[0]}-{seeds[-1]}; snapshots at "
+             f"{', '.join(map(str, sizes.snapshots_at))} collisions per disc")
+    parameters = {**p, "seeds": seeds, "snapshots_at": list(sizes.snapshots_at), "sizes": sizes.label}
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for ax, (label, name) in zip(axes, enumerate(masses)):
+        pooled = np.concatenate([r["snapshots"][:, r["species"] == label].ravel() for r in results])
+        top = 4.0 * math.sqrt(kT / masses[name])
+        ax.hist(pooled, bins=60, range=(0, top), density=True, alpha=0.6, label="final (pooled)")
+        grid = np.linspace(0, top, 300)
+        ax.plot(grid, maxwell_pdf(grid, masses[name], kT), "k-", label="Maxwell at the common kT")
+        ax.axvline(p["v0"], color="C3", ls="--", label=f"initial: all at v0 = {p['v0']:g}")
+        ax.set_title(f"{name} discs, m = {masses[name]:g}")
+        ax.set_xlabel("speed v")
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("p(v)")
+    captions = [save_figure(fig, out / "speeds-mixture",
+                            f"Speeds per species, initially (every disc at v0) and at equilibrium, against the 2D "
+                            f"Maxwell-Boltzmann law at the run's kT = {kT:.4g}. {where}.", parameters)]
+
+    rows, table = [], {}
+    for label, name in enumerate(masses):
+        per_seed = np.array([[r["snapshots"][:, r["species"] == label].mean(),
+                              0.5 * masses[name] * (r["snapshots"][:, r["species"] == label] ** 2).mean()]
+                             for r in results])
+        mean = per_seed.mean(axis=0)
+        error = per_seed.std(axis=0, ddof=1) / math.sqrt(len(results)) if len(results) > 1 else np.zeros(2)
+        theory = (math.sqrt(math.pi * kT / (2 * masses[name])), kT)
+        study = STUDY_TABLE1[name]
+        table[name] = {"mean_speed": (mean[0], error[0], theory[0]), "mean_kinetic_energy": (mean[1], error[1],
+                                                                                              theory[1])}
+        rows.append([name, masses[name], float(mean[0]), float(error[0]), theory[0], study[0],
+                     float(mean[1]), float(error[1]), theory[1], study[1]])
+    write_table(out / "table1-mixture", ["species", "mass", "mean speed", "speed error", "speed theory",
+                                         "speed (study)", "mean kinetic energy", "energy error", "kT (theory)",
+                                         "energy (study)"], rows)
+    (out / "table1-mixture.json").write_text(json.dumps(
+        {"caption": f"Table 1: per species mean speed and mean kinetic energy (errors: standard error over "
+                    f"{len(results)} seeds of each seed's pooled mean) against kinetic theory (equal kT = E/N, "
+                    f"mean speed sqrt(pi kT / 2m)) and the study. {where}.", "parameters": parameters}, indent=2))
+    return captions, table
+
+
+def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
+    """Figure 5: energies against time per xi, and the temperature ratio."""
+    seeds = list(range(sizes.dissipation_seeds))
+    tasks = [dict(seed=seed, xi=xi, n=sizes.dissipation_n) for xi in xis for seed in seeds]
+    results = run_all(experiments.cooling_series, tasks, **run)
+    p = results[0]["parameters"]
+    where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
+             f"v0 = {p['v0']}, to {p['collisions']:g} collisions per disc; mean ± std over seeds "
+             f"{seeds[0]}-{seeds[-1]}")
+    parameters = {**{k: v for k, v in p.items() if k != "xi"}, "xis": list(xis), "seeds": seeds,
+                  "sizes": sizes.label}
+    curves = {}
+    for xi in xis:
+        runs = [r for r in results if r["xi"] == xi]
+        frames = min(len(r["time"]) for r in runs)  # the seeds share frame times; keep the common stretch
+        energy = np.array([r["energy"][:frames] for r in runs])
+        ratio = energy[:, :, 2] / energy[:, :, 1]
+        curves[xi] = (runs[0]["time"][:frames], energy, ratio)
+
+    fig, axes = plt.subplots(1, len(xis), figsize=(4 * len(xis), 3.6), sharey=True, constrained_layout=True)
+    for ax, xi in zip(np.atleast_1d(axes), xis):
+        t, energy, _ = curves[xi]
+        for column, (name, colour) in enumerate((("all", "k"), ("m0", "C0"), (f"{p['mass_ratio']:g} m0", "C1"))):
+            mean, std = energy[:, :, column].mean(axis=0), energy[:, :, column].std(axis=0)
+            ax.plot(t, mean, color=colour, label=name)
+            ax.fill_between(t, mean - std, mean + std, color=colour, alpha=0.25, lw=0)
+        ax.set_title(f"ξ = {xi:g}")
+        ax.set_xlabel("time")
+    np.atleast_1d(axes)[0].set_ylabel("mean kinetic energy per disc")
+    np.atleast_1d(axes)[0].legend(fontsize=8)
+    captions = [save_figure(fig, out / "dissipation",
+                            f"Mean kinetic energy of all discs, of the m0 and of the {p['mass_ratio']:g} m0 discs "
+                            f"against time. {where}.", parameters)]
+
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    final = {}
+    for xi in xis:
+        t, _, ratio = curves[xi]
+        mean, std = ratio.mean(axis=0), ratio.std(axis=0)
+        ax.plot(t, mean, label=f"ξ = {xi:g}")
+        ax.fill_between(t, mean - std, mean + std, alpha=0.25, lw=0)
+        final[xi] = (float(mean[-1]), float(std[-1]))
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("time")
+    ax.set_ylabel("T(heavy) / T(light)")
+    ax.legend(fontsize=8)
+    captions.append(save_figure(fig, out / "temperature-ratio",
+                                f"Temperature of the heavy discs over the light ones' (mean kinetic energies per "
+                                f"disc) against time. {where}.", parameters))
+    write_table(out / "dissipation", ["xi", "final T(heavy)/T(light)", "std over seeds",
+                                      "final energy / initial", "std over seeds"],
+                [[xi, *final[xi], float((curves[xi][1][:, -1, 0] / curves[xi][1][:, 0, 0]).mean()),
+                  float((curves[xi][1][:, -1, 0] / curves[xi][1][:, 0, 0]).std())] for xi in xis])
+    return captions, final
+
+
+def crater(out, sizes, **run):
+    """Figure 6: snapshots of one impact, and the crater against the projectile's mass."""
+    times = (0.0, 0.08)  # at rest; the projectile (released at t = 0) half way in
+    r = run_all(experiments.crater, [dict(seed=0, n=sizes.crater_n, snapshot_times=times)], **run)[0]
+    p = r["parameters"]
+    radii = r["radii"]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 2.9), constrained_layout=True)
+    scale = p["bed_radius"]
+    for ax, snap, title in zip(axes, r["snapshots"], ("before", "during", "after")):
+        moved = np.r_[snap["displacement"] / scale, 0.0]
+        discs = EllipseCollection(2 * radii, 2 * radii, 0.0, units="xy", offsets=snap["positions"],
+                                  offset_transform=ax.transData, array=moved, cmap="viridis",
+                                  norm=matplotlib.colors.Normalize(0, 10))
+        ax.add_collection(discs)
+        x, y = snap["positions"][-1]
+        ax.add_patch(plt.Circle((x, y), radii[-1], fc="C3", ec="k"))
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 0.8)
+        ax.set_aspect("equal")
+        ax.set_title(f"{title}: t = {snap['time']:.3f}", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.colorbar(discs, ax=axes, label="displacement / bed radius", shrink=0.9)
+    captions = [save_figure(
+        fig, out / "crater-snapshots",
+        f"A projectile ({p['mass_ratio']:g} x the mass, {p['radius_ratio']:g} x the radius of a bed disc, speed "
+        f"{p['speed']:g}, red) hits a bed of {p['n']} discs at packing {p['packing']:g}; ξ = {p['xi']:g}, "
+        f"t_c = {p['tc']:g}, seed 0. Discs coloured by displacement from the start (saturating at 10 radii). "
+        f"Final crater: {r['size']} discs displaced by more than {p['threshold']:g} radius, depth "
+        f"{r['depth']:.3g}, excavated area {r['area']:.3g}.", {**p, "snapshot_times": [*times, "end"]})]
+    rows, fixed = scan_crater("mass", sizes.crater_masses, sizes.crater_seeds, n=sizes.crater_n, **run)
+    result = write_scan(rows, fixed, out, "mass")
+    captions.append(result["caption"])
+    return captions, {"snapshot_crater": {m: r[m] for m in ("size", "depth", "area")}, "fits": result["fits"],
+                      "statistics": result["statistics"]}
+
+
+def make_figures(out, quick=False, scheduler=None, workers=None, progress=None):
+    """Every figure and table into `out`; returns the headline numbers. `progress(done, total)`
+    is called for every finished run of each ensemble."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    sizes = QUICK if quick else FULL
+    run = {"scheduler": scheduler, "workers": workers, "progress": progress}
+    index, numbers = [], {"sizes": asdict(sizes)}
+    for name, make in (("equilibrium", equilibrium), ("mixture", mixture), ("dissipation", dissipation),
+                       ("crater", crater)):
+        captions, numbers[name] = make(out, sizes, **run)
+        index += captions
+    (out / "numbers.json").write_text(json.dumps(numbers, indent=2, default=str))
+    lines = [f"# gasviz figures ({sizes.label} sizes)", ""]
+    lines += [f"- {caption}" for caption in index]
+    (out / "README.md").write_text("\n".join(lines) + "\n")
+    return numbers

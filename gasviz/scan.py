@@ -1,0 +1,125 @@
+"""`gasviz scan crater`: crater measures against one projectile parameter, over seeds.
+
+Every value runs with the same seeds (the same beds), so differences between
+values are not differences between beds. A scan in xi stops every run at one
+simulated time instead of at a fraction of the energy: near xi = 1 the energy
+hardly falls and the bed boils before it does.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from . import experiments
+from .ensemble import run_all
+
+# Scanned name -> CraterScene parameter.
+PARAMETERS = {"mass": "mass_ratio", "speed": "speed", "radius": "radius_ratio", "xi": "xi"}
+XI_SCAN_UNTIL = 0.3  # the default bed (xi = 0.5) is at 10 % of its energy at t = 0.31
+MEASURES = ("size", "depth", "area")
+COLUMNS = ("value", "seed", *MEASURES, "pair_collisions", "tc_elastic", "events", "simulated_time",
+           "energy_fraction", "stop_reason", "wall_time")
+
+
+def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
+    """One crater run per (value, seed); `crater` holds the other CraterScene
+    parameters. Returns the rows (dicts with COLUMNS) in (value, seed) order,
+    and every parameter the runs shared (the scene's defaults included)."""
+    if vary not in PARAMETERS:
+        raise ValueError(f"cannot scan {vary!r}: choose one of {', '.join(PARAMETERS)}")
+    if not values:
+        raise ValueError("give at least one value to scan")
+    if seeds < 1:
+        raise ValueError(f"seeds must be at least 1, got {seeds}")
+    if vary == "xi" and crater.get("until") is None:
+        crater["until"] = XI_SCAN_UNTIL
+    tasks = [{**crater, PARAMETERS[vary]: value, "seed": seed} for value in values for seed in range(seeds)]
+    results = run_all(experiments.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
+    rows = [{"value": task[PARAMETERS[vary]], **{c: result[c] for c in COLUMNS[1:]}}
+            for task, result in zip(tasks, results)]
+    fixed = {k: v for k, v in results[0]["parameters"].items() if k not in (PARAMETERS[vary], "seed")}
+    return rows, fixed
+
+
+def statistics(rows):
+    """Per scanned value: runs, and mean, standard deviation and standard error of each measure."""
+    out = []
+    for value in dict.fromkeys(row["value"] for row in rows):
+        group = [row for row in rows if row["value"] == value]
+        entry = {"value": value, "runs": len(group)}
+        for measure in MEASURES:
+            x = np.array([row[measure] for row in group], float)
+            std = float(x.std(ddof=1)) if len(x) > 1 else 0.0
+            entry[measure] = {"mean": float(x.mean()), "std": std, "sem": std / np.sqrt(len(x))}
+        out.append(entry)
+    return out
+
+
+def fits(stats):
+    """How each measure follows the scanned value: a straight line (slope,
+    intercept, R^2, weighted by the standard errors) and the exponent of a
+    power law (log-log slope). 'Roughly linear' shows as R^2 near 1 and an
+    exponent near 1; 'independent' as a slope within its error of 0."""
+    x = np.array([s["value"] for s in stats], float)
+    out = {}
+    for measure in MEASURES:
+        y = np.array([s[measure]["mean"] for s in stats])
+        if len(x) < 3 or np.ptp(x) == 0:
+            continue
+        (slope, intercept), cov = np.polyfit(x, y, 1, cov="unscaled")
+        residual = y - (slope * x + intercept)
+        dof = len(x) - 2
+        scale = residual @ residual / dof
+        r2 = 1.0 - (residual @ residual) / max(((y - y.mean()) ** 2).sum(), 1e-300)
+        fit = {"slope": float(slope), "slope_error": float(np.sqrt(cov[0, 0] * scale)),
+               "intercept": float(intercept), "r2": float(r2), "relative_change": float(np.ptp(y) / abs(y.mean()))}
+        if (x > 0).all() and (y > 0).all():
+            fit["power_law_exponent"] = float(np.polyfit(np.log(x), np.log(y), 1)[0])
+        out[measure] = fit
+    return out
+
+
+def write_scan(rows, fixed, out, vary):
+    """DIR/crater-<vary>.csv (one row per run), .json (rows, statistics, fits
+    and the fixed parameters) and .png/.pdf (mean and spread per value)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = out / f"crater-{vary}"
+    with open(stem.with_suffix(".csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    stats = statistics(rows)
+    result = {"vary": vary, "parameter": PARAMETERS[vary], "fixed": fixed, "rows": rows,
+              "statistics": stats, "fits": fits(stats)}
+    result["caption"] = plot_scan(result, stem)
+    stem.with_suffix(".json").write_text(json.dumps(result, indent=2))
+    return result
+
+
+def plot_scan(result, stem):
+    from .figures import plt, save_figure
+
+    stats = result["statistics"]
+    x = [s["value"] for s in stats]
+    fig, axes = plt.subplots(1, len(MEASURES), figsize=(11, 3.4), constrained_layout=True)
+    labels = {"size": "displaced bed discs", "depth": "depth", "area": "excavated area"}
+    for ax, measure in zip(axes, MEASURES):
+        rows = [(r["value"], r[measure]) for r in result["rows"]]
+        ax.plot(*zip(*rows), ".", color="0.7", label="runs")
+        ax.errorbar(x, [s[measure]["mean"] for s in stats], yerr=[s[measure]["std"] for s in stats],
+                    fmt="o-", capsize=3, label="mean ± std")
+        fit = result["fits"].get(measure)
+        if fit:
+            ax.set_title(f"R² = {fit['r2']:.3f}" + (f", exponent {fit['power_law_exponent']:.2f}"
+                                                     if "power_law_exponent" in fit else ""), fontsize=9)
+        ax.set_xlabel(f"projectile {result['vary']} ({result['parameter']})")
+        ax.set_ylabel(labels[measure])
+    axes[0].legend(fontsize=8)
+    runs = stats[0]["runs"]
+    caption = (f"Crater measures against the projectile's {result['vary']}: mean ± standard deviation over "
+               f"{runs} seeds (0-{runs - 1}, the same beds for every value). Fixed: {result['fixed']}.")
+    return save_figure(fig, stem, caption,
+                       {"vary": result["vary"], "fixed": result["fixed"], "seeds": list(range(runs))})

@@ -1,0 +1,123 @@
+"""The study's outputs: `gasviz figures --quick`, crater scans, and ensembles
+on local processes and on a Dask cluster."""
+
+import csv
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from gasviz.cli import app
+from gasviz.ensemble import run_all
+from gasviz.scan import COLUMNS, scan_crater
+
+runner = CliRunner()
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.fixture(scope="module")
+def quick_figures(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures")
+    result = runner.invoke(app, ["figures", "--quick", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_every_figure_comes_with_its_caption_parameters_and_seeds(quick_figures):
+    for name in ("speeds-equilibrium", "kde-deviation", "speeds-mixture", "dissipation", "temperature-ratio",
+                 "crater-snapshots", "crater-mass"):
+        for suffix in (".png", ".pdf"):
+            assert (quick_figures / f"{name}{suffix}").stat().st_size > 1000
+        side = json.loads((quick_figures / f"{name}.json").read_text())
+        assert side["caption"] in (quick_figures / "README.md").read_text()
+        parameters = side.get("parameters", side.get("fixed"))
+        assert parameters and "seed" in json.dumps(side)
+
+
+def test_table1_matches_kinetic_theory_within_its_errors(quick_figures):
+    rows = read_csv(quick_figures / "table1-mixture.csv")
+    assert [r["species"] for r in rows] == ["light", "heavy"]
+    md = (quick_figures / "table1-mixture.md").read_text().splitlines()
+    assert len(md) == 4 and md[0].startswith("| species")
+    for row in rows:
+        speed, speed_error, speed_theory, energy, energy_error, energy_theory = (float(row[k]) for k in (
+            "mean speed", "speed error", "speed theory", "mean kinetic energy", "energy error", "kT (theory)"))
+        assert 0 < speed_error < 0.01 * speed and 0 < energy_error < 0.01 * energy
+        assert abs(speed - speed_theory) < 4 * speed_error
+        assert abs(energy - energy_theory) < 4 * energy_error
+    # m0 = 10, v0 = 5: kT = E/N = (10 + 40) / 2 x 25 / 2 = 312.5; the study's numbers are within 1 % of it.
+    assert float(rows[0]["kT (theory)"]) == pytest.approx(312.5)
+
+
+def test_equilibrium_numbers_say_maxwell(quick_figures):
+    numbers = {r["quantity"]: float(r["value"]) for r in read_csv(quick_figures / "equilibrium.csv")}
+    assert numbers["KS p-value, last snapshot"] > 1e-3
+    assert numbers["KS D, pooled"] < 0.02
+    assert numbers["KDE L2 deviation"] < 0.05 * 0.79  # under 5 % of the law's own L2 norm (0.79 at kT = 5, m = 10)
+
+
+def test_dissipation_breaks_equipartition_only_when_inelastic(quick_figures):
+    rows = {float(r["xi"]): r for r in read_csv(quick_figures / "dissipation.csv")}
+    ratio = {xi: float(r["final T(heavy)/T(light)"]) for xi, r in rows.items()}
+    assert ratio[1.0] == pytest.approx(1.0, abs=0.1)
+    assert ratio[0.8] > ratio[0.9] > 1.1
+    assert float(rows[1.0]["final energy / initial"]) == pytest.approx(1.0, rel=1e-12)
+    assert float(rows[0.8]["final energy / initial"]) < float(rows[0.9]["final energy / initial"]) < 0.5
+
+
+def test_crater_scan_in_xi_stops_at_one_time_and_writes_its_files(tmp_path):
+    result = runner.invoke(app, ["scan", "crater", "--vary", "xi", "--values", "0.3,0.9", "--seeds", "2",
+                                 "--n", "300", "--out", str(tmp_path), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    rows = read_csv(tmp_path / "crater-xi.csv")
+    assert list(rows[0]) == list(COLUMNS) and len(rows) == 4
+    assert [(float(r["value"]), int(r["seed"])) for r in rows] == [(0.3, 0), (0.3, 1), (0.9, 0), (0.9, 1)]
+    assert {r["stop_reason"] for r in rows} == {"time"}
+    assert {float(r["simulated_time"]) for r in rows} == {0.3}
+    data = json.loads((tmp_path / "crater-xi.json").read_text())
+    assert data["fixed"]["until"] == 0.3 and data["rows"][0]["size"] == int(rows[0]["size"])
+    # The same seed is the same bed for both values; a livelier bed (xi = 0.9) moves more of it.
+    sizes = {(float(r["value"]), int(r["seed"])): int(r["size"]) for r in rows}
+    assert all(sizes[0.9, s] > sizes[0.3, s] for s in (0, 1))
+    assert (tmp_path / "crater-xi.png").exists() and (tmp_path / "crater-xi.pdf").exists()
+
+
+def test_scan_rejects_bad_values_naming_them():
+    result = runner.invoke(app, ["scan", "crater", "--vary", "colour", "--values", "1"])
+    assert result.exit_code == 2 and "--vary" in result.output and "colour" in result.output
+    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "1,x"])
+    assert result.exit_code == 2 and "--values" in result.output
+    with pytest.raises(ValueError, match="seeds"):
+        scan_crater("mass", [1.0], 0)
+
+
+def without_wall_time(rows):
+    return [{k: v for k, v in row.items() if k != "wall_time"} for row in rows]
+
+
+def test_local_processes_dask_and_one_process_give_the_same_results():
+    distributed = pytest.importorskip("distributed")
+    crater = dict(n=150, fps=100.0)
+    serial, _ = scan_crater("mass", [10.0, 30.0], 2, workers=1, **crater)
+    done = []
+    parallel, _ = scan_crater("mass", [10.0, 30.0], 2, workers=2, progress=lambda d, t: done.append((d, t)),
+                              **crater)
+    assert done == [(1, 4), (2, 4), (3, 4), (4, 4)]  # one tick per finished run
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        on_dask, _ = scan_crater("mass", [10.0, 30.0], 2, scheduler=cluster.scheduler_address, **crater)
+    assert without_wall_time(serial) == without_wall_time(parallel) == without_wall_time(on_dask)
+
+
+def power(base, exponent):
+    return base**exponent
+
+
+def test_run_all_keeps_task_order_and_rejects_no_workers():
+    tasks = [dict(base=b, exponent=3) for b in range(6)]
+    assert run_all(power, tasks, workers=2) == [b**3 for b in range(6)]
+    with pytest.raises(ValueError, match="workers"):
+        run_all(power, tasks, workers=0)
