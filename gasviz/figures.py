@@ -53,15 +53,15 @@ class Sizes:
 
 
 # The study's sizes: N = 50 000, 8 seeds for problem 3, 2 000 bed discs.
-FULL = Sizes("full", 50_000, 4, (30, 35, 40, 45, 50), 4000, 8, 2000,
+FULL = Sizes("full", 50_000, 8, (30, 35, 40, 45, 50), 4000, 8, 2000,
              (5, 10, 15, 20, 25, 30, 35, 40, 45, 50), 5)
 QUICK = Sizes("quick", 5000, 4, (30, 35, 40, 45, 50), 1000, 3, 500, (10, 25, 40), 2)
 
 
-def save_figure(fig, stem, caption, parameters):
+def save_figure(fig, stem, caption, parameters, dpi=110):
     """stem.png, stem.pdf and stem.json (caption and parameters)."""
     stem = Path(stem)
-    fig.savefig(stem.with_suffix(".png"), dpi=110)
+    fig.savefig(stem.with_suffix(".png"), dpi=dpi)
     fig.savefig(stem.with_suffix(".pdf"))
     plt.close(fig)
     stem.with_suffix(".json").write_text(json.dumps({"caption": caption, "parameters": parameters}, indent=2,
@@ -286,7 +286,8 @@ def crater(out, sizes, **run):
         f"{p['speed']:g}, red) hits a bed of {p['n']} discs at packing {p['packing']:g}; ξ = {p['xi']:g}, "
         f"t_c = {p['tc']:g}, seed 0. Discs coloured by displacement from the start (saturating at 10 radii). "
         f"Final crater: {r['size']} discs displaced by more than {p['threshold']:g} radius, depth "
-        f"{r['depth']:.3g}, excavated area {r['area']:.3g}.", {**p, "snapshot_times": [*times, "end"]})]
+        f"{r['depth']:.3g}, excavated area {r['area']:.3g}.", {**p, "snapshot_times": [*times, "end"]},
+        dpi=80)]  # thousands of discs: keep the PNG small
     rows, fixed = scan_crater("mass", sizes.crater_masses, sizes.crater_seeds, n=sizes.crater_n, **run)
     result = write_scan(rows, fixed, out, "mass")
     captions.append(result["caption"])
