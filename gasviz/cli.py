@@ -314,7 +314,7 @@ def scan_crater_command(
         with bar:
             rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers,
                                       progress=progress, **crater_options)
-    except ValueError as error:
+    except (ValueError, OSError) as error:
         fail(str(error))
     result = write_scan(rows, fixed, out, vary)
     for entry in result["statistics"]:

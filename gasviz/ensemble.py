@@ -10,6 +10,8 @@ import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 
+CONNECT_SECONDS = 10
+
 
 def run_all(function, tasks, scheduler=None, workers=None, progress=None):
     """[function(**task) for task in tasks], computed in parallel.
@@ -42,7 +44,13 @@ def _on_dask(function, tasks, scheduler, progress):
         from distributed import Client, as_completed as dask_completed
     except ImportError:
         raise RuntimeError("a Dask scheduler needs the cluster extra: pip install -e .[cluster]") from None
-    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    if isinstance(scheduler, Client):
+        client = scheduler
+    else:
+        try:
+            client = Client(scheduler, timeout=CONNECT_SECONDS)
+        except (OSError, TimeoutError) as error:
+            raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from None
     try:
         # pure=False: never merge two tasks that happen to look alike.
         futures = {client.submit(function, pure=False, **task): k for k, task in enumerate(tasks)}

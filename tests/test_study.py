@@ -121,3 +121,13 @@ def test_run_all_keeps_task_order_and_rejects_no_workers():
     assert run_all(power, tasks, workers=2) == [b**3 for b in range(6)]
     with pytest.raises(ValueError, match="workers"):
         run_all(power, tasks, workers=0)
+
+
+def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
+    pytest.importorskip("distributed")
+    from gasviz import ensemble
+
+    monkeypatch.setattr(ensemble, "CONNECT_SECONDS", 0.5)
+    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
+                                 "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:1" in result.output
