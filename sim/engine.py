@@ -79,7 +79,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
         x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
     else:
         x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
-    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, x0, x1, y0, y1)
+    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, x0, x1, y0, y1, -1)
     if j >= 0:
         best = now + dt
         e.kind = EV_PAIR
@@ -172,8 +172,9 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             n_pair += 1
             disc[i].counter += 1
             disc[j].counter += 1
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t)
+            # Each excludes the other: a pair that just collided can only separate.
+            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t, j)
+            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t, i)
         elif e.kind == EV_WALL:
             contact = collide_wall(disc, body, fpar, counts, clock, i, j, t)
             kind = LOG_WALL

@@ -31,12 +31,12 @@ def _check_region(n, radius, region):
 
 
 @njit(cache=True)
-def _add_random(candidates, r, x0, y0, grid, ncx, ncy, cell, out, placed, n):
+def _add_random(candidates, r, x0, y0, head, following, ncx, ncy, cell, out, placed, n):
     """Accept each candidate centre that overlaps no placed disc, until n are placed.
 
-    Grid cells are r*sqrt(2) wide, so each holds at most one centre and a
-    candidate need only be checked against the 5 x 5 cells around it.
-    Returns the number placed and the number of candidates used.
+    Placed centres are listed per grid cell (`head`, `following`); cells are at
+    least 2 r wide, so a candidate need only be checked against the 3 x 3
+    cells around it. Returns the number placed and the number of candidates used.
     """
     contact2 = 4.0 * r * r
     used = 0
@@ -48,20 +48,20 @@ def _add_random(candidates, r, x0, y0, grid, ncx, ncy, cell, out, placed, n):
         y = candidates[k, 1]
         cx = min(int((x - x0) / cell), ncx - 1)
         cy = min(int((y - y0) / cell), ncy - 1)
-        free = grid[cy, cx] < 0
-        if free:
-            for gy in range(max(cy - 2, 0), min(cy + 3, ncy)):
-                for gx in range(max(cx - 2, 0), min(cx + 3, ncx)):
-                    j = grid[gy, gx]
-                    if j >= 0:
-                        dx = out[j, 0] - x
-                        dy = out[j, 1] - y
-                        if dx * dx + dy * dy < contact2:
-                            free = False
+        free = True
+        for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                j = head[gy * ncx + gx]
+                while j >= 0 and free:
+                    dx = out[j, 0] - x
+                    dy = out[j, 1] - y
+                    free = dx * dx + dy * dy >= contact2
+                    j = following[j]
         if free:
             out[placed, 0] = x
             out[placed, 1] = y
-            grid[cy, cx] = placed
+            following[placed] = head[cy * ncx + cx]
+            head[cy * ncx + cx] = placed
             placed += 1
     return placed, used
 
@@ -82,10 +82,13 @@ def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_atte
         )
     rng = np.random.default_rng(seed)
     out = np.empty((n, 2))
-    cell = radius * math.sqrt(2.0)
+    # Cells of at least a contact distance, and no more cells than discs (tiny
+    # discs in a large region would otherwise ask for a grid beyond any memory).
+    cell = max(2.0 * radius, math.sqrt((x1 - x0) * (y1 - y0) / max(n, 1)))
     ncx = max(1, math.ceil((x1 - x0) / cell))
     ncy = max(1, math.ceil((y1 - y0) / cell))
-    grid = np.full((ncy, ncx), -1, np.int64)
+    head = np.full(ncx * ncy, -1, np.int64)
+    following = np.empty(n, np.int64)
     lo = np.array([x0 + radius, y0 + radius])
     span = np.array([x1 - x0 - 2 * radius, y1 - y0 - 2 * radius])
     budget = 200 * n + 100_000 if max_attempts is None else int(max_attempts)
@@ -93,7 +96,7 @@ def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_atte
     while placed < n and attempts < budget:
         batch = min(max(2 * (n - placed), 1024), budget - attempts)
         candidates = lo + span * rng.random((batch, 2))
-        placed, used = _add_random(candidates, radius, x0, y0, grid, ncx, ncy, cell, out, placed, n)
+        placed, used = _add_random(candidates, radius, x0, y0, head, following, ncx, ncy, cell, out, placed, n)
         attempts += used
     if placed < n:
         raise ValueError(

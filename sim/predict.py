@@ -32,7 +32,11 @@ def pair_time(disc, i, j, now):
     b = dx * dvx + dy * dvy
     contact = a.r + o.r
     c = dx * dx + dy * dy - contact * contact
-    d = b * b - (dvx * dvx + dvy * dvy) * c
+    # d = b^2 - |dv|^2 c by Lagrange's identity, without its cancellation when
+    # the pair is predicted from far away (|dx| >> contact): that form errs by
+    # eps (|dx| / contact)^2 of the contact distance, this one by eps |dx| / contact.
+    cross = dx * dvy - dy * dvx
+    d = (dvx * dvx + dvy * dvy) * (contact * contact) - cross * cross
     # With c < 0 (overlap) and b < 0, d > b^2 and the root is negative: clamp to 0.
     t = max(c / (math.sqrt(max(d, 0.0)) - b), 0.0)
     return t if (b < 0.0) & (d > 0.0) else np.inf
@@ -68,10 +72,14 @@ def wall_time(disc, fpar, i):
 
 
 @inline_kernel
-def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1):
+def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     """The earliest pair event of disc i with the discs in cells [cx0, cx1] x
     [cy0, cy1], if it comes less than `limit` after `now`: (time from now, partner),
-    partner -1 if none. Reads only: callers write the result once."""
+    partner -1 if none, never `exclude`. Reads only: callers write the result once.
+
+    Right after a pair collides each excludes the other: in exact arithmetic the
+    pair can only separate, and a touching pair whose normal approach is below
+    round-off would otherwise collide again at the same instant, for ever."""
     ncx = ipar[Q_NCX]
     ncy = ipar[Q_NCY]
     best = limit
@@ -81,7 +89,7 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1):
             j = head[cy * ncx + cx]
             while j >= 0:
                 dt = pair_time(disc, i, j, now)
-                if dt < best and j != i:
+                if dt < best and j != i and j != exclude:
                     best = dt
                     partner = j
                 j = disc[j].next
@@ -97,9 +105,10 @@ def on_ring(ipar, cx, cy):
 
 
 @inline_kernel
-def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
+def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now, exclude=-1):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
-    around it, and the moment it leaves its cell. Disc i must be at `now`."""
+    around it (not with `exclude`), and the moment it leaves its cell. Disc i
+    must be at `now`."""
     ncx = ipar[Q_NCX]
     c = event[i].cell
     cx = c % ncx
@@ -110,7 +119,7 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     if on_ring(ipar, cx, cy):
         best, partner = wall_time(disc, fpar, i)
         kind = EV_WALL if partner >= 0 else EV_NONE
-    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1)
+    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude)
     e = event[i]
     if j >= 0:
         best = now + dt

@@ -392,6 +392,10 @@ class Simulation:
         if until_time is collisions_per_disc is energy_fraction is max_events is None:
             raise ValueError("give a stop condition: until_time, collisions_per_disc, "
                              "energy_fraction or max_events")
+        if self._n < 2 and collisions_per_disc is not None and until_time is energy_fraction is max_events is None:
+            # A lone moving disc would bounce off the walls for ever.
+            raise ValueError(f"collisions_per_disc can never be reached with {self._n} disc(s): "
+                             f"add until_time, energy_fraction or max_events")
         pair_target = (math.ceil(collisions_per_disc * self._n / 2)
                        if collisions_per_disc is not None else np.iinfo(np.int64).max)
         ke_target = (energy_fraction * self.initial_kinetic_energy
