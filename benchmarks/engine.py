@@ -16,6 +16,7 @@ import time
 import numpy as np
 
 import sim
+from gasviz.experiments import packed_gas
 
 ANCHOR = {  # best C code on this machine (shared/anchors.md), M pair collisions/s
     4096: (0.21, 0.38, 0.98, 1.74, 2.93),
@@ -26,18 +27,10 @@ ANCHOR = {  # best C code on this machine (shared/anchors.md), M pair collisions
 ETAS = (0.04, 0.1, 0.3, 0.5, 0.7)
 
 
-def build(n, eta, seed=0, **engine):
-    radius = math.sqrt(eta / (n * math.pi))
-    place = sim.random_positions if eta <= 0.5 else sim.lattice_positions
-    pos = place(n, radius, seed=seed)
-    vel = np.random.default_rng(seed + 1).normal(size=(n, 2))
-    return sim.Simulation(pos, vel, radius, 1.0, **engine)
-
-
 def measure(n, eta, warmup=2.0, per_disc=5.0, seed=0, repeat=1, **engine):
     """Throughput over `per_disc` collisions per disc; the best of `repeat`
     consecutive stretches (this machine is shared: the best is the least disturbed)."""
-    s = build(n, eta, seed, **engine)
+    s = packed_gas(n, eta, seed, **engine)
     s.run(collisions_per_disc=warmup)
     pairs0, events0, cross0, stale0 = s.pair_collisions, s.events, s.cell_crossings, s.stale_events
     wall = np.inf
@@ -71,7 +64,7 @@ def problem_one():
 
 def warm_compile():
     t = time.perf_counter()
-    build(256, 0.3).run(collisions_per_disc=1)
+    packed_gas(256, 0.3).run(collisions_per_disc=1)
     return time.perf_counter() - t
 
 

@@ -1,6 +1,14 @@
 """Analysis kept apart from the dynamics: laws to compare with, crater measures."""
 
+import math
+
 import numpy as np
+from scipy import stats
+from scipy.integrate import trapezoid
+
+# Mean of the Kolmogorov distribution (sqrt(pi/2) ln 2): the KS distance of n
+# exact samples from their own law is about this over sqrt(n); the noise floor.
+KS_NOISE = 0.8687
 
 
 def maxwell_cdf(v, mass, kT):
@@ -25,3 +33,20 @@ def maxwell_ks(speeds, mass, kT):
         return float("nan")
     steps = np.arange(1, n + 1) / n
     return float(max((steps - cdf).max(), (cdf - (steps - 1.0 / n)).max()))
+
+
+def speed_kde(speeds, grid):
+    """Gaussian KDE (scipy, Scott's bandwidth) of speeds, with the odd reflection
+    at v = 0: p(v) = v g(v^2) vanishes linearly there, its odd extension is
+    smooth, so kde(v) - kde(-v) has no boundary bias (the plain KDE leaks mass
+    below 0, the even reflection doubles it at 0), and it is never negative."""
+    kde = stats.gaussian_kde(speeds)
+    return kde(grid) - kde(-grid)
+
+
+def kde_deviation(speeds, mass, kT, points=400):
+    """(grid, KDE, Maxwell density, L2 norm of KDE - Maxwell)."""
+    grid = np.linspace(0.0, 4.0 * math.sqrt(kT / mass), points)
+    density = speed_kde(speeds, grid)
+    law = maxwell_pdf(grid, mass, kT)
+    return grid, density, law, float(np.sqrt(trapezoid((density - law) ** 2, grid)))

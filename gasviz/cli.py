@@ -4,6 +4,7 @@ import json
 import os
 import shutil
 import subprocess
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -11,6 +12,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from .presets import PRESETS, QUALITIES, preset_help
 from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
 app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer.",
@@ -18,6 +20,7 @@ app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, re
 console = Console(stderr=True)
 
 RECORDINGS = Path("recordings")
+Quality = Enum("Quality", {q: q for q in QUALITIES}, type=str)
 
 # Options every scene takes.
 N_HELP = "number of discs (for the crater: of the bed)"
@@ -79,9 +82,22 @@ def progress_of(scene):
             f"{left:.0%} of the energy left")
 
 
-def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spawn: bool, box_every: Optional[int]):
+def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
+        spawn: bool, box_every: Optional[int]):
+    """Build the scene from `options` with the quality preset filling every option
+    left at its default, run it, record it, report it."""
     from .record import Recorder  # rerun loads only when something is recorded
 
+    options = {**options, "box_every": box_every}
+    for key, value in PRESETS[scene_class.name][quality.value].items():
+        # By name: typer 0.29 carries its own copy of click's ParameterSource.
+        if ctx.get_parameter_source(key).name == "DEFAULT":
+            options[key] = value
+    box_every = options.pop("box_every")
+    try:
+        scene = scene_class(**options)
+    except ValueError as error:
+        fail(str(error))
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
@@ -102,6 +118,7 @@ def run(scene, save: Optional[Path], no_save: bool, summary: Optional[Path], spa
         except KeyboardInterrupt:
             console.print("Interrupted" + (f"; the recording {path} holds the run so far." if path else "."))
             raise typer.Exit(130) from None
+    result["quality"] = quality.value
     if path is not None:
         result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": result["frames"],
                                "share_of_wall_time": result["recording_time"] / result["wall_time"]}
@@ -158,6 +175,7 @@ MassRatio = Annotated[float, typer.Option(callback=positive, help="mass of the h
 
 @app.command()
 def equilibrium(
+    ctx: typer.Context,
     n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
     seed: Seed = 0,
     radius: Radius = 0.0005,
@@ -166,14 +184,16 @@ def equilibrium(
     collisions: Collisions = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None,
+    quality: Annotated[Quality, typer.Option(help=preset_help("equilibrium"))] = Quality.standard,
 ):
     """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
-    run(EquilibriumScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions),
-        save, no_save, summary, spawn, box_every)
+    run(ctx, EquilibriumScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+                                             collisions=collisions), save, no_save, summary, spawn, box_every)
 
 
 @app.command()
 def mixture(
+    ctx: typer.Context,
     n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
     seed: Seed = 0,
     radius: Radius = 0.0005,
@@ -183,14 +203,17 @@ def mixture(
     collisions: Collisions = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None,
+    quality: Annotated[Quality, typer.Option(help=preset_help("mixture"))] = Quality.standard,
 ):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
-    run(MixtureScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
-                     mass_ratio=mass_ratio), save, no_save, summary, spawn, box_every)
+    run(ctx, MixtureScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+                                         collisions=collisions, mass_ratio=mass_ratio),
+        save, no_save, summary, spawn, box_every)
 
 
 @app.command()
 def dissipation(
+    ctx: typer.Context,
     n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 4000,
     seed: Seed = 0,
     radius: Radius = 0.001,
@@ -202,10 +225,12 @@ def dissipation(
                                             "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None,
+    quality: Annotated[Quality, typer.Option(help=preset_help("dissipation"))] = Quality.standard,
 ):
     """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
-    run(DissipationScene(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0, collisions=collisions,
-                         mass_ratio=mass_ratio, xis=tuple(xi)), save, no_save, summary, spawn, box_every)
+    run(ctx, DissipationScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+                                             collisions=collisions, mass_ratio=mass_ratio, xis=tuple(xi)),
+        save, no_save, summary, spawn, box_every)
 
 
 # The crater scene's options, shared by `crater` and `scan crater`.
@@ -226,6 +251,7 @@ CraterFps = Annotated[float, typer.Option(callback=positive, help="frames per un
 
 @app.command()
 def crater(
+    ctx: typer.Context,
     n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
     seed: Seed = 0,
     packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
@@ -233,10 +259,12 @@ def crater(
     until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
     save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None,
+    quality: Annotated[Quality, typer.Option(help=preset_help("crater"))] = Quality.standard,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
-    run(CraterScene(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
-                    speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold, until=until),
+    run(ctx, CraterScene, quality, dict(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio,
+                                        radius_ratio=radius_ratio, speed=speed, xi=xi, tc=tc,
+                                        energy_left=energy_left, threshold=threshold, until=until),
         save, no_save, summary, spawn, box_every)
 
 
@@ -272,6 +300,29 @@ def figures(
     except (ValueError, OSError) as error:
         fail(str(error))
     console.print(f"figures and tables in {out}/ (captions: {out}/README.md)")
+
+
+@app.command()
+def tradeoff(
+    out: Annotated[Path, typer.Option(help="directory for each knob's CSV (every run), Markdown table (means), "
+                                      "plot (PNG, PDF) and side-car JSON")] = Path("tradeoffs"),
+    quick: Annotated[bool, typer.Option("--quick", help="small sizes and two seeds (about 15 s)")] = False,
+    knob: Annotated[Optional[list[str]], typer.Option(help="measure only this knob (repeatable): gas-size, stop, "
+                                                      "tc, crater-n, recording, engine")] = None,
+    scheduler: Scheduler = None,
+    workers: Annotated[int, typer.Option(min=1, help="local processes; the default 1 keeps the timings "
+                                         "undisturbed")] = 1,
+):
+    """Wall time (and file size) against accuracy for every knob a user can turn."""
+    from .tradeoff import make_tradeoffs
+
+    bar, progress = ensemble_progress("trade-offs")
+    try:
+        with bar:
+            make_tradeoffs(out, quick=quick, knobs=knob, scheduler=scheduler, workers=workers, progress=progress)
+    except (ValueError, OSError) as error:
+        fail(str(error))
+    console.print(f"trade-offs in {out}/ (captions: {out}/README.md)")
 
 
 scan = typer.Typer(help="Parameter scans over seeds.", no_args_is_help=True)

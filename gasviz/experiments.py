@@ -3,35 +3,60 @@ are made of. Each is a module-level function of plain arguments that returns
 plain numbers and arrays, so `ensemble.run_all` can ship it to another process
 or a Dask worker, and the same arguments always give the same result."""
 
+import math
 import time
+from pathlib import Path
 
 import numpy as np
 
 import sim
 
+from .analysis import kde_deviation, maxwell_ks
 from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
 GASES = {"equilibrium": EquilibriumScene, "mixture": MixtureScene}
+WARMUP = 2.0  # collisions per disc run before a throughput is timed
 
 
 def gas_snapshots(scene, seed, snapshots_at, **parameters):
     """The equilibrium or mixture scene (`scene`) from its start through the
     pair collisions per disc listed in `snapshots_at`: the speeds at the start
-    and at each of them (one row per snapshot)."""
+    and at each of them (one row per snapshot), and the wall time from the start
+    to each (simulation only: building the scene is not counted)."""
     if list(snapshots_at) != sorted(snapshots_at) or min(snapshots_at, default=1) <= 0:
         raise ValueError(f"snapshot points must be positive and increasing, got {list(snapshots_at)}")
     built = GASES[scene](seed=seed, **parameters)
     simulation = built.build()
     start = time.perf_counter()
     initial = sim.speeds(simulation.velocities)
-    snapshots = []
+    snapshots, wall_times = [], []
     for collisions in snapshots_at:
         simulation.run(collisions_per_disc=collisions)
         snapshots.append(sim.speeds(simulation.velocities))
+        wall_times.append(time.perf_counter() - start)
     return {"seed": seed, "parameters": built.parameters(), "species": simulation.species,
             "masses": simulation.masses, "kT": simulation.kinetic_energy() / simulation.n,
             "initial": initial, "snapshots": np.array(snapshots), "snapshots_at": list(snapshots_at),
-            "pair_collisions": simulation.pair_collisions, "wall_time": time.perf_counter() - start}
+            "pair_collisions": simulation.pair_collisions, "wall_times": wall_times,
+            "energy_drift": simulation.kinetic_energy() / simulation.initial_kinetic_energy - 1.0}
+
+
+def maxwell_distances(seed, snapshots_at, pooled=False, **parameters):
+    """The equilibrium scene's distance from Maxwell-Boltzmann (at kT = E/N) at
+    each snapshot: the KS distance and the KDE's L2 deviation of that snapshot,
+    and with `pooled` of all snapshots so far together; and the wall time to it."""
+    run = gas_snapshots("equilibrium", seed, snapshots_at, **parameters)
+    mass, kT = run["masses"][0], run["kT"]
+    rows = []
+    for k, (collisions, wall) in enumerate(zip(snapshots_at, run["wall_times"])):
+        row = {"seed": seed, "n": len(run["initial"]), "collisions_per_disc": collisions, "snapshots": k + 1,
+               "wall_time": wall, "ks": maxwell_ks(run["snapshots"][k], mass, kT),
+               "kde_l2": kde_deviation(run["snapshots"][k], mass, kT)[3]}
+        if pooled:
+            together = run["snapshots"][: k + 1].ravel()
+            row.update(pooled_ks=maxwell_ks(together, mass, kT), pooled_kde_l2=kde_deviation(together, mass, kT)[3])
+        rows.append(row)
+    return rows
 
 
 def cooling_series(seed, xi, **parameters):
@@ -64,27 +89,82 @@ def crater(seed, snapshot_times=(), **parameters):
             "events": summary["events"], "simulated_time": summary["simulated_time"],
             "energy_fraction": summary["energy"]["fraction"], "stop_reason": summary["stop_reason"],
             "wall_time": summary["wall_time"], "snapshots": scene.snapshots,
-            "radii": scene.radii}
+            "radii": scene.radii, "energy_curve": np.array(scene.energy_curve)}
+
+
+def crater_recorded(seed, fps, box_every=None, **parameters):
+    """The crater scene recorded at `fps` frames per unit time (the discs every
+    `box_every`-th): wall time, the recorder's part of it, the file's size, the
+    crater, and the recorded energy curve (time, kinetic energy) per frame."""
+    import tempfile
+
+    from .record import Recorder  # rerun loads only here
+
+    scene = SnapshotCrater((), seed=seed, fps=fps, **parameters)
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "crater.rrd"
+        summary = run_scene(scene, Recorder(path, box_every=box_every))
+        size = path.stat().st_size
+    return {"seed": seed, "fps": fps, "box_every": box_every or scene.box_every, "frames": summary["frames"],
+            "wall_time": summary["wall_time"], "recording_time": summary["recording_time"], "bytes": size,
+            "depth": summary["crater"]["depth"], "size": summary["crater"]["size"],
+            "energy_curve": np.array(scene.energy_curve)}
 
 
 class SnapshotCrater(CraterScene):
     """The crater scene, keeping the first frame at or after each of `times`
-    (and the last frame) for pictures."""
+    (and the last frame) for pictures, and the kinetic energy at every frame."""
 
     def __init__(self, times, **parameters):
         super().__init__(**parameters)
         self.times = sorted(times)
         self.snapshots = []
         self.radii = None
+        self.energy_curve = []
 
     def track(self, frame, simulation):
         super().track(frame, simulation)
         if self.radii is None:
             self.radii = simulation.radii
         self.last = frame
+        self.energy_curve.append((frame.time, frame.kinetic_energies.sum()))
         if len(self.snapshots) < len(self.times) and frame.time >= self.times[len(self.snapshots)]:
             self.snapshots.append(self.picture(frame))
 
     def picture(self, frame):
         moved = np.linalg.norm(frame.positions[: self.n] - self.bed, axis=1)
         return {"time": frame.time, "positions": frame.positions, "displacement": moved}
+
+
+def packed_gas(n, packing, seed=0, **engine):
+    """n equal discs (mass 1) at packing fraction `packing` in the unit box: at
+    random up to 0.5, on a triangular lattice above; Gaussian velocities.
+    `engine`: Simulation's engine settings (cell_size, sort_interval)."""
+    radius = math.sqrt(packing / (n * math.pi))
+    place = sim.random_positions if packing <= 0.5 else sim.lattice_positions
+    positions = place(n, radius, seed=seed)
+    velocities = np.random.default_rng(seed + 1).normal(size=(n, 2))
+    return sim.Simulation(positions, velocities, radius, 1.0, **engine)
+
+
+def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interval=None):
+    """A packed gas timed over `collisions` per disc (after WARMUP) with the given
+    engine settings (cell size as a multiple of the disc diameter; events
+    between re-basings): throughput, and what must not change: energy, overlaps,
+    the Maxwell distance."""
+    radius = math.sqrt(packing / (n * math.pi))
+    engine = {"sort_interval": sort_interval}
+    if cell_factor is not None:
+        engine["cell_size"] = cell_factor * 2 * radius
+    simulation = packed_gas(n, packing, seed, **engine)
+    simulation.run(collisions_per_disc=WARMUP)  # loads the kernels and loses the start, as the benchmark does
+    before = simulation.pair_collisions
+    start = time.perf_counter()
+    simulation.run(collisions_per_disc=WARMUP + collisions)
+    wall = time.perf_counter() - start
+    kT = simulation.kinetic_energy() / n
+    return {"seed": seed, "wall_time": wall,
+            "pair_collisions_per_second": (simulation.pair_collisions - before) / wall,
+            "energy_drift": simulation.kinetic_energy() / simulation.initial_kinetic_energy - 1.0,
+            "max_overlap": simulation.max_overlap, "sorts": simulation.sorts,
+            "maxwell_ks": maxwell_ks(sim.speeds(simulation.velocities), 1.0, kT)}

@@ -29,7 +29,7 @@ from scipy import stats  # noqa: E402
 from scipy.integrate import trapezoid  # noqa: E402
 
 from . import experiments  # noqa: E402
-from .analysis import maxwell_cdf, maxwell_ks, maxwell_pdf  # noqa: E402
+from .analysis import kde_deviation, maxwell_cdf, maxwell_ks, maxwell_pdf  # noqa: E402
 from .ensemble import run_all  # noqa: E402
 from .scan import scan_crater, write_scan  # noqa: E402
 
@@ -83,23 +83,6 @@ def write_table(stem, columns, rows):
 
 def _cell(value):
     return f"{value:.6g}" if isinstance(value, float) else str(value)
-
-
-def speed_kde(speeds, grid):
-    """Gaussian KDE (scipy, Scott's bandwidth) of speeds, with the odd reflection
-    at v = 0: p(v) = v g(v^2) vanishes linearly there, its odd extension is
-    smooth, so kde(v) - kde(-v) has no boundary bias (the plain KDE leaks mass
-    below 0, the even reflection doubles it at 0), and it is never negative."""
-    kde = stats.gaussian_kde(speeds)
-    return kde(grid) - kde(-grid)
-
-
-def kde_deviation(speeds, mass, kT, points=400):
-    """(grid, KDE, Maxwell density, L2 norm of KDE - Maxwell)."""
-    grid = np.linspace(0.0, 4.0 * math.sqrt(kT / mass), points)
-    density = speed_kde(speeds, grid)
-    law = maxwell_pdf(grid, mass, kT)
-    return grid, density, law, float(np.sqrt(trapezoid((density - law) ** 2, grid)))
 
 
 def equilibrium(out, sizes, seed=0, **run):

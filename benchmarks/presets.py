@@ -1,0 +1,71 @@
+"""What each `--quality` preset costs and how accurate it is: the figures quoted
+in the presets' help text (gasviz/presets.py) and in docs/tradeoffs.md.
+
+Each point runs the real command (`gasviz <scene> --quality Q --seed S`, with
+its recording, Numba's kernel loading included) for several seeds, one at a
+time, and prints the mean wall time, the recording's size and the error:
+- equilibrium: the KS distance of the final speeds from Maxwell-Boltzmann;
+- mixture: |T(heavy) / T(light) - 1| at the end (theory: 0);
+- dissipation: the spread over seeds (std) of the final T(heavy)/T(light) at xi = 0.8;
+- crater: the spread over seeds (std / mean) of the crater size.
+
+    python benchmarks/presets.py                 # every scene (several minutes)
+    python benchmarks/presets.py --scene crater --seeds 5
+"""
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gasviz.presets import PRESETS, QUALITIES
+
+
+def run(scene, quality, seed, directory):
+    summary, save = Path(directory) / "s.json", Path(directory) / "r.rrd"
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "gasviz", scene, "--quality", quality, "--seed", str(seed),
+                    "--save", str(save), "--summary", str(summary)], check=True, capture_output=True)
+    wall = time.perf_counter() - start
+    return wall, save.stat().st_size, json.loads(summary.read_text())
+
+
+def error(scene, summaries):
+    if scene == "equilibrium":
+        return "KS distance", float(np.mean([s["maxwell_ks"] for s in summaries]))
+    if scene == "mixture":
+        return "|T ratio - 1|", float(np.mean([abs(s["temperature_ratio"] - 1.0) for s in summaries]))
+    if scene == "dissipation":
+        ratios = [s["runs"]["xi_0.8/"]["temperature_ratio"] for s in summaries]
+        return "std of T ratio (xi 0.8)", float(np.std(ratios, ddof=1))
+    sizes = np.array([s["crater"]["size"] for s in summaries], float)
+    return "crater size std/mean", float(sizes.std(ddof=1) / sizes.mean())
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scene", nargs="*", default=list(PRESETS), choices=list(PRESETS))
+    parser.add_argument("--seeds", type=int, default=3, help="runs per point (the spreads need at least 2)")
+    args = parser.parse_args()
+    print(f"{'scene':12} {'quality':9} {'wall s':>7} {'MB':>7}  error")
+    for scene in args.scene:
+        for quality in QUALITIES:
+            walls, sizes, summaries = [], [], []
+            with tempfile.TemporaryDirectory() as directory:
+                for seed in range(args.seeds):
+                    wall, size, summary = run(scene, quality, seed, directory)
+                    walls.append(wall)
+                    sizes.append(size)
+                    summaries.append(summary)
+            name, value = error(scene, summaries)
+            print(f"{scene:12} {quality:9} {np.mean(walls):7.2f} {np.mean(sizes) / 1e6:7.1f}  {name} {value:.3g}",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,315 @@
+"""`gasviz tradeoff`: what each knob costs in wall time (and file size) against
+an error with an exact or theoretical reference, over several seeds.
+
+Knobs (one CSV of runs, one Markdown table of means, one plot of cost against
+error each):
+- gas-size: N and pooled snapshots -> distance from Maxwell (KS, KDE L2).
+- stop: collisions per disc before measuring -> the same distance: when
+  equilibrium is reached (the KS noise floor 0.87/sqrt(N) is the reference).
+- tc: the TC model's t_c -> energy left at a fixed time, events, crater
+  measures, relative to the smallest t_c that finishes.
+- crater-n: bed resolution -> spread of the crater over seeds.
+- recording: frames per unit time and --box-every -> wall time, file size, and
+  the recorded energy curve's interpolation error against a 3 200 fps reference.
+- engine: cell size and re-basing interval -> throughput, with energy, overlaps
+  and the Maxwell distance unchanged.
+Wall times come from one run at a time by default (`workers=1`): runs side by
+side on 2 cores slow each other and would blur the costs.
+"""
+
+import csv
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import experiments
+from .analysis import KS_NOISE
+from .ensemble import run_all
+from .figures import plt, save_figure, write_table
+
+
+@dataclass(frozen=True)
+class Sizes:
+    label: str
+    seeds: int
+    gas_n: tuple  # gas-size
+    stop_n: int
+    stop_at: tuple
+    tc_n: int
+    tcs: tuple
+    tc_until: float
+    crater_n: tuple
+    crater_seeds: int
+    fps: tuple
+    engine_n: int
+
+
+FULL = Sizes("full", 3, (2000, 5000, 20_000, 50_000), 50_000, (0.25, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50),
+             2000, (0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3), 0.25, (500, 1000, 2000, 5000, 10_000), 5,
+             (25, 50, 100, 200, 400, 800), 20_000)
+QUICK = Sizes("quick", 2, (1000, 4000), 4000, (0.5, 2, 5, 10, 20), 500, (1e-7, 1e-6, 1e-5), 0.25, (300, 600), 3,
+              (50, 200), 4000)
+
+GAS_SNAPSHOTS = (20, 25, 30, 35, 40)  # collisions per disc: equilibrated (see `stop`), 5 apart
+REFERENCE_FPS = 3200.0
+
+
+def mean_table(rows, keys, values):
+    """Rows grouped by `keys`: the mean and standard deviation over seeds of each of `values`."""
+    groups = {}
+    for row in rows:
+        groups.setdefault(tuple(row[k] for k in keys), []).append(row)
+    table = []
+    for key, group in groups.items():
+        entry = dict(zip(keys, key), runs=len(group))
+        for v in values:
+            x = np.array([g[v] for g in group], float)
+            entry[v] = float(x.mean())
+            entry[f"{v}_std"] = float(x.std(ddof=1)) if len(x) > 1 else 0.0
+        table.append(entry)
+    return table
+
+
+def write_knob(out, name, rows, table, caption, parameters, plot):
+    """out/name.csv (every run), .md (the means), .json, and the plot (.png, .pdf)."""
+    with open(out / f"{name}-runs.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    columns = list(table[0])
+    write_table(out / name, columns, [[entry[c] for c in columns] for entry in table])
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    plot(ax, table)
+    return save_figure(fig, out / name, caption, parameters)
+
+
+def gas_size(out, sizes, **run):
+    tasks = [dict(seed=seed, n=n, snapshots_at=GAS_SNAPSHOTS, pooled=True)
+             for n in sizes.gas_n for seed in range(sizes.seeds)]
+    rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
+    table = mean_table(rows, ("n", "snapshots"), ("wall_time", "pooled_ks", "pooled_kde_l2"))
+    for entry in table:
+        entry["ks_noise_floor"] = KS_NOISE / np.sqrt(entry["n"] * entry["snapshots"])
+
+    def plot(ax, table):
+        for n in sizes.gas_n:
+            line = [e for e in table if e["n"] == n]
+            ax.errorbar([e["wall_time"] for e in line], [e["pooled_ks"] for e in line],
+                        yerr=[e["pooled_ks_std"] for e in line], fmt="o-", capsize=2, label=f"N = {n}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time to the last snapshot (s)")
+        ax.set_ylabel("KS distance from Maxwell, pooled")
+        ax.legend(fontsize=8, title="1 to 5 snapshots", title_fontsize=8)
+
+    caption = (f"Distance of the pooled speeds from Maxwell-Boltzmann against wall time, for N in {sizes.gas_n} "
+               f"and 1-5 snapshots at {GAS_SNAPSHOTS} collisions per disc; mean ± std over {sizes.seeds} seeds. "
+               f"The equilibrium scene's gas (r = 0.0005, m = 10, v0 = 1).")
+    return write_knob(out, "gas-size", rows, table, caption, {"n": sizes.gas_n, "snapshots_at": GAS_SNAPSHOTS,
+                                                              "seeds": list(range(sizes.seeds))}, plot), table
+
+
+def stop(out, sizes, **run):
+    tasks = [dict(seed=seed, n=sizes.stop_n, snapshots_at=sizes.stop_at) for seed in range(sizes.seeds)]
+    rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
+    table = mean_table(rows, ("collisions_per_disc",), ("wall_time", "ks", "kde_l2"))
+    floor = KS_NOISE / np.sqrt(sizes.stop_n)
+
+    def plot(ax, table):
+        ax.errorbar([e["collisions_per_disc"] for e in table], [e["ks"] for e in table],
+                    yerr=[e["ks_std"] for e in table], fmt="o-", capsize=2, label="KS distance")
+        ax.errorbar([e["collisions_per_disc"] for e in table], [e["kde_l2"] for e in table],
+                    yerr=[e["kde_l2_std"] for e in table], fmt="s-", capsize=2, label="KDE L2 deviation")
+        ax.axhline(floor, color="k", ls="--", lw=0.8, label=f"KS noise floor 0.87/√N = {floor:.2g}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("pair collisions per disc before the snapshot")
+        ax.set_ylabel("distance from Maxwell (one snapshot)")
+        top = ax.secondary_xaxis("top", functions=(lambda c: c * wall_per_collision,
+                                                   lambda w: w / wall_per_collision))
+        top.set_xlabel("wall time (s)")
+        ax.legend(fontsize=8)
+
+    last = table[-1]
+    wall_per_collision = last["wall_time"] / last["collisions_per_disc"]
+    caption = (f"When equilibrium is reached: the distance of one snapshot's speeds from Maxwell against the "
+               f"collisions per disc run before it (N = {sizes.stop_n}, all discs start at one speed), mean ± std "
+               f"over {sizes.seeds} seeds; below the dashed line it is sampling noise.")
+    return write_knob(out, "stop", rows, table, caption, {"n": sizes.stop_n, "stop_at": sizes.stop_at,
+                                                          "seeds": list(range(sizes.seeds))}, plot), table
+
+
+def tc(out, sizes, **run):
+    tasks = [dict(seed=seed, n=sizes.tc_n, tc=t, until=sizes.tc_until) for t in sizes.tcs
+             for seed in range(sizes.seeds)]
+    results = run_all(experiments.crater, tasks, **run)
+    rows = [{"tc": task["tc"], "seed": r["seed"], "finished": r["stop_reason"] == "time",
+             "energy_left": r["energy_fraction"], "events": r["events"], "pair_collisions": r["pair_collisions"],
+             "elastic_share": r["tc_elastic"] / max(r["pair_collisions"], 1), "size": r["size"],
+             "depth": r["depth"], "area": r["area"], "wall_time": r["wall_time"]}
+            for task, r in zip(tasks, results)]
+    # The reference: the smallest t_c at which every seed reaches the stop time
+    # (t_c = 0 may get there for one bed and stall for another).
+    smallest = min(t for t in sizes.tcs if all(row["finished"] for row in rows if row["tc"] == t))
+    reference = {row["seed"]: row for row in rows if row["tc"] == smallest}
+    for row in rows:
+        ref = reference[row["seed"]]
+        row["size_change"] = row["size"] / ref["size"] - 1.0
+        row["energy_left_change"] = row["energy_left"] - ref["energy_left"]
+    table = mean_table(rows, ("tc",), ("finished", "wall_time", "events", "elastic_share", "energy_left",
+                                       "size", "size_change", "depth", "energy_left_change"))
+
+    def plot(ax, table):
+        done = [e for e in table if e["finished"] == 1.0 and e["tc"] > smallest]  # the reference has no change
+        ax.errorbar([e["tc"] for e in done], [abs(e["size_change"]) for e in done],
+                    yerr=[e["size_change_std"] for e in done], fmt="o-", capsize=2, label="|crater size change|")
+        ax.plot([e["tc"] for e in done], [abs(e["energy_left_change"]) for e in done], "s-",
+                label="|energy left change| (fraction of E0)")
+        ax.plot([e["tc"] for e in done], [e["elastic_share"] for e in done], "^-",
+                label="share of collisions made elastic")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("t_c")
+        ax.set_ylabel(f"relative to t_c = {smallest:g}")
+        ax.legend(fontsize=8)
+
+    caption = (f"The TC model's t_c: crater measures and energy left at t = {sizes.tc_until} against t_c, "
+               f"relative to the smallest t_c that finishes ({smallest:g}); {sizes.tc_n} bed discs, "
+               f"{sizes.seeds} seeds (differences taken seed by seed). t_c = 0 stalls (inelastic collapse).")
+    return write_knob(out, "tc", rows, table, caption, {"n": sizes.tc_n, "tcs": sizes.tcs, "until": sizes.tc_until,
+                                                        "seeds": list(range(sizes.seeds))}, plot), table
+
+
+def crater_n(out, sizes, **run):
+    tasks = [dict(seed=seed, n=n) for n in sizes.crater_n for seed in range(sizes.crater_seeds)]
+    results = run_all(experiments.crater, tasks, **run)
+    rows = [{"n": task["n"], "seed": r["seed"], "displaced_fraction": r["size"] / task["n"], "depth": r["depth"],
+             "area": r["area"], "wall_time": r["wall_time"]} for task, r in zip(tasks, results)]
+    table = mean_table(rows, ("n",), ("wall_time", "displaced_fraction", "depth", "area"))
+    for entry in table:
+        for measure in ("displaced_fraction", "depth", "area"):
+            entry[f"{measure}_spread"] = entry[f"{measure}_std"] / entry[measure]
+
+    def plot(ax, table):
+        for measure in ("displaced_fraction", "depth", "area"):
+            ax.plot([e["wall_time"] for e in table], [e[f"{measure}_spread"] for e in table], "o-", label=measure)
+        for e in table:
+            ax.annotate(f"N={e['n']}", (e["wall_time"], e["displaced_fraction_spread"]), fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time per run (s)")
+        ax.set_ylabel("spread over seeds (std / mean)")
+        ax.legend(fontsize=8)
+
+    caption = (f"Bed resolution: the spread of the crater measures over {sizes.crater_seeds} seeds against the wall "
+               f"time of a run, for beds of {sizes.crater_n} discs (the default crater otherwise).")
+    return write_knob(out, "crater-n", rows, table, caption, {"n": sizes.crater_n,
+                                                              "seeds": list(range(sizes.crater_seeds))}, plot), table
+
+
+def curve_error(curve, reference):
+    """RMS gap over time between a recorded energy curve, read by linear
+    interpolation between its frames, and the reference curve of the same run,
+    in units of the initial energy."""
+    t, e = curve[:, 0], curve[:, 1]
+    inside = reference[:, 0] <= t[-1]
+    gap = np.interp(reference[inside, 0], t, e) - reference[inside, 1]
+    return float(np.sqrt(np.mean(gap**2)) / reference[0, 1])
+
+
+def recording(out, sizes, **run):
+    seeds = range(sizes.seeds)
+    references = run_all(experiments.crater, [dict(seed=seed, fps=REFERENCE_FPS) for seed in seeds], **run)
+    tasks = [dict(seed=seed, fps=f, box_every=k) for f in sizes.fps for k in (1, 4) for seed in seeds]
+    results = run_all(experiments.crater_recorded, tasks, **run)
+    rows = [{"fps": r["fps"], "box_every": r["box_every"], "seed": r["seed"], "frames": r["frames"],
+             "wall_time": r["wall_time"], "recording_time": r["recording_time"],
+             "recorder_share": r["recording_time"] / r["wall_time"], "megabytes": r["bytes"] / 1e6,
+             "energy_curve_error": curve_error(r["energy_curve"], references[r["seed"]]["energy_curve"])}
+            for r in results]
+    table = mean_table(rows, ("fps", "box_every"), ("frames", "wall_time", "recorder_share", "megabytes",
+                                                    "energy_curve_error"))
+
+    def plot(ax, table):
+        for k, marker in ((1, "o-"), (4, "s--")):
+            line = [e for e in table if e["box_every"] == k]
+            ax.plot([e["megabytes"] for e in line], [e["energy_curve_error"] for e in line], marker,
+                    label=f"discs every {k} frame{'s' if k > 1 else ''}")
+            for e in line:
+                ax.annotate(f"{e['fps']:g} fps, {e['wall_time']:.2f} s", (e["megabytes"], e["energy_curve_error"]),
+                            fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("recording size (MB)")
+        ax.set_ylabel("energy curve error (RMS, / E0)")
+        ax.legend(fontsize=8)
+
+    caption = (f"Recording resolution (the default crater, recorded): file size and wall time against the error "
+               f"of the recorded energy curve read between frames (RMS over time, against a {REFERENCE_FPS:g} fps run "
+               f"of the same seed); mean over {sizes.seeds} seeds.")
+    return write_knob(out, "recording", rows, table, caption, {"fps": sizes.fps, "box_every": (1, 4),
+                                                               "seeds": list(range(sizes.seeds))}, plot), table
+
+
+def engine(out, sizes, **run):
+    n = sizes.engine_n
+    settings = [("default", None, None)] + [("cell_factor", f, None) for f in (1.0, 1.5, 2.0, 3.0)] + \
+               [("sort_interval", None, k * n) for k in (1, 4, 64)] + [("sort_interval", None, 0)]
+    # Seed by seed through every setting: a slow spell of the machine then hits all settings alike.
+    order = [(setting, seed) for seed in range(sizes.seeds) for setting in settings]
+    tasks = [dict(seed=seed, n=n, packing=0.3, collisions=20, cell_factor=f, sort_interval=s)
+             for (_, f, s), seed in order]
+    results = run_all(experiments.engine_settings, tasks, **{**run, "workers": 1})  # timings: one at a time
+    rows = [{"setting": name, "value": f if name == "cell_factor" else s, "seed": r["seed"],
+             "pair_collisions_per_second": r["pair_collisions_per_second"], "energy_drift": abs(r["energy_drift"]),
+             "max_overlap": r["max_overlap"], "maxwell_ks": r["maxwell_ks"], "sorts": r["sorts"]}
+            for ((name, f, s), _), r in zip(order, results)]
+    for row in rows:
+        row["value"] = "default" if row["value"] is None else row["value"]
+    table = mean_table(rows, ("setting", "value"), ("pair_collisions_per_second", "energy_drift", "max_overlap",
+                                                    "maxwell_ks"))
+
+    def plot(ax, table):
+        for e in table:
+            ax.errorbar(e["pair_collisions_per_second"] / 1e6, e["maxwell_ks"],
+                        xerr=e["pair_collisions_per_second_std"] / 1e6, fmt="o", capsize=2)
+            ax.annotate(f"{e['setting']}={e['value']}", (e["pair_collisions_per_second"] / 1e6, e["maxwell_ks"]),
+                        fontsize=7)
+        ax.axhline(KS_NOISE / np.sqrt(n), color="k", ls="--", lw=0.8, label="KS noise floor")
+        ax.set_xlabel("M pair collisions / s")
+        ax.set_ylabel("KS distance from Maxwell")
+        ax.legend(fontsize=8)
+
+    caption = (f"Engine settings (cell size as a multiple of the disc diameter; events between re-basings, 0: "
+               f"never) against throughput, N = {n}, packing 0.3, timed over 20 collisions per disc, "
+               f"{sizes.seeds} seeds; the accuracy columns (energy drift, deepest overlap, Maxwell distance) "
+               f"must not move.")
+    return write_knob(out, "engine", rows, table, caption, {"n": n, "packing": 0.3,
+                                                            "seeds": list(range(sizes.seeds))}, plot), table
+
+
+KNOBS = {"gas-size": gas_size, "stop": stop, "tc": tc, "crater-n": crater_n, "recording": recording,
+         "engine": engine}
+
+
+def make_tradeoffs(out, quick=False, knobs=None, scheduler=None, workers=1, progress=None):
+    """Every knob's (or those named in `knobs`) CSV, table and plot into `out`; returns the tables."""
+    chosen = knobs or list(KNOBS)
+    unknown = [k for k in chosen if k not in KNOBS]
+    if unknown:
+        raise ValueError(f"unknown knob(s) {unknown}: choose from {', '.join(KNOBS)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    sizes = QUICK if quick else FULL
+    run = {"scheduler": scheduler, "workers": workers, "progress": progress}
+    tables = {"sizes": asdict(sizes)}
+    for name in chosen:
+        _, tables[name] = KNOBS[name](out, sizes, **run)
+    # The index lists every knob measured into `out`, this run's and earlier ones'.
+    captions = [f"- {name}: {json.loads((out / f'{name}.json').read_text())['caption']}"
+                for name in KNOBS if (out / f"{name}.json").exists()]
+    (out / "tables.json").write_text(json.dumps(tables, indent=2, default=str))
+    (out / "README.md").write_text(f"# gasviz trade-offs ({sizes.label} sizes)\n\n" + "\n".join(captions) + "\n")
+    return tables

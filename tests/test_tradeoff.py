@@ -1,0 +1,100 @@
+"""`gasviz tradeoff --quick` and the quality presets."""
+
+import csv
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from gasviz.analysis import KS_NOISE
+from gasviz.cli import app
+from gasviz.presets import PRESETS
+
+runner = CliRunner()
+
+
+def table(out, knob):
+    with open(out / f"{knob}.csv", newline="") as f:
+        return [{k: float(v) if k not in ("setting", "value") else v for k, v in row.items()}
+                for row in csv.DictReader(f)]
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tradeoffs")
+    result = runner.invoke(app, ["tradeoff", "--quick", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_every_knob_writes_runs_table_plot_and_caption(quick):
+    captions = (quick / "README.md").read_text()
+    for knob in ("gas-size", "stop", "tc", "crater-n", "recording", "engine"):
+        for suffix in ("-runs.csv", ".csv", ".md", ".png", ".pdf", ".json"):
+            assert (quick / f"{knob}{suffix}").stat().st_size > 100, (knob, suffix)
+        assert json.loads((quick / f"{knob}.json").read_text())["caption"] in captions
+
+
+def test_the_gas_reaches_maxwell_within_ten_collisions_per_disc(quick):
+    rows = {row["collisions_per_disc"]: row for row in table(quick, "stop")}
+    floor = KS_NOISE / 4000**0.5
+    assert rows[0.5]["ks"] > 20 * floor  # still near the initial delta
+    assert rows[0.5]["ks"] > rows[2]["ks"] > rows[5]["ks"] > rows[10]["ks"]
+    assert rows[10]["ks"] < 2 * floor and rows[20]["ks"] < 2 * floor  # sampling noise only
+
+
+def test_more_discs_and_snapshots_bring_the_speeds_closer_to_maxwell(quick):
+    rows = {(row["n"], row["snapshots"]): row for row in table(quick, "gas-size")}
+    assert rows[4000, 5]["pooled_ks"] < rows[1000, 1]["pooled_ks"]
+    assert rows[4000, 5]["pooled_kde_l2"] < rows[1000, 1]["pooled_kde_l2"]
+    for row in rows.values():  # at equilibrium: within the noise of the samples
+        assert row["pooled_ks"] < 3 * row["ks_noise_floor"]
+
+
+def test_engine_settings_change_the_speed_only(quick):
+    rows = table(quick, "engine")
+    assert len(rows) == 9 and all(row["energy_drift"] < 1e-12 and row["max_overlap"] < 1e-9 for row in rows)
+    ks = [row["maxwell_ks"] for row in rows]
+    assert max(ks) - min(ks) < 0.005  # the same equilibrium, whatever the cells and re-basing
+    assert min(row["pair_collisions_per_second"] for row in rows) > 1e5
+
+
+def test_tc_small_enough_leaves_the_crater_alone(quick):
+    rows = {row["tc"]: row for row in table(quick, "tc")}
+    assert all(row["finished"] == 1.0 for row in rows.values())
+    assert abs(rows[1e-6]["size_change"]) < 0.05 and abs(rows[1e-5]["size_change"]) < 0.05
+    assert rows[1e-7]["size_change"] == 0.0  # the reference itself
+
+
+def test_recording_costs_grow_with_frames_and_the_curve_error_falls(quick):
+    rows = {(row["fps"], row["box_every"]): row for row in table(quick, "recording")}
+    assert rows[200, 1]["megabytes"] > rows[50, 1]["megabytes"] > rows[50, 4]["megabytes"]
+    assert rows[200, 1]["frames"] > 3 * rows[50, 1]["frames"]
+    assert rows[200, 1]["energy_curve_error"] < rows[50, 1]["energy_curve_error"]
+
+
+def test_unknown_knob_is_refused_before_anything_is_written(tmp_path):
+    result = runner.invoke(app, ["tradeoff", "--knob", "colour", "--out", str(tmp_path / "t")])
+    assert result.exit_code == 2 and "colour" in result.output and not (tmp_path / "t").exists()
+
+
+def test_a_preset_fills_the_options_left_at_their_defaults(tmp_path):
+    summary = tmp_path / "s.json"
+    result = runner.invoke(app, ["crater", "--quality", "draft", "--no-save", "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    data = json.loads(summary.read_text())
+    assert data["quality"] == "draft"
+    assert data["parameters"]["n"] == PRESETS["crater"]["draft"]["n"]
+    assert data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"]
+    result = runner.invoke(app, ["crater", "--quality", "draft", "--n", "300", "--no-save", "--summary", str(summary)])
+    data = json.loads(summary.read_text())
+    assert data["parameters"]["n"] == 300 and data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"]
+
+
+def test_every_scene_offers_the_three_presets_with_measured_figures():
+    for scene in ("equilibrium", "mixture", "dissipation", "crater"):
+        result = runner.invoke(app, [scene, "--help"], env={"COLUMNS": "400"})
+        text = " ".join(result.output.split())
+        for quality in ("draft", "standard", "precise"):
+            assert f"{quality}:" in text
+        assert " s," in text  # a wall time is quoted
