@@ -72,6 +72,15 @@ def mean_table(rows, keys, values):
     return table
 
 
+def log_log(ax, xlabel, ylabel):
+    """Both axes logarithmic, labelled, with the legend."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+
+
 def write_knob(out, name, rows, table, caption, parameters, plot):
     """out/name.csv (every run), .md (the means), .json, and the plot (.png, .pdf)."""
     with open(out / f"{name}-runs.csv", "w", newline="") as f:
@@ -97,12 +106,9 @@ def gas_size(out, sizes, **run):
         for n in sizes.gas_n:
             line = [e for e in table if e["n"] == n]
             ax.errorbar([e["wall_time"] for e in line], [e["pooled_ks"] for e in line],
-                        yerr=[e["pooled_ks_std"] for e in line], fmt="o-", capsize=2, label=f"N = {n}")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("wall time to the last snapshot (s)")
-        ax.set_ylabel("KS distance from Maxwell, pooled")
-        ax.legend(fontsize=8, title="1 to 5 snapshots", title_fontsize=8)
+                        yerr=[e["pooled_ks_std"] for e in line], fmt="o-", capsize=2,
+                        label=f"N = {n}, 1-5 snapshots")
+        log_log(ax, "wall time to the last snapshot (s)", "KS distance from Maxwell, pooled")
 
     caption = (f"Distance of the pooled speeds from Maxwell-Boltzmann against wall time, for N in {sizes.gas_n} "
                f"and 1-5 snapshots at {GAS_SNAPSHOTS} collisions per disc; mean ± std over {sizes.seeds} seeds. "
@@ -123,14 +129,10 @@ def stop(out, sizes, **run):
         ax.errorbar([e["collisions_per_disc"] for e in table], [e["kde_l2"] for e in table],
                     yerr=[e["kde_l2_std"] for e in table], fmt="s-", capsize=2, label="KDE L2 deviation")
         ax.axhline(floor, color="k", ls="--", lw=0.8, label=f"KS noise floor 0.87/√N = {floor:.2g}")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("pair collisions per disc before the snapshot")
-        ax.set_ylabel("distance from Maxwell (one snapshot)")
+        log_log(ax, "pair collisions per disc before the snapshot", "distance from Maxwell (one snapshot)")
         top = ax.secondary_xaxis("top", functions=(lambda c: c * wall_per_collision,
                                                    lambda w: w / wall_per_collision))
         top.set_xlabel("wall time (s)")
-        ax.legend(fontsize=8)
 
     last = table[-1]
     wall_per_collision = last["wall_time"] / last["collisions_per_disc"]
@@ -169,11 +171,7 @@ def tc(out, sizes, **run):
                 label="|energy left change| (fraction of E0)")
         ax.plot([e["tc"] for e in done], [e["elastic_share"] for e in done], "^-",
                 label="share of collisions made elastic")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("t_c")
-        ax.set_ylabel(f"relative to t_c = {smallest:g}")
-        ax.legend(fontsize=8)
+        log_log(ax, "t_c", f"relative to t_c = {smallest:g}")
 
     caption = (f"The TC model's t_c: crater measures and energy left at t = {sizes.tc_until} against t_c, "
                f"relative to the smallest t_c that finishes ({smallest:g}); {sizes.tc_n} bed discs, "
@@ -197,11 +195,7 @@ def crater_n(out, sizes, **run):
             ax.plot([e["wall_time"] for e in table], [e[f"{measure}_spread"] for e in table], "o-", label=measure)
         for e in table:
             ax.annotate(f"N={e['n']}", (e["wall_time"], e["displaced_fraction_spread"]), fontsize=7)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("wall time per run (s)")
-        ax.set_ylabel("spread over seeds (std / mean)")
-        ax.legend(fontsize=8)
+        log_log(ax, "wall time per run (s)", "spread over seeds (std / mean)")
 
     caption = (f"Bed resolution: the spread of the crater measures over {sizes.crater_seeds} seeds against the wall "
                f"time of a run, for beds of {sizes.crater_n} discs (the default crater otherwise).")
@@ -240,11 +234,7 @@ def recording(out, sizes, **run):
             for e in line:
                 ax.annotate(f"{e['fps']:g} fps, {e['wall_time']:.2f} s", (e["megabytes"], e["energy_curve_error"]),
                             fontsize=7)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("recording size (MB)")
-        ax.set_ylabel("energy curve error (RMS, / E0)")
-        ax.legend(fontsize=8)
+        log_log(ax, "recording size (MB)", "energy curve error (RMS, / E0)")
 
     caption = (f"Recording resolution (the default crater, recorded): file size and wall time against the error "
                f"of the recorded energy curve read between frames (RMS over time, against a {REFERENCE_FPS:g} fps run "

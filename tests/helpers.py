@@ -1,6 +1,8 @@
 import numpy as np
+from typer.testing import CliRunner
 
 import sim
+from gasviz.cli import app
 
 
 def gas(n, radius, seed=0, masses=1.0, speed=None, region=(0.0, 0.0, 1.0, 1.0), **kwargs):
@@ -13,3 +15,12 @@ def gas(n, radius, seed=0, masses=1.0, speed=None, region=(0.0, 0.0, 1.0, 1.0), 
         angle = rng.uniform(0, 2 * np.pi, n)
         vel = speed * np.column_stack([np.cos(angle), np.sin(angle)])
     return sim.Simulation(pos, vel, radius, masses, **kwargs)
+
+
+def command_output(tmp_path_factory, *args):
+    """Run `gasviz *args --out DIR` into a fresh temporary directory, check it
+    succeeded, and return the directory."""
+    out = tmp_path_factory.mktemp(args[0])
+    result = CliRunner().invoke(app, [*args, "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    return out

@@ -8,6 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from gasviz.cli import app
+
+from .helpers import command_output
 from gasviz.ensemble import run_all
 from gasviz.scan import COLUMNS, scan_crater
 
@@ -21,10 +23,7 @@ def read_csv(path):
 
 @pytest.fixture(scope="module")
 def quick_figures(tmp_path_factory):
-    out = tmp_path_factory.mktemp("figures")
-    result = runner.invoke(app, ["figures", "--quick", "--out", str(out)])
-    assert result.exit_code == 0, result.output
-    return out
+    return command_output(tmp_path_factory, "figures", "--quick")
 
 
 def test_every_figure_comes_with_its_caption_parameters_and_seeds(quick_figures):

@@ -10,6 +10,8 @@ from gasviz.analysis import KS_NOISE
 from gasviz.cli import app
 from gasviz.presets import PRESETS
 
+from .helpers import command_output
+
 runner = CliRunner()
 
 
@@ -21,10 +23,7 @@ def table(out, knob):
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
-    out = tmp_path_factory.mktemp("tradeoffs")
-    result = runner.invoke(app, ["tradeoff", "--quick", "--out", str(out)])
-    assert result.exit_code == 0, result.output
-    return out
+    return command_output(tmp_path_factory, "tradeoff", "--quick")
 
 
 def test_every_knob_writes_runs_table_plot_and_caption(quick):
