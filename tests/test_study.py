@@ -8,10 +8,10 @@ import pytest
 from typer.testing import CliRunner
 
 from gasviz.cli import app
-
-from .helpers import command_output
 from gasviz.ensemble import run_all
 from gasviz.scan import COLUMNS, scan_crater
+
+from .helpers import command_output
 
 runner = CliRunner()
 
