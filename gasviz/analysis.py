@@ -3,8 +3,8 @@
 import math
 
 import numpy as np
-from scipy import stats
-from scipy.integrate import trapezoid
+
+trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy 2 renamed it
 
 # Mean of the Kolmogorov distribution (sqrt(pi/2) ln 2): the KS distance of n
 # exact samples from their own law is about this over sqrt(n); the noise floor.
@@ -40,7 +40,9 @@ def speed_kde(speeds, grid):
     at v = 0: p(v) = v g(v^2) vanishes linearly there, its odd extension is
     smooth, so kde(v) - kde(-v) has no boundary bias (the plain KDE leaks mass
     below 0, the even reflection doubles it at 0), and it is never negative."""
-    kde = stats.gaussian_kde(speeds)
+    from scipy.stats import gaussian_kde  # scipy.stats takes 0.6 s to import: only where a KDE is made
+
+    kde = gaussian_kde(speeds)
     return kde(grid) - kde(-grid)
 
 
@@ -50,3 +52,22 @@ def kde_deviation(speeds, mass, kT, points=400):
     density = speed_kde(speeds, grid)
     law = maxwell_pdf(grid, mass, kT)
     return grid, density, law, float(np.sqrt(trapezoid((density - law) ** 2, grid)))
+
+
+def summarize(rows, keys, values):
+    """Rows (dicts) grouped by the values of `keys`, in order of first appearance:
+    for each group its number of runs and, for each of `values`, the mean, the
+    standard deviation over the runs (ddof 1; nan for a single run: no spread
+    can be told from one) and the standard error of the mean."""
+    groups = {}
+    for row in rows:
+        groups.setdefault(tuple(row[k] for k in keys), []).append(row)
+    table = []
+    for key, group in groups.items():
+        entry = dict(zip(keys, key), runs=len(group))
+        for v in values:
+            x = np.array([g[v] for g in group], float)
+            std = float(x.std(ddof=1)) if len(x) > 1 else math.nan
+            entry.update({v: float(x.mean()), f"{v}_std": std, f"{v}_sem": std / math.sqrt(len(x))})
+        table.append(entry)
+    return table

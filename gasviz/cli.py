@@ -121,6 +121,7 @@ def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool,
     result["quality"] = quality.value
     if path is not None:
         result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": result["frames"],
+                               "box_every": recorder.every,
                                "share_of_wall_time": result["recording_time"] / result["wall_time"]}
     report(result)
     if summary is not None:
@@ -242,8 +243,8 @@ CraterXi = Annotated[float, typer.Option(min=0.0, max=1.0, help="restitution coe
 Tc = Annotated[float, typer.Option(min=0.0, help="TC-model contact duration (0: off; the bed collapses)")]
 EnergyLeft = Annotated[float, typer.Option(callback=open_fraction,
                                            help="stop when this fraction of the initial energy is left")]
-Until = Annotated[Optional[float], typer.Option(callback=positive, help="stop at this simulated time instead "
-                                                "(a scan in xi: default 0.3)")]
+Until = Annotated[Optional[float], typer.Option(callback=positive, help="stop at this simulated time instead of "
+                                                "at energy_left (needed with xi = 1; a scan in xi: default 0.3)")]
 Threshold = Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many radii")]
 CraterFps = Annotated[float, typer.Option(callback=positive, help="frames per unit of simulated time (recorded, "
                                           "and where the projectile's depth is sampled)")]
@@ -274,12 +275,22 @@ Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask schedu
 Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core)")]
 
 
-def ensemble_progress(label):
-    """A progress bar counting finished runs, and the callback that moves it."""
+def run_ensemble(label, out, job):
+    """Make the output directory (a one-line error if it cannot be), then run
+    job(progress) under a bar counting finished runs (each ensemble of the job
+    counts from 0); errors become one-line messages."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        fail(f"--out {out}: {error}")
     bar = Progress(TextColumn(label), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
                    TimeElapsedColumn(), console=console, transient=True)
     task = bar.add_task("runs", total=None)
-    return bar, lambda done, total: bar.update(task, completed=done, total=total)
+    try:
+        with bar:
+            return job(lambda done, total: bar.update(task, completed=done, total=total))
+    except (ValueError, OSError, RuntimeError) as error:  # RuntimeError: Dask asked for but not installed
+        fail(str(error))
 
 
 @app.command()
@@ -293,12 +304,8 @@ def figures(
     """The study's figures and tables: Maxwell, the mixture's Table 1, dissipation, the crater."""
     from .figures import make_figures
 
-    bar, progress = ensemble_progress("figures")
-    try:
-        with bar:
-            make_figures(out, quick=quick, scheduler=scheduler, workers=workers, progress=progress)
-    except (ValueError, OSError) as error:
-        fail(str(error))
+    run_ensemble("figures", out, lambda progress: make_figures(out, quick=quick, scheduler=scheduler, workers=workers,
+                                                               progress=progress))
     console.print(f"figures and tables in {out}/ (captions: {out}/README.md)")
 
 
@@ -309,19 +316,17 @@ def tradeoff(
     quick: Annotated[bool, typer.Option("--quick", help="small sizes and two seeds (about 15 s)")] = False,
     knob: Annotated[Optional[list[str]], typer.Option(help="measure only this knob (repeatable): gas-size, stop, "
                                                       "tc, crater-n, recording, engine")] = None,
-    scheduler: Scheduler = None,
     workers: Annotated[int, typer.Option(min=1, help="local processes; the default 1 keeps the timings "
-                                         "undisturbed")] = 1,
+                                         "undisturbed (no cluster: its timings would measure the cluster)")] = 1,
 ):
     """Wall time (and file size) against accuracy for every knob a user can turn."""
-    from .tradeoff import make_tradeoffs
+    from .tradeoff import KNOBS, make_tradeoffs
 
-    bar, progress = ensemble_progress("trade-offs")
-    try:
-        with bar:
-            make_tradeoffs(out, quick=quick, knobs=knob, scheduler=scheduler, workers=workers, progress=progress)
-    except (ValueError, OSError) as error:
-        fail(str(error))
+    unknown = [k for k in knob or () if k not in KNOBS]
+    if unknown:
+        fail(f"--knob: unknown {', '.join(unknown)}; choose from {', '.join(KNOBS)}")
+    run_ensemble("trade-offs", out, lambda progress: make_tradeoffs(out, quick=quick, knobs=knob, workers=workers,
+                                                                    progress=progress))
     console.print(f"trade-offs in {out}/ (captions: {out}/README.md)")
 
 
@@ -341,6 +346,7 @@ def values_list(text):
 
 @scan.command("crater")
 def scan_crater_command(
+    ctx: typer.Context,
     vary: Annotated[str, typer.Option(help="the projectile parameter to scan: mass, speed, radius (ratios to a "
                                       "bed disc's) or xi")],
     values: Annotated[str, typer.Option(callback=values_list, help="comma-separated values, e.g. 5,10,20")],
@@ -360,22 +366,29 @@ def scan_crater_command(
         fail(f"--vary must be one of {', '.join(PARAMETERS)}, got {vary!r}")
     crater_options = dict(n=n, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio, speed=speed,
                           xi=xi, tc=tc, energy_left=energy_left, until=until, threshold=threshold, fps=fps)
-    bar, progress = ensemble_progress(f"crater scan in {vary}")
-    try:
-        with bar:
-            rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers,
-                                      progress=progress, **crater_options)
-    except (ValueError, OSError) as error:
-        fail(str(error))
-    result = write_scan(rows, fixed, out, vary)
+    if ctx.get_parameter_source(PARAMETERS[vary]).name != "DEFAULT":
+        fail(f"--{PARAMETERS[vary].replace('_', '-')} cannot be given with --vary {vary}: --values sets it")
+
+    def job(progress):
+        rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress,
+                                  **crater_options)
+        return write_scan(rows, fixed, out, vary)
+
+    result = run_ensemble(f"crater scan in {vary}", out, job)
     for entry in result["statistics"]:
-        console.print(f"{vary} = {entry['value']:g}: size {entry['size']['mean']:.1f} ± {entry['size']['std']:.1f}, "
-                      f"depth {entry['depth']['mean']:.3g}, area {entry['area']['mean']:.3g} "
-                      f"({entry['runs']} runs)")
+        size = entry["size"]
+        stalled = f", {entry['stalled']} stalled and left out" if entry["stalled"] else ""
+        if not entry["runs"]:
+            console.print(f"{vary} = {entry['value']:g}: no run finished ({entry['stalled']} stalled)")
+            continue
+        spread = f" ± {size['std']:.1f}" if entry["runs"] > 1 else " (one run: no spread)"
+        console.print(f"{vary} = {entry['value']:g}: size {size['mean']:.1f}{spread}, depth "
+                      f"{entry['depth']['mean']:.3g}, area {entry['area']['mean']:.3g} ({entry['runs']} runs{stalled})")
     fit = result["fits"].get("size")
     if fit:
-        console.print(f"size against {vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g}, "
-                      f"R² {fit['r2']:.3f}, change over the scan {fit['relative_change']:.0%}")
+        r2 = f"R² {fit['r2']:.3f}, " if fit["r2"] is not None else "constant, "
+        change = f"change over the scan {fit['relative_change']:.0%}" if fit["relative_change"] is not None else ""
+        console.print(f"size against {vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g}, {r2}{change}")
     console.print(f"written: {out}/crater-{vary}.csv, .json, .png, .pdf")
 
 

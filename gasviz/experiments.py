@@ -68,7 +68,7 @@ def cooling_series(seed, xi, **parameters):
     labels = simulation.species
     counts = np.bincount(labels, minlength=2)
     times, energies = [], []
-    for frame in simulation.frames(1.0 / scene.fps, **scene.stop):
+    for frame in simulation.frames(1.0 / scene.fps, events=False, **scene.stop):
         by_species = np.bincount(labels, weights=frame.kinetic_energies, minlength=2)
         times.append(frame.time)
         energies.append([by_species.sum() / simulation.n, *(by_species / counts)])
@@ -120,6 +120,7 @@ class SnapshotCrater(CraterScene):
         self.times = sorted(times)
         self.snapshots = []
         self.radii = None
+        self.last = None
         self.energy_curve = []
 
     def track(self, frame, simulation):
@@ -136,11 +137,16 @@ class SnapshotCrater(CraterScene):
         return {"time": frame.time, "positions": frame.positions, "displacement": moved}
 
 
+def packed_radius(n, packing):
+    """Radius of n equal discs filling `packing` of the unit box."""
+    return math.sqrt(packing / (n * math.pi))
+
+
 def packed_gas(n, packing, seed=0, **engine):
     """n equal discs (mass 1) at packing fraction `packing` in the unit box: at
     random up to 0.5, on a triangular lattice above; Gaussian velocities.
     `engine`: Simulation's engine settings (cell_size, sort_interval)."""
-    radius = math.sqrt(packing / (n * math.pi))
+    radius = packed_radius(n, packing)
     place = sim.random_positions if packing <= 0.5 else sim.lattice_positions
     positions = place(n, radius, seed=seed)
     velocities = np.random.default_rng(seed + 1).normal(size=(n, 2))
@@ -152,10 +158,9 @@ def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interva
     engine settings (cell size as a multiple of the disc diameter; events
     between re-basings): throughput, and what must not change: energy, overlaps,
     the Maxwell distance."""
-    radius = math.sqrt(packing / (n * math.pi))
     engine = {"sort_interval": sort_interval}
     if cell_factor is not None:
-        engine["cell_size"] = cell_factor * 2 * radius
+        engine["cell_size"] = cell_factor * 2 * packed_radius(n, packing)
     simulation = packed_gas(n, packing, seed, **engine)
     simulation.run(collisions_per_disc=WARMUP)  # loads the kernels and loses the start, as the benchmark does
     before = simulation.pair_collisions

@@ -13,32 +13,28 @@ CSV), each with its parameters and seeds in a side-car JSON and in the index
    crater against the projectile's mass over seeds.
 """
 
-import csv
 import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.colors import Normalize
+from matplotlib.collections import EllipseCollection
+from scipy import stats
 
-matplotlib.use("Agg")  # files only: no display needed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
-from scipy import stats  # noqa: E402
-from scipy.integrate import trapezoid  # noqa: E402
-
-from . import experiments  # noqa: E402
-from .analysis import kde_deviation, maxwell_cdf, maxwell_ks, maxwell_pdf  # noqa: E402
-from .ensemble import run_all  # noqa: E402
-from .scan import scan_crater, write_scan  # noqa: E402
+from . import experiments
+from .analysis import kde_deviation, maxwell_cdf, maxwell_ks, maxwell_pdf, trapezoid
+from .ensemble import run_all
+from .output import plt, save_figure, write_table
+from .scan import scan_crater, write_scan
 
 # The study's Table 1 (m0 = 10, v0 = 5): mean speed and mean kinetic energy per species.
 STUDY_TABLE1 = {"light": (7.004963, 311.848540), "heavy": (3.512830, 313.151460)}
 
 
 @dataclass(frozen=True)
-class Sizes:
+class FigureSizes:
     """How big each part of the study runs."""
 
     label: str
@@ -53,36 +49,9 @@ class Sizes:
 
 
 # The study's sizes: N = 50 000, 8 seeds for problem 3, 2 000 bed discs.
-FULL = Sizes("full", 50_000, 8, (30, 35, 40, 45, 50), 4000, 8, 2000,
+FULL = FigureSizes("full", 50_000, 8, (30, 35, 40, 45, 50), 4000, 8, 2000,
              (5, 10, 15, 20, 25, 30, 35, 40, 45, 50), 5)
-QUICK = Sizes("quick", 5000, 4, (30, 35, 40, 45, 50), 1000, 3, 500, (10, 25, 40), 2)
-
-
-def save_figure(fig, stem, caption, parameters, dpi=110):
-    """stem.png, stem.pdf and stem.json (caption and parameters)."""
-    stem = Path(stem)
-    fig.savefig(stem.with_suffix(".png"), dpi=dpi)
-    fig.savefig(stem.with_suffix(".pdf"))
-    plt.close(fig)
-    stem.with_suffix(".json").write_text(json.dumps({"caption": caption, "parameters": parameters}, indent=2,
-                                                    default=str))
-    return caption
-
-
-def write_table(stem, columns, rows):
-    """stem.csv and stem.md with the same rows (lists of values)."""
-    stem = Path(stem)
-    with open(stem.with_suffix(".csv"), "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(columns)
-        writer.writerows(rows)
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(_cell(v) for v in row) + " |" for row in rows]
-    stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
-
-
-def _cell(value):
-    return f"{value:.6g}" if isinstance(value, float) else str(value)
+QUICK = FigureSizes("quick", 5000, 4, (30, 35, 40, 45, 50), 1000, 3, 500, (10, 25, 40), 2)
 
 
 def equilibrium(out, sizes, seed=0, **run):
@@ -167,7 +136,7 @@ def mixture(out, sizes, **run):
                               0.5 * masses[name] * (r["snapshots"][:, r["species"] == label] ** 2).mean()]
                              for r in results])
         mean = per_seed.mean(axis=0)
-        error = per_seed.std(axis=0, ddof=1) / math.sqrt(len(results)) if len(results) > 1 else np.zeros(2)
+        error = per_seed.std(axis=0, ddof=1) / math.sqrt(len(results)) if len(results) > 1 else np.full(2, np.nan)
         theory = (math.sqrt(math.pi * kT / (2 * masses[name])), kT)
         study = STUDY_TABLE1[name]
         table[name] = {"mean_speed": (mean[0], error[0], theory[0]), "mean_kinetic_energy": (mean[1], error[1],
@@ -198,7 +167,9 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     curves = {}
     for xi in xis:
         runs = [r for r in results if r["xi"] == xi]
-        frames = min(len(r["time"]) for r in runs)  # the seeds share frame times; keep the common stretch
+        # The seeds share the frame times but stop at their own; keep the frames on the common grid
+        # (each run's last frame is its stop time, off the grid).
+        frames = min(len(r["time"]) for r in runs) - 1
         energy = np.array([r["energy"][:frames] for r in runs])
         ratio = energy[:, :, 2] / energy[:, :, 1]
         curves[xi] = (runs[0]["time"][:frames], energy, ratio)
@@ -207,7 +178,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     for ax, xi in zip(np.atleast_1d(axes), xis):
         t, energy, _ = curves[xi]
         for column, (name, colour) in enumerate((("all", "k"), ("m0", "C0"), (f"{p['mass_ratio']:g} m0", "C1"))):
-            mean, std = energy[:, :, column].mean(axis=0), energy[:, :, column].std(axis=0)
+            mean, std = energy[:, :, column].mean(axis=0), energy[:, :, column].std(axis=0, ddof=1)
             ax.plot(t, mean, color=colour, label=name)
             ax.fill_between(t, mean - std, mean + std, color=colour, alpha=0.25, lw=0)
         ax.set_title(f"ξ = {xi:g}")
@@ -222,7 +193,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     final = {}
     for xi in xis:
         t, _, ratio = curves[xi]
-        mean, std = ratio.mean(axis=0), ratio.std(axis=0)
+        mean, std = ratio.mean(axis=0), ratio.std(axis=0, ddof=1)
         ax.plot(t, mean, label=f"ξ = {xi:g}")
         ax.fill_between(t, mean - std, mean + std, alpha=0.25, lw=0)
         final[xi] = (float(mean[-1]), float(std[-1]))
@@ -233,10 +204,13 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     captions.append(save_figure(fig, out / "temperature-ratio",
                                 f"Temperature of the heavy discs over the light ones' (mean kinetic energies per "
                                 f"disc) against time. {where}.", parameters))
-    write_table(out / "dissipation", ["xi", "final T(heavy)/T(light)", "std over seeds",
-                                      "final energy / initial", "std over seeds"],
-                [[xi, *final[xi], float((curves[xi][1][:, -1, 0] / curves[xi][1][:, 0, 0]).mean()),
-                  float((curves[xi][1][:, -1, 0] / curves[xi][1][:, 0, 0]).std())] for xi in xis])
+    rows = []
+    for xi in xis:
+        t, energy, _ = curves[xi]
+        left = energy[:, -1, 0] / energy[:, 0, 0]
+        rows.append([xi, float(t[-1]), *final[xi], float(left.mean()), float(left.std(ddof=1))])
+    write_table(out / "dissipation", ["xi", "time (last frame all seeds reach)", "T(heavy)/T(light)", "T ratio std",
+                                      "energy / initial", "energy std"], rows)
     return captions, final
 
 
@@ -252,7 +226,7 @@ def crater(out, sizes, **run):
         moved = np.r_[snap["displacement"] / scale, 0.0]
         discs = EllipseCollection(2 * radii, 2 * radii, 0.0, units="xy", offsets=snap["positions"],
                                   offset_transform=ax.transData, array=moved, cmap="viridis",
-                                  norm=matplotlib.colors.Normalize(0, 10))
+                                  norm=Normalize(0, 10))
         ax.add_collection(discs)
         x, y = snap["positions"][-1]
         ax.add_patch(plt.Circle((x, y), radii[-1], fc="C3", ec="k"))

@@ -16,28 +16,29 @@ PRESETS = {
     "equilibrium": {"draft": {"n": 5000, "collisions": 10.0}, "standard": {},
                     "precise": {"n": 200_000, "box_every": 5}},
     "mixture": {"draft": {"n": 5000, "collisions": 10.0}, "standard": {}, "precise": {"n": 200_000, "box_every": 5}},
-    "dissipation": {"draft": {"n": 1000, "collisions": 10.0}, "standard": {}, "precise": {"n": 16_000}},
+    "dissipation": {"draft": {"n": 1000}, "standard": {}, "precise": {"n": 16_000}},
     # The crater's spread over seeds is 3-5 % at any bed size (bed randomness, docs/tradeoffs.md), and
-    # a bigger bed shrinks the projectile with its discs: precise refines what is measured instead.
-    "crater": {"draft": {"n": 1000, "fps": 50.0, "box_every": 4}, "standard": {},
+    # another bed size is another crater (the projectile scales with the bed's discs): the presets
+    # keep the bed and change what is measured.
+    "crater": {"draft": {"fps": 50.0, "box_every": 4}, "standard": {},
                "precise": {"tc": 1e-7, "fps": 800.0}},
 }
 
-# Measured cost and error of each preset (benchmarks/presets.py: wall time of the whole command, about 1.8 s of
+# Measured cost and error of each preset (benchmarks/presets.py: wall time of the whole command, 1.2-1.5 s of
 # which is starting Python and loading the compiled kernels; docs/tradeoffs.md has the rest).
 MEASURED = {
-    "equilibrium": {"draft": "2.1 s, 4 MB, KS distance from Maxwell 0.009",
-                    "standard": "6.1 s, 38 MB, KS 0.0034",
-                    "precise": "18 s, 26 MB, KS 0.0015"},
-    "mixture": {"draft": "2.2 s, |T heavy / T light - 1| 0.016",
-                "standard": "6.0 s, 32 MB, 0.010",
-                "precise": "19 s, 21 MB, 0.008"},
-    "dissipation": {"draft": "2.1 s, 0.9 MB, spread of the final T ratio over seeds 0.09",
-                    "standard": "2.2 s, 2.8 MB, 0.040",
-                    "precise": "3.2 s, 9.4 MB, 0.016"},
-    "crater": {"draft": "1.9 s, 0.1 MB, energy curve between frames off by 1.4 %",
-               "standard": "2.0 s, 0.9 MB, 0.6 %, t_c shifts the crater 0.8 %",
-               "precise": "2.2 s, 2.4 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-4 % in all three"},
+    "equilibrium": {"draft": "2.4 s, 4 MB, KS distance from Maxwell 0.009",
+                    "standard": "6.2 s, 38 MB, KS 0.0034",
+                    "precise": "20 s, 28 MB, KS 0.0015"},
+    "mixture": {"draft": "2.2 s, 4 MB, |T heavy / T light - 1| 0.016",
+                "standard": "7.0 s, 32 MB, 0.010",
+                "precise": "19 s, 23 MB, 0.008"},
+    "dissipation": {"draft": "1.8 s, 1.2 MB, spread of the final T ratio over seeds 0.06",
+                    "standard": "2.0 s, 2.9 MB, 0.040",
+                    "precise": "3.2 s, 9.7 MB, 0.016"},
+    "crater": {"draft": "1.8 s, 0.3 MB, energy curve between frames off by 1.4 %",
+               "standard": "1.9 s, 0.9 MB, 0.6 %, t_c shifts the crater 0.8 %",
+               "precise": "2.3 s, 2.4 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-4 % in all three"},
 }
 
 

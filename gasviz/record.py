@@ -83,9 +83,9 @@ def launch_viewer(port=VIEWER_PORT):
     return f"rerun+http://127.0.0.1:{port}/proxy"
 
 
-def recording_id(scene):
-    """The same scene and parameters give the same recording id."""
-    key = json.dumps({"scene": scene.name, **scene.parameters()}, sort_keys=True)
+def recording_id(scene, box_every):
+    """The same scene, parameters and recording resolution give the same recording id."""
+    key = json.dumps({"scene": scene.name, **scene.parameters(), "box_every": box_every}, sort_keys=True)
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
@@ -123,11 +123,13 @@ class Recorder:
     def begin(self, scene, parts):
         """Open the recording for `scene`, whose parts are (entity prefix, Simulation)."""
         self.scene = scene
+        self.every = self.box_every or scene.box_every
         first = parts[0][1]
         # Histograms only for species with enough discs to make one (not the projectile).
         self.histograms = [(label, name) for label, name in scene.species.items()
                            if (first.species == label).sum() >= MIN_HISTOGRAM]
-        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene), send_properties=False)
+        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, self.every),
+                                      send_properties=False)
         bp = blueprint(scene, [prefix for prefix, _ in parts], [name for _, name in self.histograms])
         # One set of sinks: save() and spawn() each replace the sinks before them.
         sinks = [rr.FileSink(str(self.path))] if self.path is not None else []
@@ -139,9 +141,9 @@ class Recorder:
             for label, name in scene.species.items()]), static=True)
         self.bar_values = BarValues(BINS)
         self.pending = []
+        self.unrecorded = {}  # prefix -> its last frame, if that got no snapshot
         self.flushed = time.perf_counter()
         self.events = scene.records_events
-        self.every = self.box_every or scene.box_every
         self.labels = max(scene.species) + 1
         self.parts = {}
         for prefix, simulation in parts:
@@ -169,6 +171,9 @@ class Recorder:
         labels, _, _ = self.parts[prefix]
         if frame.index % self.every == 0:
             self.snapshot(frame, prefix)
+            self.unrecorded.pop(prefix, None)
+        else:
+            self.unrecorded[prefix] = frame
         energy = np.bincount(labels, weights=frame.kinetic_energies, minlength=self.labels)
         scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
         for label, name in self.scene.species.items():
@@ -177,6 +182,12 @@ class Recorder:
         self.frames += 1
         if time.perf_counter() - self.flushed >= self.flush_seconds:
             self.flush()
+
+    def end_part(self, prefix=""):
+        """A part's run is over: its last frame gets a snapshot even off the box_every grid."""
+        frame = self.unrecorded.pop(prefix, None)
+        if frame is not None:
+            self.snapshot(frame, prefix)
 
     def snapshot(self, frame, prefix):
         """The discs, the collisions since the previous frame (not since the previous

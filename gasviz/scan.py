@@ -8,60 +8,81 @@ hardly falls and the bed boils before it does.
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 
 from . import experiments
+from .analysis import summarize
 from .ensemble import run_all
+from .output import plt, save_figure
+from .scenes import CraterScene
 
 # Scanned name -> CraterScene parameter.
 PARAMETERS = {"mass": "mass_ratio", "speed": "speed", "radius": "radius_ratio", "xi": "xi"}
 XI_SCAN_UNTIL = 0.3  # the default bed (xi = 0.5) is at 10 % of its energy at t = 0.31
 MEASURES = ("size", "depth", "area")
-COLUMNS = ("value", "seed", *MEASURES, "pair_collisions", "tc_elastic", "events", "simulated_time",
+COLUMNS = ("value", "seed", "finished", *MEASURES, "pair_collisions", "tc_elastic", "events", "simulated_time",
            "energy_fraction", "stop_reason", "wall_time")
+FINISHED = ("energy_fraction", "time")  # the crater's own stop rules; a stalled run measured nothing
 
 
 def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
     """One crater run per (value, seed); `crater` holds the other CraterScene
-    parameters. Returns the rows (dicts with COLUMNS) in (value, seed) order,
-    and every parameter the runs shared (the scene's defaults included)."""
+    parameters. Every run's scene is checked before any runs, so a bad value
+    fails at once and says which. Returns the rows (dicts with COLUMNS) in
+    (value, seed) order, and every parameter the runs shared (the scene's
+    defaults included)."""
     if vary not in PARAMETERS:
         raise ValueError(f"cannot scan {vary!r}: choose one of {', '.join(PARAMETERS)}")
+    values = list(values)
     if not values:
         raise ValueError("give at least one value to scan")
+    repeated = sorted({v for v in values if values.count(v) > 1})
+    if repeated:
+        raise ValueError(f"values repeat: {repeated} (each value already runs every seed)")
     if seeds < 1:
         raise ValueError(f"seeds must be at least 1, got {seeds}")
     if vary == "xi" and crater.get("until") is None:
         crater["until"] = XI_SCAN_UNTIL
-    tasks = [{**crater, PARAMETERS[vary]: value, "seed": seed} for value in values for seed in range(seeds)]
+    name = PARAMETERS[vary]
+    for value in values:
+        try:
+            CraterScene(**{**crater, name: value})
+        except ValueError as error:
+            raise ValueError(f"{vary} = {value:g}: {error}") from None
+    tasks = [{**crater, name: value, "seed": seed} for value in values for seed in range(seeds)]
     results = run_all(experiments.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
-    rows = [{"value": task[PARAMETERS[vary]], **{c: result[c] for c in COLUMNS[1:]}}
-            for task, result in zip(tasks, results)]
-    fixed = {k: v for k, v in results[0]["parameters"].items() if k not in (PARAMETERS[vary], "seed")}
+    rows = [{"value": task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
+             **{c: result[c] for c in COLUMNS[3:]}} for task, result in zip(tasks, results)]
+    fixed = {k: v for k, v in results[0]["parameters"].items() if k not in (name, "seed")}
     return rows, fixed
 
 
 def statistics(rows):
-    """Per scanned value: runs, and mean, standard deviation and standard error of each measure."""
+    """Per scanned value, over the runs that finished: their number, how many
+    stalled, and each measure's mean, standard deviation and standard error."""
+    finished = [row for row in rows if row["finished"]]
+    table = {entry["value"]: entry for entry in summarize(finished, ("value",), MEASURES)}
     out = []
     for value in dict.fromkeys(row["value"] for row in rows):
-        group = [row for row in rows if row["value"] == value]
-        entry = {"value": value, "runs": len(group)}
-        for measure in MEASURES:
-            x = np.array([row[measure] for row in group], float)
-            std = float(x.std(ddof=1)) if len(x) > 1 else 0.0
-            entry[measure] = {"mean": float(x.mean()), "std": std, "sem": std / np.sqrt(len(x))}
-        out.append(entry)
+        entry = table.get(value, {"value": value, "runs": 0})
+        out.append({"value": value, "runs": entry["runs"],
+                    "stalled": sum(1 for row in rows if row["value"] == value and not row["finished"]),
+                    **{m: {k: entry.get(f"{m}{suffix}", math.nan) for k, suffix in
+                           (("mean", ""), ("std", "_std"), ("sem", "_sem"))} for m in MEASURES}})
     return out
 
 
 def fits(stats):
-    """How each measure follows the scanned value: a straight line (slope,
-    intercept, R^2, weighted by the standard errors) and the exponent of a
-    power law (log-log slope). 'Roughly linear' shows as R^2 near 1 and an
-    exponent near 1; 'independent' as a slope within its error of 0."""
+    """How each measure follows the scanned value (values with finished runs
+    only): a least-squares line (slope and its error, intercept, R^2), the
+    change over the scan relative to the mean, and the exponent of a power
+    law (log-log slope). 'Roughly linear' shows as R^2 near 1 and an exponent
+    near 1; 'independent' as a slope within its error of 0. R^2 is None when
+    the measure does not vary at all."""
+    stats = [s for s in stats if s["runs"]]
     x = np.array([s["value"] for s in stats], float)
     out = {}
     for measure in MEASURES:
@@ -70,11 +91,12 @@ def fits(stats):
             continue
         (slope, intercept), cov = np.polyfit(x, y, 1, cov="unscaled")
         residual = y - (slope * x + intercept)
-        dof = len(x) - 2
-        scale = residual @ residual / dof
-        r2 = 1.0 - (residual @ residual) / max(((y - y.mean()) ** 2).sum(), 1e-300)
+        scale = residual @ residual / (len(x) - 2)
+        spread = ((y - y.mean()) ** 2).sum()
         fit = {"slope": float(slope), "slope_error": float(np.sqrt(cov[0, 0] * scale)),
-               "intercept": float(intercept), "r2": float(r2), "relative_change": float(np.ptp(y) / abs(y.mean()))}
+               "intercept": float(intercept),
+               "r2": float(1.0 - (residual @ residual) / spread) if spread > 0 else None,
+               "relative_change": float(np.ptp(y) / abs(y.mean())) if y.mean() != 0 else None}
         if (x > 0).all() and (y > 0).all():
             fit["power_law_exponent"] = float(np.polyfit(np.log(x), np.log(y), 1)[0])
         out[measure] = fit
@@ -100,26 +122,26 @@ def write_scan(rows, fixed, out, vary):
 
 
 def plot_scan(result, stem):
-    from .figures import plt, save_figure
-
-    stats = result["statistics"]
+    stats = [s for s in result["statistics"] if s["runs"]]
     x = [s["value"] for s in stats]
     fig, axes = plt.subplots(1, len(MEASURES), figsize=(11, 3.4), constrained_layout=True)
     labels = {"size": "displaced bed discs", "depth": "depth", "area": "excavated area"}
     for ax, measure in zip(axes, MEASURES):
-        rows = [(r["value"], r[measure]) for r in result["rows"]]
+        rows = [(r["value"], r[measure]) for r in result["rows"] if r["finished"]]
         ax.plot(*zip(*rows), ".", color="0.7", label="runs")
         ax.errorbar(x, [s[measure]["mean"] for s in stats], yerr=[s[measure]["std"] for s in stats],
                     fmt="o-", capsize=3, label="mean ± std")
         fit = result["fits"].get(measure)
-        if fit:
+        if fit and fit["r2"] is not None:
             ax.set_title(f"R² = {fit['r2']:.3f}" + (f", exponent {fit['power_law_exponent']:.2f}"
                                                      if "power_law_exponent" in fit else ""), fontsize=9)
-        ax.set_xlabel(f"projectile {result['vary']} ({result['parameter']})")
+        ax.set_xlabel("restitution ξ (every collision)" if result["vary"] == "xi" else
+                      f"projectile {result['vary']} ({result['parameter']})")
         ax.set_ylabel(labels[measure])
     axes[0].legend(fontsize=8)
-    runs = stats[0]["runs"]
-    caption = (f"Crater measures against the projectile's {result['vary']}: mean ± standard deviation over "
-               f"{runs} seeds (0-{runs - 1}, the same beds for every value). Fixed: {result['fixed']}.")
-    return save_figure(fig, stem, caption,
-                       {"vary": result["vary"], "fixed": result["fixed"], "seeds": list(range(runs))})
+    seeds = sorted({r["seed"] for r in result["rows"]})
+    stalled = sum(s["stalled"] for s in result["statistics"])
+    caption = (f"Crater measures against {result['parameter']}: mean ± standard deviation over seeds "
+               f"{seeds[0]}-{seeds[-1]} (the same beds for every value)"
+               + (f"; {stalled} stalled runs left out" if stalled else "") + f". Fixed: {result['fixed']}.")
+    return save_figure(fig, stem, caption, {"vary": result["vary"], "fixed": result["fixed"], "seeds": seeds})

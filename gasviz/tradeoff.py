@@ -25,13 +25,15 @@ from pathlib import Path
 import numpy as np
 
 from . import experiments
-from .analysis import KS_NOISE
+from .analysis import KS_NOISE, summarize
 from .ensemble import run_all
-from .figures import plt, save_figure, write_table
+from .output import plt, save_figure, write_table
 
 
 @dataclass(frozen=True)
-class Sizes:
+class TradeoffSizes:
+    """How big each knob's runs are."""
+
     label: str
     seeds: int
     gas_n: tuple  # gas-size
@@ -46,30 +48,15 @@ class Sizes:
     engine_n: int
 
 
-FULL = Sizes("full", 3, (2000, 5000, 20_000, 50_000), 50_000, (0.25, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50),
+FULL = TradeoffSizes("full", 3, (2000, 5000, 20_000, 50_000), 50_000, (0.25, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50),
              2000, (0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3), 0.25, (500, 1000, 2000, 5000, 10_000), 5,
              (25, 50, 100, 200, 400, 800), 20_000)
-QUICK = Sizes("quick", 2, (1000, 4000), 4000, (0.5, 2, 5, 10, 20), 500, (1e-7, 1e-6, 1e-5), 0.25, (300, 600), 3,
+QUICK = TradeoffSizes("quick", 2, (1000, 4000), 4000, (0.5, 2, 5, 10, 20), 500, (1e-7, 1e-6, 1e-5), 0.25, (300, 600), 3,
               (50, 200), 4000)
 
 GAS_SNAPSHOTS = (20, 25, 30, 35, 40)  # collisions per disc: equilibrated (see `stop`), 5 apart
 REFERENCE_FPS = 3200.0
-
-
-def mean_table(rows, keys, values):
-    """Rows grouped by `keys`: the mean and standard deviation over seeds of each of `values`."""
-    groups = {}
-    for row in rows:
-        groups.setdefault(tuple(row[k] for k in keys), []).append(row)
-    table = []
-    for key, group in groups.items():
-        entry = dict(zip(keys, key), runs=len(group))
-        for v in values:
-            x = np.array([g[v] for g in group], float)
-            entry[v] = float(x.mean())
-            entry[f"{v}_std"] = float(x.std(ddof=1)) if len(x) > 1 else 0.0
-        table.append(entry)
-    return table
+BOX_EVERY = (1, 4)  # discs recorded at every frame, or every 4th
 
 
 def log_log(ax, xlabel, ylabel):
@@ -82,7 +69,7 @@ def log_log(ax, xlabel, ylabel):
 
 
 def write_knob(out, name, rows, table, caption, parameters, plot):
-    """out/name.csv (every run), .md (the means), .json, and the plot (.png, .pdf)."""
+    """out/name-runs.csv (every run), name.csv and .md (the means), .json (caption), the plot (.png, .pdf)."""
     with open(out / f"{name}-runs.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -98,7 +85,7 @@ def gas_size(out, sizes, **run):
     tasks = [dict(seed=seed, n=n, snapshots_at=GAS_SNAPSHOTS, pooled=True)
              for n in sizes.gas_n for seed in range(sizes.seeds)]
     rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
-    table = mean_table(rows, ("n", "snapshots"), ("wall_time", "pooled_ks", "pooled_kde_l2"))
+    table = summarize(rows, ("n", "snapshots"), ("wall_time", "pooled_ks", "pooled_kde_l2"))
     for entry in table:
         entry["ks_noise_floor"] = KS_NOISE / np.sqrt(entry["n"] * entry["snapshots"])
 
@@ -112,7 +99,7 @@ def gas_size(out, sizes, **run):
 
     caption = (f"Distance of the pooled speeds from Maxwell-Boltzmann against wall time, for N in {sizes.gas_n} "
                f"and 1-5 snapshots at {GAS_SNAPSHOTS} collisions per disc; mean ± std over {sizes.seeds} seeds. "
-               f"The equilibrium scene's gas (r = 0.0005, m = 10, v0 = 1).")
+               f"The equilibrium scene's gas, its other parameters at their defaults.")
     return write_knob(out, "gas-size", rows, table, caption, {"n": sizes.gas_n, "snapshots_at": GAS_SNAPSHOTS,
                                                               "seeds": list(range(sizes.seeds))}, plot), table
 
@@ -120,7 +107,7 @@ def gas_size(out, sizes, **run):
 def stop(out, sizes, **run):
     tasks = [dict(seed=seed, n=sizes.stop_n, snapshots_at=sizes.stop_at) for seed in range(sizes.seeds)]
     rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
-    table = mean_table(rows, ("collisions_per_disc",), ("wall_time", "ks", "kde_l2"))
+    table = summarize(rows, ("collisions_per_disc",), ("wall_time", "ks", "kde_l2"))
     floor = KS_NOISE / np.sqrt(sizes.stop_n)
 
     def plot(ax, table):
@@ -154,13 +141,16 @@ def tc(out, sizes, **run):
             for task, r in zip(tasks, results)]
     # The reference: the smallest t_c at which every seed reaches the stop time
     # (t_c = 0 may get there for one bed and stall for another).
-    smallest = min(t for t in sizes.tcs if all(row["finished"] for row in rows if row["tc"] == t))
+    finishing = [t for t in sizes.tcs if all(row["finished"] for row in rows if row["tc"] == t)]
+    if not finishing:
+        raise ValueError(f"no t_c of {sizes.tcs} reached t = {sizes.tc_until} for every seed")
+    smallest = min(finishing)
     reference = {row["seed"]: row for row in rows if row["tc"] == smallest}
     for row in rows:
         ref = reference[row["seed"]]
         row["size_change"] = row["size"] / ref["size"] - 1.0
         row["energy_left_change"] = row["energy_left"] - ref["energy_left"]
-    table = mean_table(rows, ("tc",), ("finished", "wall_time", "events", "elastic_share", "energy_left",
+    table = summarize(rows, ("tc",), ("finished", "wall_time", "events", "elastic_share", "energy_left",
                                        "size", "size_change", "depth", "energy_left_change"))
 
     def plot(ax, table):
@@ -185,7 +175,7 @@ def crater_n(out, sizes, **run):
     results = run_all(experiments.crater, tasks, **run)
     rows = [{"n": task["n"], "seed": r["seed"], "displaced_fraction": r["size"] / task["n"], "depth": r["depth"],
              "area": r["area"], "wall_time": r["wall_time"]} for task, r in zip(tasks, results)]
-    table = mean_table(rows, ("n",), ("wall_time", "displaced_fraction", "depth", "area"))
+    table = summarize(rows, ("n",), ("wall_time", "displaced_fraction", "depth", "area"))
     for entry in table:
         for measure in ("displaced_fraction", "depth", "area"):
             entry[f"{measure}_spread"] = entry[f"{measure}_std"] / entry[measure]
@@ -216,18 +206,18 @@ def curve_error(curve, reference):
 def recording(out, sizes, **run):
     seeds = range(sizes.seeds)
     references = run_all(experiments.crater, [dict(seed=seed, fps=REFERENCE_FPS) for seed in seeds], **run)
-    tasks = [dict(seed=seed, fps=f, box_every=k) for f in sizes.fps for k in (1, 4) for seed in seeds]
+    tasks = [dict(seed=seed, fps=f, box_every=k) for f in sizes.fps for k in BOX_EVERY for seed in seeds]
     results = run_all(experiments.crater_recorded, tasks, **run)
     rows = [{"fps": r["fps"], "box_every": r["box_every"], "seed": r["seed"], "frames": r["frames"],
              "wall_time": r["wall_time"], "recording_time": r["recording_time"],
              "recorder_share": r["recording_time"] / r["wall_time"], "megabytes": r["bytes"] / 1e6,
              "energy_curve_error": curve_error(r["energy_curve"], references[r["seed"]]["energy_curve"])}
             for r in results]
-    table = mean_table(rows, ("fps", "box_every"), ("frames", "wall_time", "recorder_share", "megabytes",
+    table = summarize(rows, ("fps", "box_every"), ("frames", "wall_time", "recorder_share", "megabytes",
                                                     "energy_curve_error"))
 
     def plot(ax, table):
-        for k, marker in ((1, "o-"), (4, "s--")):
+        for k, marker in zip(BOX_EVERY, ("o-", "s--")):
             line = [e for e in table if e["box_every"] == k]
             ax.plot([e["megabytes"] for e in line], [e["energy_curve_error"] for e in line], marker,
                     label=f"discs every {k} frame{'s' if k > 1 else ''}")
@@ -239,7 +229,7 @@ def recording(out, sizes, **run):
     caption = (f"Recording resolution (the default crater, recorded): file size and wall time against the error "
                f"of the recorded energy curve read between frames (RMS over time, against a {REFERENCE_FPS:g} fps run "
                f"of the same seed); mean over {sizes.seeds} seeds.")
-    return write_knob(out, "recording", rows, table, caption, {"fps": sizes.fps, "box_every": (1, 4),
+    return write_knob(out, "recording", rows, table, caption, {"fps": sizes.fps, "box_every": BOX_EVERY,
                                                                "seeds": list(range(sizes.seeds))}, plot), table
 
 
@@ -258,7 +248,7 @@ def engine(out, sizes, **run):
             for ((name, f, s), _), r in zip(order, results)]
     for row in rows:
         row["value"] = "default" if row["value"] is None else row["value"]
-    table = mean_table(rows, ("setting", "value"), ("pair_collisions_per_second", "energy_drift", "max_overlap",
+    table = summarize(rows, ("setting", "value"), ("pair_collisions_per_second", "energy_drift", "max_overlap",
                                                     "maxwell_ks"))
 
     def plot(ax, table):

@@ -11,6 +11,7 @@ Hot kernels take the arrays they need as arguments: in Numba, every read of a
 named tuple's field costs a reference-count update, far more than the physics.
 """
 
+import mmap
 from collections import namedtuple
 
 import numpy as np
@@ -97,11 +98,28 @@ def empty_log(capacity):
     return np.empty((capacity, 4)), np.empty((capacity, 3), np.int64)
 
 
+HUGE_PAGE = 2 << 20
+
+
 def records(n, dtype):
-    """n zeroed records of `dtype`, each within one 64-byte cache line."""
-    raw = np.zeros(n * dtype.itemsize + 64, np.uint8)
-    skip = -raw.ctypes.data % 64
-    return raw[skip: skip + n * dtype.itemsize].view(dtype)
+    """n zeroed records of `dtype`, each within one 64-byte cache line.
+
+    Arrays of a huge page or more are mapped on their own and offered huge
+    pages: the event loop reads discs all over memory, and with 4 kB pages
+    nearly every such read also misses the TLB (at N = 10^6 the state spans
+    50 000 pages; in 2 MB pages, 100)."""
+    size = n * dtype.itemsize
+    if size < HUGE_PAGE or not hasattr(mmap, "MADV_HUGEPAGE"):
+        raw = np.zeros(size + 64, np.uint8)
+        skip = -raw.ctypes.data % 64
+        return raw[skip: skip + size].view(dtype)
+    # Private (shared anonymous memory gets no huge pages), zeroed, with room to
+    # start on a huge-page boundary.
+    region = mmap.mmap(-1, size + HUGE_PAGE, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    raw = np.frombuffer(region, np.uint8)
+    skip = -raw.ctypes.data % HUGE_PAGE
+    region.madvise(mmap.MADV_HUGEPAGE, skip, size)
+    return raw[skip: skip + size].view(dtype)
 
 
 def allocate(n, ncells):
@@ -114,11 +132,13 @@ def allocate(n, ncells):
     event["partner"] = -1
     tree_t = records(tree_size, np.dtype(np.float64))
     tree_t[:] = np.inf
+    head = records(ncells, np.dtype(np.int64))
+    head[:] = -1
     return State(
         disc=disc,
         event=event,
-        body=np.zeros((n, 2)),
-        head=np.full(ncells, -1, np.int64),
+        body=records(2 * n, np.dtype(np.float64)).reshape(n, 2),
+        head=head,
         tree_t=tree_t,
         tree_i=records(tree_size, np.dtype(np.int64)),
         tree_off=tree_off,

@@ -128,21 +128,35 @@ def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tm
     paths = RrdReader(str(save)).store().schema().entity_paths()
     for prefix in ("/xi_1", "/xi_0.8"):
         assert f"{prefix}/box/discs" in paths and f"{prefix}/energy/heavy" in paths
-    # The energies at every frame, the boxes at every 5th (frames 0, 5, ...); the
-    # temperature ratio starts at 4 x the light discs' (all start at one speed)
-    # and ends where the summary says.
+    # The energies at every frame, the boxes at every 5th (frames 0, 5, ...) and
+    # at the last; the temperature ratio starts at 4 x the light discs' (all
+    # start at one speed) and ends where the summary says.
     frames = lossy["frames"]
     assert len(column(save, "/xi_0.8/energy/total", "Scalars:scalars")) == frames
-    assert len(column(save, "/xi_0.8/box/discs", "Points2D:positions")) == -(-frames // 5)
+    assert len(column(save, "/xi_0.8/box/discs", "Points2D:positions")) == -(-frames // 5) + ((frames - 1) % 5 > 0)
     ratio = column(save, "/xi_0.8/temperature/heavy_over_light", "Scalars:scalars")
     assert ratio[0][0] == pytest.approx(4.0) and ratio[-1][0] == pytest.approx(lossy["temperature_ratio"])
 
 
-def test_box_every_thins_the_snapshots_but_not_the_scalars(tmp_path):
+def test_box_every_thins_the_snapshots_but_not_the_scalars_and_keeps_the_end(tmp_path):
+    from gasviz.record import Recorder
+    from gasviz.scenes import CraterScene, run_scene
+
     save, summary = crater(tmp_path, "--box-every", "3")
     frames = summary["frames"]
-    assert len(column(save, "/box/discs", "Points2D:positions")) == -(-frames // 3)
+    assert summary["recording"]["box_every"] == 3
+    assert len(column(save, "/box/discs", "Points2D:positions")) == -(-frames // 3) + ((frames - 1) % 3 > 0)
     assert len(column(save, "/energy/total", "Scalars:scalars")) == frames
+    # The final crater is in the recording whatever the frame count.
+    class Keep(CraterScene):
+        def track(self, frame, simulation):
+            super().track(frame, simulation)
+            self.last = frame.positions
+
+    scene = Keep(n=400)
+    run_scene(scene, Recorder(tmp_path / "again.rrd", box_every=7))
+    last = np.array(column(tmp_path / "again.rrd", "/box/discs", "Points2D:positions")[-1])
+    assert np.allclose(last, scene.last, rtol=0, atol=1e-6)
 
 
 def test_recorded_positions_are_the_engines(tmp_path):

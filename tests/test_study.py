@@ -4,6 +4,7 @@ on local processes and on a Dask cluster."""
 import csv
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -33,8 +34,10 @@ def test_every_figure_comes_with_its_caption_parameters_and_seeds(quick_figures)
             assert (quick_figures / f"{name}{suffix}").stat().st_size > 1000
         side = json.loads((quick_figures / f"{name}.json").read_text())
         assert side["caption"] in (quick_figures / "README.md").read_text()
-        parameters = side.get("parameters", side.get("fixed"))
-        assert parameters and "seed" in json.dumps(side)
+        if name == "crater-mass":  # the scan's JSON: fixed parameters, and a seed in every row
+            assert side["fixed"]["n"] == 500 and {row["seed"] for row in side["rows"]} == {0, 1}
+            continue
+        assert "seed" in side["parameters"] or "seeds" in side["parameters"], name
 
 
 def test_table1_matches_kinetic_theory_within_its_errors(quick_figures):
@@ -61,11 +64,11 @@ def test_equilibrium_numbers_say_maxwell(quick_figures):
 
 def test_dissipation_breaks_equipartition_only_when_inelastic(quick_figures):
     rows = {float(r["xi"]): r for r in read_csv(quick_figures / "dissipation.csv")}
-    ratio = {xi: float(r["final T(heavy)/T(light)"]) for xi, r in rows.items()}
+    ratio = {xi: float(r["T(heavy)/T(light)"]) for xi, r in rows.items()}
     assert ratio[1.0] == pytest.approx(1.0, abs=0.1)
     assert ratio[0.8] > ratio[0.9] > 1.1
-    assert float(rows[1.0]["final energy / initial"]) == pytest.approx(1.0, rel=1e-12)
-    assert float(rows[0.8]["final energy / initial"]) < float(rows[0.9]["final energy / initial"]) < 0.5
+    assert float(rows[1.0]["energy / initial"]) == pytest.approx(1.0, rel=1e-12)
+    assert float(rows[0.8]["energy / initial"]) < float(rows[0.9]["energy / initial"]) < 0.5
 
 
 def test_crater_scan_in_xi_stops_at_one_time_and_writes_its_files(tmp_path):
@@ -130,3 +133,37 @@ def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
     result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
                                  "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:1" in result.output
+
+
+def scan_rows(values, sizes, finished=None):
+    return [dict(value=v, seed=k, finished=True if finished is None else finished[i], size=s, depth=0.1 * s,
+                 area=0.01 * s) for i, (v, k, s) in enumerate(zip(values, range(len(values)), sizes))]
+
+
+def test_scan_statistics_leave_out_stalled_runs_and_fits_find_a_line():
+    from gasviz.scan import fits, statistics
+
+    rows = scan_rows([1, 1, 2, 2, 3, 3, 3], [10, 12, 20, 22, 30, 32, 999], finished=[True] * 6 + [False])
+    stats = statistics(rows)
+    assert [(s["value"], s["runs"], s["stalled"]) for s in stats] == [(1, 2, 0), (2, 2, 0), (3, 2, 1)]
+    assert stats[2]["size"]["mean"] == 31.0  # the stalled 999 is not in it
+    fit = fits(stats)["size"]
+    assert fit["slope"] == pytest.approx(10.0) and fit["r2"] == pytest.approx(1.0)
+    assert fit["power_law_exponent"] == pytest.approx(np.polyfit(np.log([1, 2, 3]), np.log([11, 21, 31]), 1)[0])
+
+
+def test_a_measure_that_does_not_vary_has_no_r2():
+    from gasviz.scan import fits, statistics
+
+    fit = fits(statistics(scan_rows([1, 2, 3], [50, 50, 50])))["size"]
+    assert fit["r2"] is None and fit["slope"] == pytest.approx(0.0, abs=1e-12) and fit["relative_change"] == 0.0
+
+
+def test_a_bad_scan_value_fails_before_any_run_and_names_it(tmp_path):
+    result = runner.invoke(app, ["scan", "crater", "--vary", "speed", "--values", "2,-5", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "speed = -5" in result.output and "positive" in result.output
+    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "5,5", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "repeat" in result.output
+    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--mass-ratio", "3", "--values", "5"])
+    assert result.exit_code == 2 and "--mass-ratio" in result.output
+    assert not list(tmp_path.iterdir())  # nothing was written

@@ -62,7 +62,9 @@ def test_tc_small_enough_leaves_the_crater_alone(quick):
     rows = {row["tc"]: row for row in table(quick, "tc")}
     assert all(row["finished"] == 1.0 for row in rows.values())
     assert abs(rows[1e-6]["size_change"]) < 0.05 and abs(rows[1e-5]["size_change"]) < 0.05
-    assert rows[1e-7]["size_change"] == 0.0  # the reference itself
+    # Energy left at the stop time: the model's elastic collisions keep a little more of it.
+    assert abs(rows[1e-6]["energy_left_change"]) < 0.02 and abs(rows[1e-5]["energy_left_change"]) < 0.03
+    assert rows[1e-5]["elastic_share"] > rows[1e-6]["elastic_share"] > rows[1e-7]["elastic_share"] > 0
 
 
 def test_recording_costs_grow_with_frames_and_the_curve_error_falls(quick):
@@ -83,17 +85,33 @@ def test_a_preset_fills_the_options_left_at_their_defaults(tmp_path):
     assert result.exit_code == 0, result.output
     data = json.loads(summary.read_text())
     assert data["quality"] == "draft"
-    assert data["parameters"]["n"] == PRESETS["crater"]["draft"]["n"]
-    assert data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"]
-    result = runner.invoke(app, ["crater", "--quality", "draft", "--n", "300", "--no-save", "--summary", str(summary)])
+    assert data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"] != 200.0
+    result = runner.invoke(app, ["crater", "--quality", "draft", "--fps", "80", "--save", str(tmp_path / "c.rrd"),
+                                 "--summary", str(summary)])
     data = json.loads(summary.read_text())
-    assert data["parameters"]["n"] == 300 and data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"]
+    assert data["parameters"]["fps"] == 80.0  # given on the command line: wins over the preset
+    assert data["recording"]["box_every"] == PRESETS["crater"]["draft"]["box_every"]
+    data = json.loads((runner.invoke(app, ["equilibrium", "--quality", "draft", "--no-save", "--summary",
+                                           str(summary)]), summary.read_text())[1])
+    assert data["parameters"]["n"] == PRESETS["equilibrium"]["draft"]["n"] and data["maxwell_ks"] < 0.03
 
 
 def test_every_scene_offers_the_three_presets_with_measured_figures():
+    from gasviz.presets import MEASURED
+
     for scene in ("equilibrium", "mixture", "dissipation", "crater"):
         result = runner.invoke(app, [scene, "--help"], env={"COLUMNS": "400"})
         text = " ".join(result.output.split())
         for quality in ("draft", "standard", "precise"):
-            assert f"{quality}:" in text
-        assert " s," in text  # a wall time is quoted
+            assert f"{quality}:" in text and MEASURED[scene][quality] in text
+            assert MEASURED[scene][quality].split(" s,")[0].replace(".", "").isdigit()  # starts with a wall time
+
+
+def test_summarize_groups_in_order_with_sample_statistics():
+    from gasviz.analysis import summarize
+
+    rows = [dict(k="a", x=1.0), dict(k="b", x=5.0), dict(k="a", x=3.0)]
+    a, b = summarize(rows, ("k",), ("x",))
+    assert (a["k"], a["runs"], a["x"], a["x_std"]) == ("a", 2, 2.0, pytest.approx(2**0.5))  # ddof 1
+    assert a["x_sem"] == pytest.approx(1.0)
+    assert b["runs"] == 1 and b["x"] == 5.0 and b["x_std"] != b["x_std"]  # one run: nan, not 0

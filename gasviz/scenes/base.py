@@ -84,6 +84,8 @@ def run_part(scene, simulation, recorder, prefix, progress):
             t = time.perf_counter()
             recorder.frame(frame, simulation, scene.observe(frame, simulation), prefix)
             recording += time.perf_counter() - t
+    if recorder is not None:
+        recorder.end_part(prefix)
     return frames, recording
 
 

@@ -27,6 +27,28 @@ from .base import Scene
 BED, PROJECTILE = 0, 1
 
 
+def check_parameters(n, fps, packing, mass_ratio, radius_ratio, speed, xi, tc, energy_left, threshold, until):
+    """ValueError naming the first parameter out of its range."""
+    positive = {"fps": fps, "mass_ratio": mass_ratio, "radius_ratio": radius_ratio, "speed": speed}
+    for name, value in positive.items():
+        if not value > 0:
+            raise ValueError(f"{name} must be positive, got {value!r}")
+    if not (isinstance(n, (int, np.integer)) and n >= 1):
+        raise ValueError(f"n must be a positive number of bed discs, got {n!r}")
+    if not 0 < packing <= 0.54:
+        raise ValueError(f"packing must be in (0, 0.54] (random placement jams near 0.547), got {packing!r}")
+    if not 0 <= xi <= 1:
+        raise ValueError(f"xi must be between 0 and 1, got {xi!r}")
+    if not tc >= 0 or not threshold >= 0:
+        raise ValueError(f"tc and threshold must not be negative, got tc = {tc!r}, threshold = {threshold!r}")
+    if not 0 < energy_left < 1:
+        raise ValueError(f"energy_left must be between 0 and 1 (exclusive), got {energy_left!r}")
+    if until is not None and not until > 0:
+        raise ValueError(f"until must be a positive time, got {until!r}")
+    if xi == 1 and until is None:
+        raise ValueError("with xi = 1 the bed never loses energy, so the energy_left stop never comes: give until")
+
+
 class CraterScene(Scene):
     name = "crater"
     species = {BED: "bed", PROJECTILE: "projectile"}
@@ -35,6 +57,8 @@ class CraterScene(Scene):
     def __init__(self, n=2000, seed=0, fps=200.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
                  speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0, until=None):
         super().__init__(n, seed, fps)
+        check_parameters(n=n, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
+                         speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold, until=until)
         self.packing = packing
         self.mass_ratio = mass_ratio
         self.radius_ratio = radius_ratio
@@ -45,19 +69,21 @@ class CraterScene(Scene):
         self.threshold = threshold  # displacement counted, in bed-disc radii
         self.until = until
         self.radius = math.sqrt(packing * 0.5 / (n * math.pi))
+        if radius_ratio * self.radius >= 0.25:
+            raise ValueError(f"the projectile (radius {radius_ratio * self.radius:.3g}) does not fit above the bed; "
+                             f"lower radius_ratio ({radius_ratio:g})")
         self.lowest = np.inf
 
     def parameters(self):
         return {**super().parameters(), "packing": self.packing, "mass_ratio": self.mass_ratio,
                 "radius_ratio": self.radius_ratio, "speed": self.speed, "xi": self.xi, "tc": self.tc,
-                "energy_left": self.energy_left, "threshold": self.threshold, "until": self.until,
+                "energy_left": self.energy_left if self.until is None else None,  # unused with a stop time
+                "threshold": self.threshold, "until": self.until,
                 "bed_radius": self.radius}
 
     def build(self):
         r = self.radius
         rp = self.radius_ratio * r
-        if rp >= 0.25:
-            raise ValueError(f"the projectile (radius {rp:.3g}) does not fit above the bed; lower radius_ratio")
         self.bed = sim.random_positions(self.n, r, region=(0.0, 0.0, 1.0, 0.5), seed=self.seed)
         positions = np.vstack([self.bed, [[0.5, 0.75]]])
         velocities = np.zeros((self.n + 1, 2))
