@@ -272,7 +272,8 @@ def crater(
 # Ensembles: several independent runs, on local processes or a Dask cluster.
 Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask scheduler (tcp://host:8786) to run on; "
                                                   "needs pip install -e .[cluster]. Default: local processes")]
-Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core)")]
+Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core; not used "
+                                                "with --scheduler)")]
 
 
 def run_ensemble(label, out, job):
