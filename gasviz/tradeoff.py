@@ -68,8 +68,9 @@ def log_log(ax, xlabel, ylabel):
     ax.legend(fontsize=8)
 
 
-def write_knob(out, name, rows, table, caption, parameters, plot):
-    """out/name-runs.csv (every run), name.csv and .md (the means), .json (caption), the plot (.png, .pdf)."""
+def write_knob(out, name, rows, table, caption, parameters, seeds, plot):
+    """out/name-runs.csv (every run), name.csv and .md (the means), .json (caption, parameters and the
+    seeds 0 to seeds - 1), the plot (.png, .pdf)."""
     with open(out / f"{name}-runs.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -78,7 +79,7 @@ def write_knob(out, name, rows, table, caption, parameters, plot):
     write_table(out / name, columns, [[entry[c] for c in columns] for entry in table])
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
     plot(ax, table)
-    return save_figure(fig, out / name, caption, parameters)
+    return save_figure(fig, out / name, caption, {**parameters, "seeds": list(range(seeds))})
 
 
 def gas_size(out, sizes, **run):
@@ -100,8 +101,8 @@ def gas_size(out, sizes, **run):
     caption = (f"Distance of the pooled speeds from Maxwell-Boltzmann against wall time, for N in {sizes.gas_n} "
                f"and 1-5 snapshots at {GAS_SNAPSHOTS} collisions per disc; mean ± std over {sizes.seeds} seeds. "
                f"The equilibrium scene's gas, its other parameters at their defaults.")
-    return write_knob(out, "gas-size", rows, table, caption, {"n": sizes.gas_n, "snapshots_at": GAS_SNAPSHOTS,
-                                                              "seeds": list(range(sizes.seeds))}, plot), table
+    parameters = {"n": sizes.gas_n, "snapshots_at": GAS_SNAPSHOTS}
+    return write_knob(out, "gas-size", rows, table, caption, parameters, sizes.seeds, plot), table
 
 
 def stop(out, sizes, **run):
@@ -126,8 +127,8 @@ def stop(out, sizes, **run):
     caption = (f"When equilibrium is reached: the distance of one snapshot's speeds from Maxwell against the "
                f"collisions per disc run before it (N = {sizes.stop_n}, all discs start at one speed), mean ± std "
                f"over {sizes.seeds} seeds; below the dashed line it is sampling noise.")
-    return write_knob(out, "stop", rows, table, caption, {"n": sizes.stop_n, "stop_at": sizes.stop_at,
-                                                          "seeds": list(range(sizes.seeds))}, plot), table
+    parameters = {"n": sizes.stop_n, "stop_at": sizes.stop_at}
+    return write_knob(out, "stop", rows, table, caption, parameters, sizes.seeds, plot), table
 
 
 def tc(out, sizes, **run):
@@ -166,8 +167,8 @@ def tc(out, sizes, **run):
     caption = (f"The TC model's t_c: crater measures and energy left at t = {sizes.tc_until} against t_c, "
                f"relative to the smallest t_c that finishes ({smallest:g}); {sizes.tc_n} bed discs, "
                f"{sizes.seeds} seeds (differences taken seed by seed). t_c = 0 stalls (inelastic collapse).")
-    return write_knob(out, "tc", rows, table, caption, {"n": sizes.tc_n, "tcs": sizes.tcs, "until": sizes.tc_until,
-                                                        "seeds": list(range(sizes.seeds))}, plot), table
+    parameters = {"n": sizes.tc_n, "tcs": sizes.tcs, "until": sizes.tc_until}
+    return write_knob(out, "tc", rows, table, caption, parameters, sizes.seeds, plot), table
 
 
 def crater_n(out, sizes, **run):
@@ -189,8 +190,7 @@ def crater_n(out, sizes, **run):
 
     caption = (f"Bed resolution: the spread of the crater measures over {sizes.crater_seeds} seeds against the wall "
                f"time of a run, for beds of {sizes.crater_n} discs (the default crater otherwise).")
-    return write_knob(out, "crater-n", rows, table, caption, {"n": sizes.crater_n,
-                                                              "seeds": list(range(sizes.crater_seeds))}, plot), table
+    return write_knob(out, "crater-n", rows, table, caption, {"n": sizes.crater_n}, sizes.crater_seeds, plot), table
 
 
 def curve_error(curve, reference):
@@ -229,8 +229,8 @@ def recording(out, sizes, **run):
     caption = (f"Recording resolution (the default crater, recorded): file size and wall time against the error "
                f"of the recorded energy curve read between frames (RMS over time, against a {REFERENCE_FPS:g} fps run "
                f"of the same seed); mean over {sizes.seeds} seeds.")
-    return write_knob(out, "recording", rows, table, caption, {"fps": sizes.fps, "box_every": BOX_EVERY,
-                                                               "seeds": list(range(sizes.seeds))}, plot), table
+    parameters = {"fps": sizes.fps, "box_every": BOX_EVERY}
+    return write_knob(out, "recording", rows, table, caption, parameters, sizes.seeds, plot), table
 
 
 def engine(out, sizes, **run):
@@ -266,8 +266,7 @@ def engine(out, sizes, **run):
                f"never) against throughput, N = {n}, packing 0.3, timed over 20 collisions per disc, "
                f"{sizes.seeds} seeds; the accuracy columns (energy drift, deepest overlap, Maxwell distance) "
                f"must not move.")
-    return write_knob(out, "engine", rows, table, caption, {"n": n, "packing": 0.3,
-                                                            "seeds": list(range(sizes.seeds))}, plot), table
+    return write_knob(out, "engine", rows, table, caption, {"n": n, "packing": 0.3}, sizes.seeds, plot), table
 
 
 KNOBS = {"gas-size": gas_size, "stop": stop, "tc": tc, "crater-n": crater_n, "recording": recording,
