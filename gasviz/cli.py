@@ -10,6 +10,7 @@ from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .presets import PRESETS, QUALITIES, preset_help
@@ -64,7 +65,7 @@ def has_display():
 
 
 def fail(message):
-    console.print(f"[red]Error:[/red] {message}")
+    console.print(f"[red]Error:[/red] {escape(message)}")  # the message's own [brackets] are text, not markup
     raise typer.Exit(2)
 
 
@@ -271,7 +272,7 @@ def crater(
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.
 Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask scheduler (tcp://host:8786) to run on; "
-                                                  "needs pip install -e .[cluster]. Default: local processes")]
+                                                  "needs pip install -e .\\[cluster]. Default: local processes")]
 Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core; not used "
                                                 "with --scheduler)")]
 

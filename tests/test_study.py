@@ -167,3 +167,12 @@ def test_a_bad_scan_value_fails_before_any_run_and_names_it(tmp_path):
     result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--mass-ratio", "3", "--values", "5"])
     assert result.exit_code == 2 and "--mass-ratio" in result.output
     assert not list(tmp_path.iterdir())  # nothing was written
+
+
+def test_a_scheduler_without_dask_installed_says_which_extra_to_install(monkeypatch, tmp_path):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if the cluster extra were not installed
+    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
+                                 "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "pip install -e .[cluster]" in result.output
