@@ -37,6 +37,20 @@ EVENT = np.dtype([
     ("spare", "i8"),    # pads the record to 64 bytes
 ], align=True)
 
+# A disc and its event side by side in one 128-byte block (see allocate), and
+# the two views of such blocks the kernels work on.
+PAIR = np.dtype([("disc", DISC), ("event", EVENT)], align=True)
+
+
+def _within(dtype, offset, itemsize):
+    """`dtype`'s fields, `offset` bytes into records of `itemsize` bytes."""
+    return np.dtype({"names": dtype.names, "formats": [dtype.fields[f][0] for f in dtype.names],
+                     "offsets": [offset + dtype.fields[f][1] for f in dtype.names], "itemsize": itemsize})
+
+
+DISC_IN_PAIR = _within(DISC, PAIR.fields["disc"][1], PAIR.itemsize)
+EVENT_IN_PAIR = _within(EVENT, PAIR.fields["event"][1], PAIR.itemsize)
+
 # Columns of State.body: what only a collision reads.
 M, T_LAST = 0, 1
 
@@ -102,7 +116,8 @@ HUGE_PAGE = 2 << 20
 
 
 def records(n, dtype):
-    """n zeroed records of `dtype`, each within one 64-byte cache line.
+    """n zeroed records of `dtype`, starting on a 128-byte boundary (so each
+    64-byte record sits in one cache line, each 128-byte one in an aligned pair).
 
     Arrays of a huge page or more are mapped on their own and offered huge
     pages: the event loop reads discs all over memory, and with 4 kB pages
@@ -110,8 +125,8 @@ def records(n, dtype):
     50 000 pages; in 2 MB pages, 100)."""
     size = n * dtype.itemsize
     if size < HUGE_PAGE or not hasattr(mmap, "MADV_HUGEPAGE"):
-        raw = np.zeros(size + 64, np.uint8)
-        skip = -raw.ctypes.data % 64
+        raw = np.zeros(size + 128, np.uint8)
+        skip = -raw.ctypes.data % 128  # 128: a disc's and its event's lines make one aligned pair
         return raw[skip: skip + size].view(dtype)
     # Private (shared anonymous memory gets no huge pages), zeroed, with room to
     # start on a huge-page boundary.
@@ -125,9 +140,12 @@ def records(n, dtype):
 def allocate(n, ncells):
     """Arrays for `n` discs and `ncells` cells."""
     tree_off, tree_size = tree_levels(n)
-    disc = records(n, DISC)
+    # A disc's record and its event's share one 128-byte block: the memory
+    # system fetches the two lines of such a block together, so the popped
+    # disc's event and its disc record cost one miss.
+    pair = records(n, PAIR)
+    disc, event = pair.view(DISC_IN_PAIR), pair.view(EVENT_IN_PAIR)
     disc["next"] = -1
-    event = records(n, EVENT)
     event["t"] = event["t_cross"] = np.inf
     event["partner"] = -1
     tree_t = records(tree_size, np.dtype(np.float64))
@@ -152,5 +170,5 @@ def allocate(n, ncells):
 
 
 def nbytes(state):
-    """Memory held by the state's arrays."""
-    return sum(a.nbytes for a in state)
+    """Memory held by the state's arrays (disc and event views of one block counted once)."""
+    return sum(a.nbytes for a in state) - state.event.nbytes // 2 - state.disc.nbytes // 2
