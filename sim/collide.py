@@ -8,7 +8,7 @@ import math
 
 from .jit import inline_kernel
 from .state import (
-    C_TC, K_KE, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, M, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, T_LAST, WALL_LEFT,
+    C_TC, K_KE, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, T_LAST, WALL_LEFT,
     WALL_RIGHT, WALL_TOP,
 )
 
@@ -39,7 +39,7 @@ def restitution(body, fpar, counts, xi, now, i, j):
 
 
 @inline_kernel
-def collide_pair(disc, body, fpar, counts, clock, i, j, now):
+def collide_pair(disc, event, body, fpar, counts, clock, i, j, now):
     """Apply the pair law to discs i and j, both at `now` and touching.
     Returns the contact point and the size of the normal impulse.
 
@@ -54,8 +54,8 @@ def collide_pair(disc, body, fpar, counts, clock, i, j, now):
     approach = dx * (b.vx - a.vx) + dy * (b.vy - a.vy)
     dist2 = dx * dx + dy * dy
     xi = restitution(body, fpar, counts, fpar[P_XI], now, i, j)
-    mi = body[i, M]
-    mj = body[j, M]
+    mi = event[i].m
+    mj = event[j].m
     f = (1.0 + xi) * approach / (dist2 * (mi + mj))
     ke_before = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
     a.vx += f * mj * dx
@@ -75,13 +75,13 @@ def collide_pair(disc, body, fpar, counts, clock, i, j, now):
 
 
 @inline_kernel
-def collide_wall(disc, body, fpar, counts, clock, i, wall, now):
+def collide_wall(disc, event, body, fpar, counts, clock, i, wall, now):
     """Apply the exercise's wall law to disc i, at `now` and touching `wall`:
     the normal component is reversed and both are scaled by xi.
     Returns the contact point and the normal impulse given to the wall."""
     xi = restitution(body, fpar, counts, fpar[P_XI_WALL], now, i, -1)
     d = disc[i]
-    m = body[i, M]
+    m = event[i].m
     vx = d.vx
     vy = d.vy
     ke_before = 0.5 * m * (vx * vx + vy * vy)

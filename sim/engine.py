@@ -167,7 +167,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
                 predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
                 continue
             advance_disc(disc, j, t)
-            contact = collide_pair(disc, body, fpar, counts, clock, i, j, t)
+            contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
             kind = LOG_PAIR
             n_pair += 1
             disc[i].counter += 1
@@ -176,7 +176,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t, j)
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t, i)
         elif e.kind == EV_WALL:
-            contact = collide_wall(disc, body, fpar, counts, clock, i, j, t)
+            contact = collide_wall(disc, event, body, fpar, counts, clock, i, j, t)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1

@@ -19,7 +19,7 @@ from .placement import overlapping_pairs
 from .rebase import rebase_and_sort
 from .state import (
     C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SORTS, C_STALE, C_TC, C_WALL, F_IMPULSE, F_PX, F_PY, F_TIME, G_I,
-    G_J, G_KIND, K_BASE, K_KE, K_NOW, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, LOG_PAIR, LOG_WALL, M, P_CELL_H,
+    G_J, G_KIND, K_BASE, K_KE, K_NOW, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, LOG_PAIR, LOG_WALL, P_CELL_H,
     P_CELL_W, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, Q_NCX, Q_NCY, Q_SORT_INTERVAL, T_LAST, allocate, empty_log,
     nbytes,
 )
@@ -237,7 +237,7 @@ class Simulation:
         st.disc["x"], st.disc["y"] = positions.T
         st.disc["vx"], st.disc["vy"] = velocities.T
         st.disc["r"] = radii
-        st.body[:, M] = masses
+        st.event["m"] = masses
         st.body[:, T_LAST] = -np.inf
         st.species[:] = species
         st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
@@ -297,7 +297,7 @@ class Simulation:
 
     @property
     def masses(self):
-        return self._external(self._st.body[:, M].copy())
+        return self._external(self._st.event["m"].copy())
 
     @property
     def species(self):

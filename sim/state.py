@@ -34,7 +34,7 @@ EVENT = np.dtype([
     ("count", "i8"),    # partner's counter when the event was predicted
     ("side", "i8"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
     ("cell", "i8"),     # the cell the disc is listed in
-    ("spare", "i8"),    # pads the record to 64 bytes
+    ("m", "f8"),        # mass: a collision reads it, in the block it already fetched
 ], align=True)
 
 # A disc and its event side by side in one 128-byte block (see allocate), and
@@ -51,8 +51,8 @@ def _within(dtype, offset, itemsize):
 DISC_IN_PAIR = _within(DISC, PAIR.fields["disc"][1], PAIR.itemsize)
 EVENT_IN_PAIR = _within(EVENT, PAIR.fields["event"][1], PAIR.itemsize)
 
-# Columns of State.body: what only a collision reads.
-M, T_LAST = 0, 1
+# Columns of State.body: what only the TC model reads.
+T_LAST = 0
 
 # What a disc's scheduled event (event["kind"]) is; a cell crossing is kept apart.
 EV_NONE, EV_PAIR, EV_WALL = 0, 1, 2
@@ -155,7 +155,7 @@ def allocate(n, ncells):
     return State(
         disc=disc,
         event=event,
-        body=records(2 * n, np.dtype(np.float64)).reshape(n, 2),
+        body=records(n, np.dtype(np.float64)).reshape(n, 1),
         head=head,
         tree_t=tree_t,
         tree_i=records(tree_size, np.dtype(np.int64)),
