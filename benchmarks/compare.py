@@ -20,18 +20,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# One timed point, run inside a checkout: the gas of benchmarks/engine.py, warmed up,
-# then the best of `repeat` stretches (printed as pair collisions per second).
+# One timed point, run inside a checkout (its `sim` comes first on the path, and
+# gasviz.experiments builds the same gas on it as benchmarks/engine.py does):
+# warmed up, then the best of 3 stretches, printed as pair collisions per second.
 POINT = """
 import sys, time
-import numpy as np
 sys.path.insert(0, ".")
 import sim
+from gasviz.experiments import packed_gas
 assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-radius = (eta / (n * np.pi)) ** 0.5
-place = sim.random_positions if eta <= 0.5 else sim.lattice_positions
-s = sim.Simulation(place(n, radius, seed=0), np.random.default_rng(1).normal(size=(n, 2)), radius, 1.0)
+s = packed_gas(n, eta, 0)
 s.run(collisions_per_disc=2)
 best = 0.0
 for k in range(3):

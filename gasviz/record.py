@@ -165,10 +165,10 @@ class Recorder:
                     if "abscissa" in str(batch.component_descriptor())]
         for _, name in self.histograms:
             self.rec.log(f"{prefix}speed/{name}", abscissa, static=True)
-        self.parts[prefix] = (simulation.species, simulation.masses, edges)
+        self.parts[prefix] = (simulation.species, edges)
 
     def frame(self, frame, simulation, observed, prefix=""):
-        labels, _, _ = self.parts[prefix]
+        labels, _ = self.parts[prefix]
         if frame.index % self.every == 0:
             self.snapshot(frame, prefix)
             self.unrecorded.pop(prefix, None)
@@ -193,7 +193,7 @@ class Recorder:
         """The discs, the collisions since the previous frame (not since the previous
         snapshot), and the speed histograms."""
         rec = self.rec
-        labels, _, edges = self.parts[prefix]
+        labels, edges = self.parts[prefix]
         rec.set_time("frame", sequence=frame.index)
         rec.set_time("sim_time", duration=frame.time)
         rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(positions=frame.positions))
