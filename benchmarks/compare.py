@@ -20,10 +20,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# One timed point, run inside a checkout (its `sim` comes first on the path, and
+# A worker, run inside a checkout (its `sim` comes first on the path, and
 # gasviz.experiments builds the same gas on it as benchmarks/engine.py does):
-# warmed up, then the best of 3 stretches, printed as pair collisions per second.
-POINT = """
+# it builds and warms up the gas once, then for every line read from stdin
+# runs one more stretch and prints its pair collisions per second of wall time.
+WORKER = """
 import sys, time
 sys.path.insert(0, ".")
 import sim
@@ -32,12 +33,11 @@ assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 s = packed_gas(n, eta, 0)
 s.run(collisions_per_disc=2)
-best = 0.0
-for k in range(3):
+print("ready", flush=True)
+for line in sys.stdin:
     p0, t = s.pair_collisions, time.perf_counter()
-    s.run(collisions_per_disc=2 + per * (k + 1))
-    best = max(best, (s.pair_collisions - p0) / (time.perf_counter() - t))
-print(best)
+    s.run(collisions_per_disc=s.collisions_per_disc + per)
+    print((s.pair_collisions - p0) / (time.perf_counter() - t), flush=True)
 """
 
 
@@ -54,10 +54,22 @@ def checkout(revision, into):
     return target
 
 
-def rate(directory, n, eta, per):
-    done = subprocess.run([sys.executable, "-c", POINT, str(directory), str(n), str(eta), str(per)], cwd=directory,
-                          check=True, capture_output=True, text=True)
-    return float(done.stdout.split()[-1])
+class Worker:
+    """One revision's gas, built once, timed one stretch at a time on request."""
+
+    def __init__(self, directory, n, eta, per):
+        self.process = subprocess.Popen([sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per)],
+                                        cwd=directory, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        assert self.process.stdout.readline().strip() == "ready"
+
+    def stretch(self):
+        self.process.stdin.write("\n")
+        self.process.stdin.flush()
+        return float(self.process.stdout.readline())
+
+    def close(self):
+        self.process.stdin.close()
+        self.process.wait()
 
 
 def main():
@@ -66,23 +78,26 @@ def main():
     parser.add_argument("b", help="git revision, or WORKTREE")
     parser.add_argument("--n", type=int, default=50_000)
     parser.add_argument("--eta", type=float, default=0.3)
-    parser.add_argument("--per-disc", type=float, default=3.0, help="collisions per disc per timed stretch")
-    parser.add_argument("--rounds", type=int, default=6, help="pairs of runs (half in each order)")
+    parser.add_argument("--per-disc", type=float, default=1.0, help="collisions per disc per timed stretch")
+    parser.add_argument("--rounds", type=int, default=20, help="pairs of stretches (half in each order)")
+    parser.add_argument("--verbose", action="store_true", help="print every pair")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
-        dirs = {args.a: checkout(args.a, scratch), args.b: checkout(args.b, scratch)}
-        for revision, directory in dirs.items():  # compile each once, untimed
-            rate(directory, 256, 0.3, 0.5)
+        workers = {revision: Worker(checkout(revision, scratch), args.n, args.eta, args.per_disc)
+                   for revision in (args.a, args.b)}
         ratios = []
         for k in range(args.rounds):
             order = (args.a, args.b) if k % 2 == 0 else (args.b, args.a)
-            got = {revision: rate(dirs[revision], args.n, args.eta, args.per_disc) for revision in order}
+            got = {revision: workers[revision].stretch() for revision in order}
             ratios.append(got[args.b] / got[args.a])
-            print(f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
-                  f"collisions/s  ratio {ratios[-1]:.3f}", flush=True)
+            if args.verbose:
+                print(f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
+                      f"collisions/s  ratio {ratios[-1]:.3f}", flush=True)
+        for worker in workers.values():
+            worker.close()
+    quartiles = statistics.quantiles(ratios, n=4)
     print(f"N = {args.n}, packing {args.eta}: {args.b} / {args.a} median {statistics.median(ratios):.3f} "
-          f"(from {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} pairs)")
-
+          f"(quartiles {quartiles[0]:.3f} to {quartiles[2]:.3f} over {len(ratios)} pairs)")
 
 if __name__ == "__main__":
     main()

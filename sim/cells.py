@@ -9,7 +9,7 @@ linked through disc["next"]; a disc's label is event["cell"].
 
 import numpy as np
 
-from .jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel, prefetch
 from .state import P_CELL_H, P_CELL_W, Q_NCX, Q_NCY
 
 
@@ -100,3 +100,13 @@ def cross_time(disc, event, fpar, ipar, i):
             side = 2
     # Round-off can leave the centre a hair past the side it is heading for.
     return d.t + max(best, 0.0), side
+
+
+@inline_kernel
+def prefetch_cells(head, ipar, c):
+    """Prefetch the list heads of the 3 x 3 cells around cell c (three rows;
+    a prefetch past either end of the table has no effect)."""
+    ncx = ipar[Q_NCX]
+    for row in (c - ncx, c, c + ncx):
+        prefetch(head, row - 1)
+        prefetch(head, row + 1)

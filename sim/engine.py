@@ -8,11 +8,11 @@ counter has moved on; the disc is then predicted afresh.
 
 import numpy as np
 
-from .cells import cell_insert, cell_remove, cells_build, cross_time
+from .cells import cell_insert, cell_remove, cells_build, cross_time, prefetch_cells
 from .collide import advance_disc, collide_pair, collide_wall
 from .jit import inline_kernel, kernel, unowned
 from .predict import nearest_pair, on_ring, predict, wall_time
-from .queue import queue_build, queue_update
+from .queue import prefetch_path, queue_build, queue_update
 from .state import (
     C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SINCE_SORT, C_STALE, C_WALL, C_WINDOW, EV_PAIR, EV_WALL, F_IMPULSE,
     F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_NCX,
@@ -155,6 +155,9 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             clock[K_WINDOW] = absolute
             window = 0
         e = event[i]
+        # Whatever the event, disc i's neighbourhood is scanned and its leaf updated.
+        prefetch_cells(head, ipar, e.cell)
+        prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:
             n_cross += 1
             cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
@@ -166,6 +169,8 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
                 n_stale += 1
                 predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
                 continue
+            prefetch_cells(head, ipar, event[j].cell)
+            prefetch_path(tree_t, tree_i, tree_off, j)
             advance_disc(disc, j, t)
             contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
             kind = LOG_PAIR

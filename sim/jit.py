@@ -5,6 +5,7 @@ raising), so that the predictions can be written without branches. Compiled
 code is cached on disk: only the first run pays for compilation.
 """
 
+from llvmlite import ir
 from numba import carray, njit, types
 from numba.extending import intrinsic
 
@@ -33,3 +34,25 @@ def unowned(array):
     keeps the array itself alive for as long as the view is used.
     """
     return carray(_pointer_to(array.ctypes.data, array), array.shape)
+
+
+@intrinsic
+def prefetch(typingctx, array, index):
+    """Ask the memory system for the cache line of array[index], without waiting.
+
+    At large N the event loop waits on memory: each event happens at a random
+    place, so the records it reads are cold, and each read it has to wait for
+    before it knows the next address costs a full miss. Prefetching what an
+    event will need as soon as its address is known lets those misses overlap.
+    """
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        byte = ir.IntType(8).as_pointer()
+        int32 = ir.IntType(32)
+        fn = builder.module.declare_intrinsic(
+            "llvm.prefetch", [byte], ir.FunctionType(ir.VoidType(), [byte, int32, int32, int32]))
+        # Read access, keep in all cache levels, data cache.
+        builder.call(fn, [builder.bitcast(builder.gep(data, [args[1]]), byte), int32(0), int32(3), int32(1)])
+        return context.get_dummy_value()
+
+    return types.void(array, types.intp), codegen

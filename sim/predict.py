@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .cells import cross_time
-from .jit import inline_kernel
+from .jit import inline_kernel, prefetch
 from .queue import queue_update
 from .state import EV_NONE, EV_PAIR, EV_WALL, P_LX, P_LY, Q_NCX, Q_NCY, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
 
@@ -84,6 +84,9 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     ncy = ipar[Q_NCY]
     best = limit
     partner = -1
+    for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
+        for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
+            prefetch(disc, head[cy * ncx + cx])
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
             j = head[cy * ncx + cx]

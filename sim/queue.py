@@ -14,7 +14,7 @@ Ties go to the lower disc index, which keeps simultaneous events in a fixed orde
 
 import numpy as np
 
-from .jit import inline_kernel, kernel
+from .jit import inline_kernel, kernel, prefetch
 
 FAN = 8
 SHIFT = 3  # log2(FAN)
@@ -81,3 +81,16 @@ def queue_update(tree_t, tree_i, tree_off, i, t):
             return
         tree_t[node] = wt
         tree_i[node] = wi
+
+
+@inline_kernel
+def prefetch_path(tree_t, tree_i, tree_off, i):
+    """Prefetch the nodes that updating disc i's leaf may visit: their
+    addresses follow from i alone, so the walk up need not wait level by level."""
+    level = tree_off.shape[0] - 1
+    pos = i
+    while level > 0:
+        prefetch(tree_t, tree_off[level] + pos)
+        prefetch(tree_i, tree_off[level] + pos)
+        pos >>= SHIFT
+        level -= 1
