@@ -84,6 +84,9 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     ncy = ipar[Q_NCY]
     best = limit
     partner = -1
+    # Ask for each cell's first disc before scanning: walking the lists would
+    # otherwise wait for one cold record after another (an empty cell's -1
+    # prefetches a line that is never read, harmlessly).
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
             prefetch(disc, head[cy * ncx + cx])
