@@ -10,13 +10,13 @@ import numpy as np
 
 from .cells import cell_insert, cell_remove, cells_build, cross_time, prefetch_cells
 from .collide import advance_disc, collide_pair, collide_wall
-from .jit import inline_kernel, kernel, unowned
+from .jit import inline_kernel, kernel, prefetch, unowned
 from .predict import nearest_pair, on_ring, predict, wall_time
-from .queue import prefetch_path, queue_build, queue_update
+from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
     C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SINCE_SORT, C_STALE, C_WALL, C_WINDOW, EV_PAIR, EV_WALL, F_IMPULSE,
-    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_NCX,
-    Q_SORT_INTERVAL,
+    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_LOOKAHEAD,
+    Q_NCX, Q_SORT_INTERVAL,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
@@ -93,6 +93,17 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
 
 
 @inline_kernel
+def prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, k):
+    """Prefetch what disc k's scheduled event will read: its partner (a wall
+    id or -1 prefetches a line never read, harmlessly), the cells around it
+    and its path in the tree. k's own records must be in cache or on their way."""
+    e = event[k]
+    prefetch(disc, e.partner)
+    prefetch_cells(head, ipar, e.cell)
+    prefetch_path(tree_t, tree_i, tree_off, k)
+
+
+@inline_kernel
 def log_event(logf, logi, k, t, kind, i, j, contact):
     logf[k, F_TIME] = t
     logf[k, F_PX] = contact[0]
@@ -128,6 +139,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     since_sort = counts[C_SINCE_SORT]
     logged = counts[C_LOGGED]
     window = counts[C_WINDOW]
+    lookahead = ipar[Q_LOOKAHEAD]
     done = 0
     code = STOP_MAX_EVENTS
     while done < max_events:
@@ -143,6 +155,12 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             code = STOP_TIME
             break
         i = tree_i[0]
+        # A two-stage pipeline across events (at large N, where records are
+        # cold): fetch the likely next event's records now, and halfway through
+        # this event what that one will read.
+        after = runner_up(tree_t, tree_i, tree_off, lookahead)
+        prefetch(disc, after)
+        prefetch(event, after)
         clock[K_NOW] = t
         done += 1
         since_sort += 1
@@ -160,6 +178,8 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:
             n_cross += 1
+            if after >= 0:
+                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
             continue
         j = e.partner
@@ -167,12 +187,16 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         if e.kind == EV_PAIR:
             if disc[j].counter != e.count:
                 n_stale += 1
+                if after >= 0:
+                    prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
                 predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
                 continue
             prefetch_cells(head, ipar, event[j].cell)
             prefetch_path(tree_t, tree_i, tree_off, j)
             advance_disc(disc, j, t)
             contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
+            if after >= 0:
+                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             kind = LOG_PAIR
             n_pair += 1
             disc[i].counter += 1
@@ -182,6 +206,8 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t, i)
         elif e.kind == EV_WALL:
             contact = collide_wall(disc, event, body, fpar, counts, clock, i, j, t)
+            if after >= 0:
+                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1

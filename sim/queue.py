@@ -94,3 +94,24 @@ def prefetch_path(tree_t, tree_i, tree_off, i):
         prefetch(tree_i, tree_off[level] + pos)
         pos >>= SHIFT
         level -= 1
+
+
+@inline_kernel
+def runner_up(tree_t, tree_i, tree_off, levels):
+    """The disc whose event comes next after the root's, looked for among the
+    siblings of the root's path in the top `levels` levels only (they stay in
+    cache); -1 when levels is 0. A miss can only be a disc in the same
+    bottom subtree as the root's, or one rescheduled before it."""
+    depth = tree_off.shape[0] - 1
+    winner = tree_i[0]
+    best = np.inf
+    second = -1
+    for level in range(1, levels + 1):
+        mine = tree_off[level] + (winner >> (SHIFT * (depth - level)))
+        first = tree_off[level] + (((mine - tree_off[level]) >> SHIFT) << SHIFT)
+        for c in range(first, first + FAN):
+            # Selects, not branches: which sibling wins is unpredictable.
+            t = tree_t[c] if c != mine else np.inf
+            second = tree_i[c] if t < best else second
+            best = min(t, best)
+    return second

@@ -16,12 +16,13 @@ from . import engine
 from .cells import grid_shape
 from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
+from .queue import tree_levels
 from .rebase import rebase_and_sort
 from .state import (
     C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SORTS, C_STALE, C_TC, C_WALL, F_IMPULSE, F_PX, F_PY, F_TIME, G_I,
     G_J, G_KIND, K_BASE, K_KE, K_NOW, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, LOG_PAIR, LOG_WALL, P_CELL_H,
-    P_CELL_W, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, Q_NCX, Q_NCY, Q_SORT_INTERVAL, T_LAST, allocate, empty_log,
-    nbytes,
+    P_CELL_W, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, Q_LOOKAHEAD, Q_NCX, Q_NCY, Q_SORT_INTERVAL, T_LAST, allocate,
+    empty_log, nbytes,
 )
 
 # Events processed per call into Numba: bounds the time between progress
@@ -30,6 +31,13 @@ CHUNK_EVENTS = 1 << 18
 
 # Discs per cell the default cell size aims at (measured best: benchmarks/engine.py).
 CELL_OCCUPANCY = 0.4
+# From how many discs on the engine prefetches the likely next event's records
+# (below, the state stays in cache and the search only costs time: -6 % at
+# N = 50 000, +10 % at 262 144, +20-30 % at 10^6).
+LOOKAHEAD_FROM = 200_000
+# Tree levels searched by default: the next event lies outside them only when it
+# is in the root's own subtree below them, a share 8^-3 of the discs.
+LOOKAHEAD_LEVELS = 3
 
 
 class StopReason(str, Enum):
@@ -218,11 +226,15 @@ class Simulation:
     label per disc. Engine settings: cell_size (default: the largest contact
     distance or the size that holds about 0.4 discs per cell, whichever is larger; never
     below the contact distance) and sort_interval (events between re-basing the
-    clock and renumbering discs in cell order; default 16 N).
-    """
+    clock and renumbering discs in cell order; default 16 N) and lookahead
+    (levels of the event tree searched for the next event, whose records are
+    then prefetched; default: 3 from N = %d on,
+    below which everything is in cache; 0 switches it off).
+    """ % LOOKAHEAD_FROM
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
-                 wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None):
+                 wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None,
+                 lookahead=None):
         positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc = _validated(
             positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species)
         n = len(positions)
@@ -232,6 +244,11 @@ class Simulation:
         sort_interval = int(sort_interval)
         if sort_interval < 0:
             raise ValueError(f"sort_interval must be >= 0 (0: never), got {sort_interval}")
+        depth = len(tree_levels(n)[0]) - 1
+        if lookahead is None:
+            lookahead = min(LOOKAHEAD_LEVELS, depth) if n >= LOOKAHEAD_FROM else 0
+        if not (isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
+            raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         st = allocate(n, ncx * ncy)
         st.disc["x"], st.disc["y"] = positions.T
@@ -242,7 +259,7 @@ class Simulation:
         st.species[:] = species
         st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
             lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy)
-        st.ipar[[Q_NCX, Q_NCY, Q_SORT_INTERVAL]] = (ncx, ncy, sort_interval)
+        st.ipar[[Q_NCX, Q_NCY, Q_SORT_INTERVAL, Q_LOOKAHEAD]] = (ncx, ncy, sort_interval, lookahead)
         st.clock[K_KE] = kinetic_energies(velocities, masses).sum()
         engine.initialize(st)
         self._st = st

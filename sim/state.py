@@ -74,8 +74,9 @@ N_CLOCK = 7
 # Slots of State.fpar (float64) and State.ipar (int64): fixed run parameters.
 P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H = range(7)
 N_FPAR = 7
-Q_NCX, Q_NCY, Q_SORT_INTERVAL = range(3)
-N_IPAR = 3
+# Q_LOOKAHEAD: tree levels searched for the next event to prefetch (0: none).
+Q_NCX, Q_NCY, Q_SORT_INTERVAL, Q_LOOKAHEAD = range(4)
+N_IPAR = 4
 
 # Event kinds in the event log handed to recorders.
 LOG_PAIR, LOG_WALL = 0, 1

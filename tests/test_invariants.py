@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import sim
+from sim.queue import queue_build, runner_up, tree_levels
 
 from .helpers import gas
 
@@ -109,6 +110,26 @@ def test_clock_rebasing_keeps_absolute_time_and_sorting_keeps_caller_order():
     assert np.array_equal(s.radii, ids_radius)
     s.run(until_time=1e6 + 0.5, max_events=2000)
     assert s.time <= 1e6 + 0.5
+
+
+@pytest.mark.parametrize("n", [5, 64, 700, 5000])
+def test_runner_up_is_the_second_earliest_event_when_every_level_is_searched(n):
+    keys = np.random.default_rng(n).exponential(size=n)
+    offsets, size = tree_levels(n)
+    tree_t, tree_i = np.empty(size), np.empty(size, np.int64)
+    queue_build(tree_t, tree_i, offsets, keys)
+    assert tree_i[0] == np.argmin(keys)
+    assert runner_up(tree_t, tree_i, offsets, len(offsets) - 1) == np.argsort(keys)[1]
+    assert runner_up(tree_t, tree_i, offsets, 0) == -1
+
+
+def test_prefetching_the_next_event_leaves_the_trajectory_unchanged():
+    runs = [gas(3000, 0.004, seed=9, lookahead=k) for k in (0, 3)]
+    for s in runs:
+        s.run(collisions_per_disc=20)
+    assert runs[0].events == runs[1].events
+    assert np.array_equal(runs[0].positions, runs[1].positions)
+    assert np.array_equal(runs[0].velocities, runs[1].velocities)
 
 
 @pytest.mark.slow

@@ -30,6 +30,8 @@ def make(**changes):
     (dict(positions=[(0.2, 0.2), (0.2, 0.29)]), r"overlapping pair\(s\) of discs, e.g. \(0, 1\)"),
     (dict(cell_size=0.05), "cell_size must be at least the largest contact distance 0.1"),
     (dict(sort_interval=-1), "sort_interval must be >= 0"),
+    (dict(lookahead=-1), "lookahead must be a whole number of tree levels from 0 to 1, got -1"),
+    (dict(lookahead=2.5), "lookahead must be a whole number of tree levels from 0 to 1, got 2.5"),
 ])
 def test_bad_configuration_is_named(changes, message):
     with pytest.raises(ValueError, match=message):
