@@ -5,12 +5,22 @@ raising), so that the predictions can be written without branches. Compiled
 code is cached on disk: only the first run pays for compilation.
 """
 
+import numpy as np
 from llvmlite import ir
 from numba import carray, njit, types
 from numba.extending import intrinsic
 
 kernel = njit(cache=True, error_model="numpy")
 inline_kernel = njit(cache=True, error_model="numpy", inline="always")
+
+
+@inline_kernel
+def unsigned(index):
+    """`index` (known to be >= 0) as an unsigned integer, for indexing: Numba
+    guards every signed index against wrapping around from the end, which in
+    the event tree's loops cost 40 % of the instructions. Only for indexing:
+    Numba mixes signed and unsigned integers into floats."""
+    return np.uint64(index)
 
 
 @intrinsic

@@ -14,7 +14,7 @@ Ties go to the lower disc index, which keeps simultaneous events in a fixed orde
 
 import numpy as np
 
-from .jit import inline_kernel, kernel, prefetch
+from .jit import inline_kernel, kernel, prefetch, unsigned
 
 FAN = 8
 SHIFT = 3  # log2(FAN)
@@ -41,13 +41,14 @@ def tree_levels(n):
 @inline_kernel
 def _winner(tree_t, tree_i, first):
     """The earliest of the FAN entries from `first` on: (time, disc)."""
-    best = tree_t[first]
+    best = tree_t[unsigned(first)]
     k = first
     for c in range(first + 1, first + FAN):
-        if tree_t[c] < best:
-            best = tree_t[c]
+        t = tree_t[unsigned(c)]
+        if t < best:
+            best = t
             k = c
-    return best, tree_i[k]
+    return best, tree_i[unsigned(k)]
 
 
 @kernel
@@ -70,13 +71,13 @@ def queue_build(tree_t, tree_i, tree_off, keys):
 def queue_update(tree_t, tree_i, tree_off, i, t):
     """Set disc i's event time to t."""
     level = tree_off.shape[0] - 1
-    tree_t[tree_off[level] + i] = t
+    tree_t[unsigned(tree_off[level] + i)] = t
     pos = i
     while level > 0:
         pos >>= SHIFT
         level -= 1
-        wt, wi = _winner(tree_t, tree_i, tree_off[level + 1] + (pos << SHIFT))
-        node = tree_off[level] + pos
+        wt, wi = _winner(tree_t, tree_i, tree_off[unsigned(level + 1)] + (pos << SHIFT))
+        node = unsigned(tree_off[unsigned(level)] + pos)
         if wt == tree_t[node] and wi == tree_i[node]:
             return
         tree_t[node] = wt
