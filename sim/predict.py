@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .cells import cross_time
-from .jit import inline_kernel, prefetch
+from .jit import inline_kernel, prefetch, unsigned
 from .queue import queue_update
 from .state import EV_NONE, EV_PAIR, EV_WALL, P_LX, P_LY, Q_NCX, Q_NCY, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
 
@@ -21,8 +21,8 @@ def pair_time(disc, i, j, now):
     round-off and is approaching gets 0: it collides at once, never skipped.
     Written without branches: a mispredicted branch costs more than the root.
     """
-    a = disc[i]
-    o = disc[j]
+    a = disc[unsigned(i)]
+    o = disc[unsigned(j)]
     ta = now - a.t
     to = now - o.t
     dx = (o.x + o.vx * to) - (a.x + a.vx * ta)
@@ -89,16 +89,16 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     # prefetches a line that is never read, harmlessly).
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
-            prefetch(disc, head[cy * ncx + cx])
+            prefetch(disc, head[unsigned(cy * ncx + cx)])
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
-            j = head[cy * ncx + cx]
+            j = head[unsigned(cy * ncx + cx)]
             while j >= 0:
                 dt = pair_time(disc, i, j, now)
                 if dt < best and j != i and j != exclude:
                     best = dt
                     partner = j
-                j = disc[j].next
+                j = disc[unsigned(j)].next
     return best, partner
 
 
