@@ -95,7 +95,8 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
             j = head[unsigned(cy * ncx + cx)]
             while j >= 0:
                 dt = pair_time(disc, i, j, now)
-                if dt < best and j != i and j != exclude:
+                # Disc i meets itself never: pair_time(i, i) is inf (b = 0).
+                if dt < best and j != exclude:
                     best = dt
                     partner = j
                 j = disc[unsigned(j)].next
