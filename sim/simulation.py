@@ -227,10 +227,11 @@ class Simulation:
     distance or the size that holds about 0.4 discs per cell, whichever is larger; never
     below the contact distance) and sort_interval (events between re-basing the
     clock and renumbering discs in cell order; default 16 N) and lookahead
-    (levels of the event tree searched for the next event, whose records are
-    then prefetched; default: 3 from N = %d on,
-    below which everything is in cache; 0 switches it off).
-    """ % LOOKAHEAD_FROM
+    (levels of the event tree searched for the likely next event, whose
+    records are then prefetched during the current one; default: 3 from
+    N = 200 000 on, below which the records are in cache or near enough;
+    0 switches it off). The settings change the speed, never the trajectory.
+    """
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
                  wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None,
