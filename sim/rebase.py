@@ -6,46 +6,77 @@ runs. Renumbering lists the discs cell by cell, so that neighbours sit close
 in memory. Scheduled events stay valid: their times shift with the clock and
 their partners are renumbered. Done every `sort_interval` events, counted, so
 it never depends on how a run is cut into calls.
+
+One pass in Numba with a counting sort by cell: written with numpy's argsort
+and fancy indexing it took 4-5 % of the run time at every N.
 """
 
 import numpy as np
 
+from .jit import kernel
 from .queue import queue_build
-from .state import C_SINCE_SORT, C_SORTS, EV_PAIR, K_BASE, K_NOW, T_LAST
+from .state import C_SINCE_SORT, C_SORTS, EV_PAIR, K_BASE, K_NOW, PAIR, T_LAST
+
+WORDS = PAIR.itemsize // 8  # a disc's and its event's records, as 8-byte words
+
+
+@kernel
+def _rebase(disc, event, body, now):
+    for i in range(disc.shape[0]):
+        d = disc[i]
+        lag = now - d.t
+        d.x += d.vx * lag
+        d.y += d.vy * lag
+        d.t = 0.0
+        body[i, T_LAST] -= now
+        event[i].t -= now
+        event[i].t_cross -= now
+
+
+@kernel
+def _renumber(disc, event, words, body, ident, species, head):
+    """Reorder discs by cell (stably), relink the cell lists and return each
+    disc's event time for the queue."""
+    n = disc.shape[0]
+    start = np.zeros(head.shape[0] + 1, np.int64)
+    for i in range(n):
+        start[event[i].cell + 1] += 1
+    for c in range(head.shape[0]):
+        start[c + 1] += start[c]
+    new_index = np.empty(n, np.int64)
+    for i in range(n):
+        c = event[i].cell
+        new_index[i] = start[c]
+        start[c] += 1
+    old_words, old_body, old_ident, old_species = words.copy(), body.copy(), ident.copy(), species.copy()
+    for i in range(n):
+        k = new_index[i]
+        words[k, :] = old_words[i, :]
+        body[k, :] = old_body[i, :]
+        ident[k] = old_ident[i]
+        species[k] = old_species[i]
+    head[:] = -1
+    keys = np.empty(n)
+    for k in range(n):
+        e = event[k]
+        if e.kind == EV_PAIR:
+            e.partner = new_index[e.partner]
+        c = e.cell
+        # Discs of a cell are now consecutive: each links to the one after it.
+        disc[k].next = k + 1 if k + 1 < n and event[k + 1].cell == c else -1
+        if k == 0 or event[k - 1].cell != c:
+            head[c] = k
+        keys[k] = min(e.t, e.t_cross)
+    return keys
 
 
 def rebase_and_sort(st):
     now = st.clock[K_NOW]
-    disc, event = st.disc, st.event
-    n = len(disc)
-    lag = now - disc["t"]
-    disc["x"] += disc["vx"] * lag
-    disc["y"] += disc["vy"] * lag
-    disc["t"] = 0.0
-    st.body[:, T_LAST] -= now
-    event["t"] -= now
-    event["t_cross"] -= now
+    _rebase(st.disc, st.event, st.body, now)
     st.clock[K_BASE] += now
     st.clock[K_NOW] = 0.0
-
-    order = np.argsort(event["cell"], kind="stable")
-    new_index = np.empty(n, np.int64)
-    new_index[order] = np.arange(n)
-    for a in (disc, event, st.body, st.ident, st.species):
-        a[:] = a[order]
-    pair = event["kind"] == EV_PAIR
-    event["partner"][pair] = new_index[event["partner"][pair]]
-
-    # Discs of a cell are now consecutive: link each to the one after it.
-    cell = event["cell"]
-    same = cell[1:] == cell[:-1]
-    following = np.arange(1, n)
-    disc["next"] = -1
-    disc["next"][:-1][same] = following[same]
-    st.head[:] = -1
-    first = np.flatnonzero(np.r_[True, ~same]) if n else np.empty(0, np.int64)
-    st.head[cell[first]] = first
-
-    queue_build(st.tree_t, st.tree_i, st.tree_off, np.minimum(event["t"], event["t_cross"]))
+    words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
+    keys = _renumber(st.disc, st.event, words, st.body, st.ident, st.species, st.head)
+    queue_build(st.tree_t, st.tree_i, st.tree_off, keys)
     st.counts[C_SINCE_SORT] = 0
     st.counts[C_SORTS] += 1
