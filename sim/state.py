@@ -87,7 +87,7 @@ State = namedtuple(
         "disc",     # (N,) DISC records
         "event",    # (N,) EVENT records
         "body",     # (N, 2) float64: mass, time of the last collision (TC model)
-        "head",     # (ncells,) int64: first disc in each cell, -1 if empty
+        "head",     # (ncells,) int32: first disc in each cell, -1 if empty (int32: more cells per cache line)
         "tree_t",   # float64: tournament tree of event times (sim.queue)
         "tree_i",   # int64: disc that wins each node of the tree
         "tree_off", # int64: where each level of the tree starts, root first
@@ -151,7 +151,7 @@ def allocate(n, ncells):
     event["partner"] = -1
     tree_t = records(tree_size, np.dtype(np.float64))
     tree_t[:] = np.inf
-    head = records(ncells, np.dtype(np.int64))
+    head = records(ncells, np.dtype(np.int32))
     head[:] = -1
     return State(
         disc=disc,
