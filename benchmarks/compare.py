@@ -3,11 +3,12 @@
 On this shared machine one benchmark point moves by +-20 % from minute to
 minute and by 20-45 % from hour to hour, more than most changes to the engine.
 So compare two git revisions (or a revision and the working tree) the way that
-cancels drift: each in its own checkout, the same point run alternately, each
-order as often as the other, and report the ratio of every adjacent pair and
-their median.
+cancels drift: each in its own checkout and its own process, which builds the
+gas once; then short stretches of the same run, alternately, each order as
+often as the other. Reported: the median ratio of adjacent stretches and its
+quartiles (20-40 pairs resolve about 3 %).
 
-    python benchmarks/compare.py HEAD~1 WORKTREE --n 50000 --eta 0.3 --rounds 6
+    python benchmarks/compare.py HEAD~1 WORKTREE --n 50000 --eta 0.3 --per-disc 8 --rounds 40
 """
 
 import argparse

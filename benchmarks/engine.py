@@ -63,8 +63,9 @@ def problem_one():
 
 
 def warm_compile():
+    """Compile (or load) every kernel a timed run calls, re-basing included."""
     t = time.perf_counter()
-    packed_gas(256, 0.3).run(collisions_per_disc=1)
+    packed_gas(256, 0.3, sort_interval=256).run(collisions_per_disc=1)
     return time.perf_counter() - t
 
 
