@@ -26,8 +26,13 @@ def grid_shape(box, cell_size):
 
 
 @inline_kernel
-def cell_insert(disc, event, head, i, c):
-    event[i].cell = c
+def cell_insert(disc, event, head, ipar, i, cx, cy):
+    """List disc i in cell (cx, cy)."""
+    c = cy * ipar[Q_NCX] + cx
+    e = event[i]
+    e.cell = c
+    e.cx = cx
+    e.cy = cy
     disc[i].next = head[c]
     head[c] = i
 
@@ -47,24 +52,16 @@ def cell_remove(disc, event, head, i):
 
 
 @kernel
-def cells_link(disc, event, head):
-    """Link every disc into the list of the cell it is labelled with."""
+def cells_build(disc, event, head, fpar, ipar):
+    """List every disc in the cell of its current position."""
+    ncx = ipar[Q_NCX]
+    ncy = ipar[Q_NCY]
     head[:] = -1
     # Insert in reverse so each cell lists its discs in increasing index order.
     for i in range(disc.shape[0] - 1, -1, -1):
-        cell_insert(disc, event, head, i, event[i].cell)
-
-
-@kernel
-def cells_build(disc, event, head, fpar, ipar):
-    """Label every disc with the cell of its current position and link the lists."""
-    ncx = ipar[Q_NCX]
-    ncy = ipar[Q_NCY]
-    for i in range(disc.shape[0]):
         cx = min(max(int(disc[i].x / fpar[P_CELL_W]), 0), ncx - 1)
         cy = min(max(int(disc[i].y / fpar[P_CELL_H]), 0), ncy - 1)
-        event[i].cell = cy * ncx + cx
-    cells_link(disc, event, head)
+        cell_insert(disc, event, head, ipar, i, cx, cy)
 
 
 @inline_kernel
@@ -76,9 +73,8 @@ def cross_time(disc, event, fpar, ipar, i):
     """
     ncx = ipar[Q_NCX]
     d = disc[i]
-    c = event[i].cell
-    cx = c % ncx
-    cy = c // ncx
+    cx = event[i].cx
+    cy = event[i].cy
     best = np.inf
     side = 0
     vx = d.vx

@@ -16,7 +16,7 @@ from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
     C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SINCE_SORT, C_STALE, C_WALL, C_WINDOW, EV_PAIR, EV_WALL, F_IMPULSE,
     F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_LOOKAHEAD,
-    Q_NCX, Q_SORT_INTERVAL,
+    Q_SORT_INTERVAL,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
@@ -47,22 +47,20 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     a wall (in the outer ring) and partners in the row or column of cells that
     just came into reach, earlier than its scheduled event."""
     advance_disc(disc, i, now)
-    ncx = ipar[Q_NCX]
     e = event[i]
     side = e.side
-    c = e.cell
+    cx = e.cx
+    cy = e.cy
     if side == 0:
-        c -= 1
+        cx -= 1
     elif side == 1:
-        c += 1
+        cx += 1
     elif side == 2:
-        c -= ncx
+        cy -= 1
     else:
-        c += ncx
+        cy += 1
     cell_remove(disc, event, head, i)
-    cell_insert(disc, event, head, i, c)
-    cx = c % ncx
-    cy = c // ncx
+    cell_insert(disc, event, head, ipar, i, cx, cy)
     best = e.t
     if on_ring(ipar, cx, cy):
         t_wall, wall = wall_time(disc, fpar, i)

@@ -116,10 +116,8 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now, exc
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it (not with `exclude`), and the moment it leaves its cell. Disc i
     must be at `now`."""
-    ncx = ipar[Q_NCX]
-    c = event[i].cell
-    cx = c % ncx
-    cy = c // ncx
+    cx = event[i].cx
+    cy = event[i].cy
     best = np.inf
     kind = EV_NONE
     partner = -1

@@ -29,12 +29,16 @@ DISC = np.dtype([
 EVENT = np.dtype([
     ("t", "f8"),        # time of the next pair or wall event
     ("t_cross", "f8"),  # time the centre leaves its cell
-    ("kind", "i8"),     # EV_NONE, EV_PAIR or EV_WALL
     ("partner", "i8"),  # partner disc, or wall id
     ("count", "i8"),    # partner's counter when the event was predicted
-    ("side", "i8"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
-    ("cell", "i8"),     # the cell the disc is listed in
+    ("cell", "i8"),     # the cell the disc is listed in, cy * ncx + cx
     ("m", "f8"),        # mass: a collision reads it, in the block it already fetched
+    ("kind", "i4"),     # EV_NONE, EV_PAIR or EV_WALL
+    ("side", "i4"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
+    # The cell's column and row, kept beside its index: recovering them with
+    # an integer division took about 15 cycles, several times per event.
+    ("cx", "i4"),
+    ("cy", "i4"),
 ], align=True)
 
 # A disc and its event side by side in one 128-byte block (see allocate), and
