@@ -79,27 +79,41 @@ def main():
     ap.add_argument("--cell-factor", type=float, default=None,
                     help="cell size as a multiple of the disc diameter (default: the engine's)")
     ap.add_argument("--no-problem-one", action="store_true", help="skip the study's problem 1")
+    ap.add_argument("--passes", type=int, default=1,
+                    help="times the whole table is measured (minutes apart); each point keeps its best")
     args = ap.parse_args()
 
     print(f"compile (or load from cache) and first calls: {warm_compile():.2f} s")
+    engine = {}
+    best = {}
+    for k in range(args.passes):
+        for n in args.n:
+            for eta in args.eta:
+                if args.cell_factor:
+                    engine["cell_size"] = args.cell_factor * 2 * math.sqrt(eta / (n * math.pi))
+                m = measure(n, eta, args.warmup, args.measure, repeat=args.repeat, **engine)
+                if (n, eta) not in best or m["rate"] > best[n, eta]["rate"]:
+                    best[n, eta] = m
+                if args.passes > 1:
+                    print(f"pass {k + 1}: N = {n}, packing {eta}: {m['rate'] / 1e6:.2f} M/s", flush=True)
+        if not args.no_problem_one:
+            setup, wall, pairs = problem_one()
+            if k == 0 or wall < best["problem one"][1]:
+                best["problem one"] = setup, wall, pairs
     print("| N | eta | M pair coll./s | best C (anchors) | events/pair | crossings/pair | stale/pair | bytes/disc |")
     print("|---|---|---|---|---|---|---|---|")
     for n in args.n:
         for eta in args.eta:
-            engine = {}
-            if args.cell_factor:
-                engine["cell_size"] = args.cell_factor * 2 * math.sqrt(eta / (n * math.pi))
-            m = measure(n, eta, args.warmup, args.measure, repeat=args.repeat, **engine)
+            m = best[n, eta]
             anchor = ANCHOR.get(n)
             ref = f"{anchor[ETAS.index(eta)]:.2f}" if anchor and eta in ETAS else "-"
             print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {ref} | {m['events_per_pair']:.2f} | "
                   f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} |",
                   flush=True)
     if not args.no_problem_one:
-        setup, wall, pairs = problem_one()
+        setup, wall, pairs = best["problem one"]
         print(f"problem 1 (N = 50 000, r = 0.0005, to 50 collisions/disc): {wall:.2f} s wall "
               f"({setup:.2f} s placement and setup), {pairs} pair collisions")
-
 
 if __name__ == "__main__":
     main()
