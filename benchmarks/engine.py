@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 import sim
-from gasviz.experiments import packed_gas
+from gasviz.experiments import load_kernels, packed_gas
 
 ANCHOR = {  # best C code on this machine (shared/anchors.md), M pair collisions/s
     4096: (0.21, 0.38, 0.98, 1.74, 2.93),
@@ -63,9 +63,8 @@ def problem_one():
 
 
 def warm_compile():
-    """Compile (or load) every kernel a timed run calls, re-basing included."""
     t = time.perf_counter()
-    packed_gas(256, 0.3, sort_interval=256).run(collisions_per_disc=1)
+    load_kernels()
     return time.perf_counter() - t
 
 

@@ -3,6 +3,7 @@ are made of. Each is a module-level function of plain arguments that returns
 plain numbers and arrays, so `ensemble.run_all` can ship it to another process
 or a Dask worker, and the same arguments always give the same result."""
 
+import functools
 import math
 import time
 from pathlib import Path
@@ -153,6 +154,13 @@ def packed_gas(n, packing, seed=0, **engine):
     return sim.Simulation(positions, velocities, radius, 1.0, **engine)
 
 
+@functools.cache
+def load_kernels():
+    """Compile (or load from the cache) every kernel a run may call, re-basing
+    included, once per process: so that none loads inside a timed stretch."""
+    packed_gas(256, 0.3, sort_interval=256).run(collisions_per_disc=1)
+
+
 def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interval=None):
     """A packed gas timed over `collisions` per disc (after WARMUP) with the given
     engine settings (cell size as a multiple of the disc diameter; events
@@ -161,8 +169,9 @@ def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interva
     engine = {"sort_interval": sort_interval}
     if cell_factor is not None:
         engine["cell_size"] = cell_factor * 2 * packed_radius(n, packing)
+    load_kernels()
     simulation = packed_gas(n, packing, seed, **engine)
-    simulation.run(collisions_per_disc=WARMUP)  # loads the kernels and loses the start, as the benchmark does
+    simulation.run(collisions_per_disc=WARMUP)  # loses the start, as the benchmark does
     before = simulation.pair_collisions
     start = time.perf_counter()
     simulation.run(collisions_per_disc=WARMUP + collisions)
