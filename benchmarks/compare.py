@@ -29,9 +29,10 @@ WORKER = """
 import sys, time
 sys.path.insert(0, ".")
 import sim
-from gasviz.experiments import packed_gas
+from gasviz.experiments import load_kernels, packed_gas
 assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+load_kernels()  # compiled in the fresh checkout, untimed
 s = packed_gas(n, eta, 0)
 s.run(collisions_per_disc=2)
 print("ready", flush=True)
@@ -83,22 +84,34 @@ def main():
     parser.add_argument("--rounds", type=int, default=20, help="pairs of stretches (half in each order)")
     parser.add_argument("--verbose", action="store_true", help="print every pair")
     args = parser.parse_args()
+    if args.rounds < 2 or args.rounds % 2:
+        parser.error(f"--rounds must be even and at least 2 (each order as often), got {args.rounds}")
     with tempfile.TemporaryDirectory() as scratch:
-        workers = {revision: Worker(checkout(revision, scratch), args.n, args.eta, args.per_disc)
-                   for revision in (args.a, args.b)}
-        ratios = []
-        for k in range(args.rounds):
-            order = (args.a, args.b) if k % 2 == 0 else (args.b, args.a)
-            got = {revision: workers[revision].stretch() for revision in order}
-            ratios.append(got[args.b] / got[args.a])
-            if args.verbose:
-                print(f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
-                      f"collisions/s  ratio {ratios[-1]:.3f}", flush=True)
-        for worker in workers.values():
-            worker.close()
+        workers = {}
+        try:
+            for revision in (args.a, args.b):
+                workers[revision] = Worker(checkout(revision, scratch), args.n, args.eta, args.per_disc)
+            ratios = compare(workers, args)
+        finally:
+            for worker in workers.values():
+                worker.close()
     quartiles = statistics.quantiles(ratios, n=4)
     print(f"N = {args.n}, packing {args.eta}: {args.b} / {args.a} median {statistics.median(ratios):.3f} "
           f"(quartiles {quartiles[0]:.3f} to {quartiles[2]:.3f} over {len(ratios)} pairs)")
+
+
+def compare(workers, args):
+    """Alternate the two workers' stretches, each order as often: the ratio b / a of every pair."""
+    ratios = []
+    for k in range(args.rounds):
+        order = (args.a, args.b) if k % 2 == 0 else (args.b, args.a)
+        got = {revision: workers[revision].stretch() for revision in order}
+        ratios.append(got[args.b] / got[args.a])
+        if args.verbose:
+            print(f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
+                  f"collisions/s  ratio {ratios[-1]:.3f}", flush=True)
+    return ratios
+
 
 if __name__ == "__main__":
     main()

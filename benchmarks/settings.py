@@ -14,19 +14,18 @@ size as a multiple of the disc diameter.
 
 import argparse
 import json
-import math
 import statistics
 import time
 
 import numpy as np
 
-from gasviz.experiments import packed_gas
+from gasviz.experiments import load_kernels, packed_gas, packed_radius
 
 
 def build(n, eta, setting):
     setting = dict(setting)
     if "cell_factor" in setting:
-        setting["cell_size"] = setting.pop("cell_factor") * 2 * math.sqrt(eta / (n * math.pi))
+        setting["cell_size"] = setting.pop("cell_factor") * 2 * packed_radius(n, eta)
     return packed_gas(n, eta, 0, **setting)
 
 
@@ -38,6 +37,7 @@ def main():
     parser.add_argument("--per-disc", type=float, default=8.0, help="collisions per disc per stretch")
     parser.add_argument("--rounds", type=int, default=30)
     args = parser.parse_args()
+    load_kernels()
     gases = [build(args.n, args.eta, setting) for setting in args.settings]
     for gas in gases:
         gas.run(collisions_per_disc=2)

@@ -4,7 +4,8 @@ Cells are at least as wide as the largest contact distance, so a disc can only
 touch discs in its own and the 8 surrounding cells. A disc's cell is a logical
 label changed only by cell-crossing events, never recomputed from a position
 that round-off may have put a hair across a boundary. Each cell's list is
-linked through disc["next"]; a disc's label is event["cell"].
+linked through disc["next"]; a disc's label is event["cell"] = cy * ncx + cx,
+with its column and row beside it in event["cx"] and event["cy"].
 """
 
 import numpy as np

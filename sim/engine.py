@@ -171,7 +171,8 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             clock[K_WINDOW] = absolute
             window = 0
         e = event[i]
-        # Whatever the event, disc i's neighbourhood is scanned and its leaf updated.
+        # Whatever the event, disc i's leaf is updated and cells around it are
+        # scanned (for a crossing, those of the next cell, mostly the same).
         prefetch_cells(head, ipar, e.cell)
         prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:

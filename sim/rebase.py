@@ -18,6 +18,8 @@ from .queue import queue_build
 from .state import C_SINCE_SORT, C_SORTS, EV_PAIR, K_BASE, K_NOW, PAIR, T_LAST
 
 WORDS = PAIR.itemsize // 8  # a disc's and its event's records, as 8-byte words
+# The words are read through the disc view, which must start each block.
+assert PAIR.fields["disc"][1] == 0
 
 
 @kernel

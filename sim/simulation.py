@@ -32,8 +32,8 @@ CHUNK_EVENTS = 1 << 18
 # Discs per cell the default cell size aims at (measured best: benchmarks/engine.py).
 CELL_OCCUPANCY = 0.4
 # From how many discs on the engine prefetches the likely next event's records
-# (below, the state stays in cache and the search only costs time: -6 % at
-# N = 50 000, +10 % at 262 144, +20-30 % at 10^6).
+# (below, the search for it costs more than the misses it hides: -19 % at
+# N = 4 096, -6 % at 50 000; +10 % at 262 144, +20-30 % at 10^6).
 LOOKAHEAD_FROM = 200_000
 # Tree levels searched by default: the next event lies outside them only when it
 # is in the root's own subtree below them, a share 8^-3 of the discs.
@@ -229,8 +229,9 @@ class Simulation:
     clock and renumbering discs in cell order; default 16 N) and lookahead
     (levels of the event tree searched for the likely next event, whose
     records are then prefetched during the current one; default: 3 from
-    N = 200 000 on, below which the records are in cache or near enough;
-    0 switches it off). The settings change the speed, never the trajectory.
+    N = 200 000 on, below which the search costs more than it saves; 0
+    switches it off). lookahead changes the speed only; cell_size and
+    sort_interval change the trajectory too, by round-off.
     """
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
@@ -248,7 +249,8 @@ class Simulation:
         depth = len(tree_levels(n)[0]) - 1
         if lookahead is None:
             lookahead = min(LOOKAHEAD_LEVELS, depth) if n >= LOOKAHEAD_FROM else 0
-        if not (isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
+        if isinstance(lookahead, (bool, np.bool_)) or not (
+                isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         st = allocate(n, ncx * ncy)

@@ -90,7 +90,7 @@ State = namedtuple(
     [
         "disc",     # (N,) DISC records
         "event",    # (N,) EVENT records
-        "body",     # (N, 2) float64: mass, time of the last collision (TC model)
+        "body",     # (N, 1) float64: time of the last collision (TC model)
         "head",     # (ncells,) int32: first disc in each cell, -1 if empty (int32: more cells per cache line)
         "tree_t",   # float64: tournament tree of event times (sim.queue)
         "tree_i",   # int64: disc that wins each node of the tree
@@ -144,6 +144,8 @@ def records(n, dtype):
 
 def allocate(n, ncells):
     """Arrays for `n` discs and `ncells` cells."""
+    if n >= 2 ** 31:
+        raise ValueError(f"at most 2^31 - 1 discs (cell lists hold int32 indices), got {n}")
     tree_off, tree_size = tree_levels(n)
     # A disc's record and its event's share one 128-byte block: the memory
     # system fetches the two lines of such a block together, so the popped

@@ -7,6 +7,8 @@ from hypothesis import strategies as st
 
 import sim
 from sim.queue import queue_build, runner_up, tree_levels
+from sim.simulation import LOOKAHEAD_FROM, LOOKAHEAD_LEVELS
+from sim.state import EV_PAIR, K_NOW, P_CELL_H, P_CELL_W, Q_LOOKAHEAD, Q_NCX, Q_NCY
 
 from .helpers import gas
 
@@ -121,6 +123,59 @@ def test_runner_up_is_the_second_earliest_event_when_every_level_is_searched(n):
     assert tree_i[0] == np.argmin(keys)
     assert runner_up(tree_t, tree_i, offsets, len(offsets) - 1) == np.argsort(keys)[1]
     assert runner_up(tree_t, tree_i, offsets, 0) == -1
+
+
+def test_runner_up_in_the_top_levels_is_the_best_outside_the_roots_bottom_subtree():
+    n = 5000
+    keys = np.random.default_rng(3).exponential(size=n)
+    offsets, size = tree_levels(n)
+    tree_t, tree_i = np.empty(size), np.empty(size, np.int64)
+    queue_build(tree_t, tree_i, offsets, keys)
+    depth = len(offsets) - 1
+    winner = np.argmin(keys)
+    for levels in range(1, depth + 1):
+        # Leaves sharing the root's node at level `levels` are not searched.
+        span = 8 ** (depth - levels)
+        outside = np.ones(n, bool)
+        outside[winner // span * span: winner // span * span + span] = False
+        expected = np.flatnonzero(outside)[np.argmin(keys[outside])]
+        assert runner_up(tree_t, tree_i, offsets, levels) == expected
+
+
+def test_default_lookahead_starts_at_the_threshold():
+    assert gas(LOOKAHEAD_FROM, 0.0005, seed=1)._st.ipar[Q_LOOKAHEAD] == LOOKAHEAD_LEVELS
+    assert gas(LOOKAHEAD_FROM - 1, 0.0005, seed=1)._st.ipar[Q_LOOKAHEAD] == 0
+
+
+def test_cell_lists_and_labels_stay_consistent_through_crossings_and_re_basing():
+    s = gas(3000, 0.004, seed=4, sort_interval=3000)
+    s.run(collisions_per_disc=15)
+    assert s.sorts >= 10
+    st = s._st
+    ncx, ncy = st.ipar[Q_NCX], st.ipar[Q_NCY]
+    event, disc = st.event, st.disc
+    assert np.array_equal(event["cell"], event["cy"] * ncx + event["cx"])
+    assert (event["cx"] >= 0).all() and (event["cx"] < ncx).all()
+    assert (event["cy"] >= 0).all() and (event["cy"] < ncy).all()
+    # Every disc is listed once, in the list of the cell it is labelled with...
+    seen = np.zeros(s.n, int)
+    for c in range(ncx * ncy):
+        j = st.head[c]
+        while j >= 0:
+            assert event["cell"][j] == c
+            seen[j] += 1
+            j = disc["next"][j]
+    assert (seen == 1).all()
+    # ...and that cell holds its centre (up to round-off at a boundary).
+    width, height = st.fpar[P_CELL_W], st.fpar[P_CELL_H]
+    x = disc["x"] + disc["vx"] * (st.clock[K_NOW] - disc["t"])
+    y = disc["y"] + disc["vy"] * (st.clock[K_NOW] - disc["t"])
+    slack = 1e-9
+    assert (x >= event["cx"] * width - slack).all() and (x <= (event["cx"] + 1) * width + slack).all()
+    assert (y >= event["cy"] * height - slack).all() and (y <= (event["cy"] + 1) * height + slack).all()
+    # Scheduled partners are real discs.
+    pair = event["kind"] == EV_PAIR
+    assert ((event["partner"][pair] >= 0) & (event["partner"][pair] < s.n)).all()
 
 
 def test_prefetching_the_next_event_leaves_the_trajectory_unchanged():

@@ -32,6 +32,8 @@ def make(**changes):
     (dict(sort_interval=-1), "sort_interval must be >= 0"),
     (dict(lookahead=-1), "lookahead must be a whole number of tree levels from 0 to 1, got -1"),
     (dict(lookahead=2.5), "lookahead must be a whole number of tree levels from 0 to 1, got 2.5"),
+    (dict(lookahead=2), "lookahead must be a whole number of tree levels from 0 to 1, got 2"),
+    (dict(lookahead=True), "lookahead must be a whole number of tree levels from 0 to 1, got True"),
 ])
 def test_bad_configuration_is_named(changes, message):
     with pytest.raises(ValueError, match=message):
@@ -112,3 +114,8 @@ def test_progress_is_reported_during_long_runs():
     s.run(collisions_per_disc=300, progress=lambda sim_: seen.append(sim_.pair_collisions))
     assert len(seen) >= 3  # one call per chunk of 2^18 events
     assert seen == sorted(seen) and seen[-1] == s.pair_collisions
+
+
+def test_more_discs_than_int32_cell_lists_hold_is_refused_before_allocating():
+    with pytest.raises(ValueError, match="at most 2\\^31 - 1 discs"):
+        sim.state.allocate(2 ** 31, 1)
