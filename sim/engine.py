@@ -94,7 +94,10 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
 def prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, k):
     """Prefetch what disc k's scheduled event will read: its partner (a wall
     id or -1 prefetches a line never read, harmlessly), the cells around it
-    and its path in the tree. k's own records must be in cache or on their way."""
+    and its path in the tree. k's own records must be in cache or on their
+    way; k = -1 (no guess) does nothing."""
+    if k < 0:
+        return
     e = event[k]
     prefetch(disc, e.partner)
     prefetch_cells(head, ipar, e.cell)
@@ -177,8 +180,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:
             n_cross += 1
-            if after >= 0:
-                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
             continue
         j = e.partner
@@ -186,16 +188,14 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         if e.kind == EV_PAIR:
             if disc[j].counter != e.count:
                 n_stale += 1
-                if after >= 0:
-                    prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
                 predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
                 continue
             prefetch_cells(head, ipar, event[j].cell)
             prefetch_path(tree_t, tree_i, tree_off, j)
             advance_disc(disc, j, t)
             contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
-            if after >= 0:
-                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             kind = LOG_PAIR
             n_pair += 1
             disc[i].counter += 1
@@ -205,8 +205,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t, i)
         elif e.kind == EV_WALL:
             contact = collide_wall(disc, event, body, fpar, counts, clock, i, j, t)
-            if after >= 0:
-                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1

@@ -13,6 +13,7 @@ and fancy indexing it took 4-5 % of the run time at every N.
 
 import numpy as np
 
+from .collide import advance_disc
 from .jit import kernel
 from .queue import queue_build
 from .state import C_SINCE_SORT, C_SORTS, EV_PAIR, K_BASE, K_NOW, PAIR, T_LAST
@@ -25,11 +26,8 @@ assert PAIR.fields["disc"][1] == 0
 @kernel
 def _rebase(disc, event, body, now):
     for i in range(disc.shape[0]):
-        d = disc[i]
-        lag = now - d.t
-        d.x += d.vx * lag
-        d.y += d.vy * lag
-        d.t = 0.0
+        advance_disc(disc, i, now)
+        disc[i].t = 0.0
         body[i, T_LAST] -= now
         event[i].t -= now
         event[i].t_cross -= now
