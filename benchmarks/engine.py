@@ -10,7 +10,6 @@ to lose the start, then timed over `--measure` collisions per disc.
 """
 
 import argparse
-import math
 import time
 
 import numpy as np
@@ -83,14 +82,11 @@ def main():
     args = ap.parse_args()
 
     print(f"compile (or load from cache) and first calls: {warm_compile():.2f} s")
-    engine = {}
     best = {}
     for k in range(args.passes):
         for n in args.n:
             for eta in args.eta:
-                if args.cell_factor:
-                    engine["cell_size"] = args.cell_factor * 2 * math.sqrt(eta / (n * math.pi))
-                m = measure(n, eta, args.warmup, args.measure, repeat=args.repeat, **engine)
+                m = measure(n, eta, args.warmup, args.measure, repeat=args.repeat, cell_factor=args.cell_factor)
                 if (n, eta) not in best or m["rate"] > best[n, eta]["rate"]:
                     best[n, eta] = m
                 if args.passes > 1:

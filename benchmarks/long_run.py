@@ -10,20 +10,12 @@ of re-basings; at the end the same with the wall time and pair collisions per se
 """
 
 import argparse
-import math
 import time
 
 import numpy as np
 
 import sim
-
-
-def build(n, eta, seed):
-    radius = math.sqrt(eta / (n * math.pi))
-    place = sim.random_positions if eta <= 0.5 else sim.lattice_positions
-    pos = place(n, radius, seed=seed)
-    vel = np.random.default_rng(seed + 1).normal(size=(n, 2))
-    return sim.Simulation(pos, vel, radius, 1.0)
+from gasviz.experiments import load_kernels, packed_gas
 
 
 def outside_box(s):
@@ -43,8 +35,8 @@ def main():
     parser.add_argument("--chunks", type=int, default=20, help="progress reports (default 20)")
     args = parser.parse_args()
 
-    build(64, 0.1, 0).run(max_events=1000)  # load the compiled kernels before the clock starts
-    s = build(args.n, args.eta, args.seed)
+    load_kernels()  # before the clock starts
+    s = packed_gas(args.n, args.eta, args.seed)
     e0 = s.kinetic_energy()
     total = int(args.collisions)
     print(f"N = {args.n}, packing {args.eta}, radius {s.radii[0]:.4g}, {total:.3g} pair collisions "

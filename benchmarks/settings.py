@@ -19,14 +19,7 @@ import time
 
 import numpy as np
 
-from gasviz.experiments import load_kernels, packed_gas, packed_radius
-
-
-def build(n, eta, setting):
-    setting = dict(setting)
-    if "cell_factor" in setting:
-        setting["cell_size"] = setting.pop("cell_factor") * 2 * packed_radius(n, eta)
-    return packed_gas(n, eta, 0, **setting)
+from gasviz.experiments import load_kernels, packed_gas
 
 
 def main():
@@ -38,7 +31,7 @@ def main():
     parser.add_argument("--rounds", type=int, default=30)
     args = parser.parse_args()
     load_kernels()
-    gases = [build(args.n, args.eta, setting) for setting in args.settings]
+    gases = [packed_gas(args.n, args.eta, 0, **setting) for setting in args.settings]
     for gas in gases:
         gas.run(collisions_per_disc=2)
     rates = np.zeros((len(gases), args.rounds))

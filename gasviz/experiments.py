@@ -143,11 +143,14 @@ def packed_radius(n, packing):
     return math.sqrt(packing / (n * math.pi))
 
 
-def packed_gas(n, packing, seed=0, **engine):
+def packed_gas(n, packing, seed=0, cell_factor=None, **engine):
     """n equal discs (mass 1) at packing fraction `packing` in the unit box: at
     random up to 0.5, on a triangular lattice above; Gaussian velocities.
-    `engine`: Simulation's engine settings (cell_size, sort_interval)."""
+    `engine`: Simulation's engine settings (cell_size, sort_interval, lookahead);
+    cell_factor sets cell_size as a multiple of the disc diameter."""
     radius = packed_radius(n, packing)
+    if cell_factor is not None:
+        engine["cell_size"] = cell_factor * 2 * radius
     place = sim.random_positions if packing <= 0.5 else sim.lattice_positions
     positions = place(n, radius, seed=seed)
     velocities = np.random.default_rng(seed + 1).normal(size=(n, 2))
@@ -166,11 +169,8 @@ def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interva
     engine settings (cell size as a multiple of the disc diameter; events
     between re-basings): throughput, and what must not change: energy, overlaps,
     the Maxwell distance."""
-    engine = {"sort_interval": sort_interval}
-    if cell_factor is not None:
-        engine["cell_size"] = cell_factor * 2 * packed_radius(n, packing)
     load_kernels()
-    simulation = packed_gas(n, packing, seed, **engine)
+    simulation = packed_gas(n, packing, seed, cell_factor=cell_factor, sort_interval=sort_interval)
     simulation.run(collisions_per_disc=WARMUP)  # loses the start, as the benchmark does
     before = simulation.pair_collisions
     start = time.perf_counter()
