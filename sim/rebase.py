@@ -34,7 +34,7 @@ def _rebase(disc, event, body, now):
 
 
 @kernel
-def _renumber(disc, event, words, body, ident, species, head):
+def _renumber(disc, event, words, body, ident, head):
     """Reorder discs by cell (stably), relink the cell lists and return each
     disc's event time for the queue."""
     n = disc.shape[0]
@@ -48,13 +48,12 @@ def _renumber(disc, event, words, body, ident, species, head):
         c = event[i].cell
         new_index[i] = start[c]
         start[c] += 1
-    old_words, old_body, old_ident, old_species = words.copy(), body.copy(), ident.copy(), species.copy()
+    old_words, old_body, old_ident = words.copy(), body.copy(), ident.copy()
     for i in range(n):
         k = new_index[i]
         words[k, :] = old_words[i, :]
         body[k, :] = old_body[i, :]
         ident[k] = old_ident[i]
-        species[k] = old_species[i]
     head[:] = -1
     keys = np.empty(n)
     for k in range(n):
@@ -76,7 +75,7 @@ def rebase_and_sort(st):
     st.clock[K_BASE] += now
     st.clock[K_NOW] = 0.0
     words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
-    keys = _renumber(st.disc, st.event, words, st.body, st.ident, st.species, st.head)
+    keys = _renumber(st.disc, st.event, words, st.body, st.ident, st.head)
     queue_build(st.tree_t, st.tree_i, st.tree_off, keys)
     st.counts[C_SINCE_SORT] = 0
     st.counts[C_SORTS] += 1

@@ -98,7 +98,10 @@ class Events:
 
 @dataclass(frozen=True)
 class Frame:
-    """The state at one frame time, and the collisions since the previous frame."""
+    """The state at one frame time, and the collisions since the previous frame.
+
+    Every array is the frame's own or read-only: a frame can be handed to
+    another thread while the simulation goes on."""
 
     index: int
     time: float
@@ -106,6 +109,8 @@ class Frame:
     velocities: np.ndarray
     events: Events
     masses: np.ndarray
+    species: np.ndarray
+    pair_collisions: int  # since the start of the simulation
 
     # Computed once: the recorder and the scenes' observables share them.
     @cached_property
@@ -259,7 +264,6 @@ class Simulation:
         st.disc["r"] = radii
         st.event["m"] = masses
         st.body[:, T_LAST] = -np.inf
-        st.species[:] = species
         st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
             lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy)
         st.ipar[[Q_NCX, Q_NCY, Q_SORT_INTERVAL, Q_LOOKAHEAD]] = (ncx, ncy, sort_interval, lookahead)
@@ -270,6 +274,13 @@ class Simulation:
         self._box = (lx, ly)
         self._restitution = (xi, xi_wall)
         self._tc = tc
+        # Per-disc constants in the caller's order, read-only: the engine never
+        # changes them, so they are kept rather than gathered back at every read.
+        self._constants = {}
+        for name, values in (("radii", radii), ("masses", masses), ("species", species)):
+            values = np.array(values)
+            values.flags.writeable = False
+            self._constants[name] = values
         self.initial_kinetic_energy = float(st.clock[K_KE])
         self.stop_reason = None
 
@@ -313,15 +324,16 @@ class Simulation:
 
     @property
     def radii(self):
-        return self._external(self._st.disc["r"].copy())
+        """Radius of each disc (read-only, like masses and species)."""
+        return self._constants["radii"]
 
     @property
     def masses(self):
-        return self._external(self._st.event["m"].copy())
+        return self._constants["masses"]
 
     @property
     def species(self):
-        return self._external(self._st.species.copy())
+        return self._constants["species"]
 
     @property
     def collision_counts(self):
@@ -502,5 +514,6 @@ class Simulation:
             return
 
     def _frame(self, index, logged):
-        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged), self.masses)
+        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged), self.masses,
+                     self.species, self.pair_collisions)
 

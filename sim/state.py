@@ -96,7 +96,6 @@ State = namedtuple(
         "tree_i",   # int64: disc that wins each node of the tree
         "tree_off", # int64: where each level of the tree starts, root first
         "ident",    # (N,) int64: the caller's index of each disc (discs are kept in cell order)
-        "species",  # (N,) int64: species label
         "fpar",     # (N_FPAR,) float64
         "ipar",     # (N_IPAR,) int64
         "counts",   # (N_COUNTS,) int64
@@ -168,7 +167,6 @@ def allocate(n, ncells):
         tree_i=records(tree_size, np.dtype(np.int64)),
         tree_off=tree_off,
         ident=np.arange(n, dtype=np.int64),
-        species=np.zeros(n, np.int64),
         fpar=np.zeros(N_FPAR),
         ipar=np.zeros(N_IPAR, np.int64),
         counts=np.zeros(N_COUNTS, np.int64),
