@@ -17,7 +17,7 @@ import numpy as np
 import sim
 from gasviz.experiments import load_kernels, packed_gas
 
-ANCHOR = {  # best C code on this machine (shared/anchors.md), M pair collisions/s
+ANCHOR = {  # best C code on this machine (measured on this kind of machine), M pair collisions/s
     4096: (0.21, 0.38, 0.98, 1.74, 2.93),
     50_000: (0.42, 0.68, 1.17, 1.13, 1.74),
     262_144: (0.04, 0.10, 0.36, 0.66, 1.06),

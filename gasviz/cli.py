@@ -2,8 +2,11 @@
 
 import json
 import os
+import shlex
 import shutil
+import signal
 import subprocess
+import sys
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -13,6 +16,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from .picture import COLORINGS
 from .presets import PRESETS, QUALITIES, preset_help
 from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
@@ -22,6 +26,7 @@ console = Console(stderr=True)
 
 RECORDINGS = Path("recordings")
 Quality = Enum("Quality", {q: q for q in QUALITIES}, type=str)
+Coloring = Enum("Coloring", {c: c for c in COLORINGS}, type=str)
 
 # Options every scene takes.
 N_HELP = "number of discs (for the crater: of the bed)"
@@ -29,10 +34,15 @@ SEED_HELP = "random seed: the same seed and options give the same run and record
 SAVE_HELP = "where to write the recording (.rrd); default recordings/<scene>-seed<seed>.rrd"
 NO_SAVE_HELP = "do not write a recording (the run is faster)"
 SUMMARY_HELP = "write the run's summary as JSON to this file"
-SPAWN_HELP = "also show the run live in the rerun viewer (needs a display)"
+SPAWN_HELP = "also show the run live in the rerun viewer (needs a display; without one, see gasviz view --web)"
 FPS_HELP = "frames recorded per unit of simulated time (default: about 100 frames for the run)"
-BOX_EVERY_HELP = ("record the discs and speed histograms every K-th frame, the energies and other scalars every "
-                  "frame (default: 1; dissipation 5)")
+BOX_EVERY_HELP = ("record the discs, fields and speed histograms every K-th frame, the energies and other scalars "
+                  "every frame (default: 1; dissipation 5)")
+COLOR_HELP = ("what the discs' colours show: their species, their speed (viridis over a range fixed for the run) or "
+              "how far each has moved (0 to 10 radii). Default: speed for the gases, displacement for the crater")
+FIELDS_HELP = ("record coarse-grained fields as images: density, kinetic energy per disc and collision rate, each "
+               "over the box's mean. Default: on for the gases, off for the crater")
+COLLISIONS_HELP = "record the pair collisions of each frame as points (and a collision-rate field). Default: on"
 
 
 def positive(value):
@@ -84,7 +94,8 @@ def progress_of(scene):
 
 
 def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
-        spawn: bool, box_every: Optional[int]):
+        spawn: bool, box_every: Optional[int], color: Optional[Coloring], fields: Optional[bool],
+        collisions: Optional[bool]):
     """Build the scene from `options` with the quality preset filling every option
     left at its default, run it, record it, report it."""
     from .record import Recorder  # rerun loads only when something is recorded
@@ -102,11 +113,14 @@ def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool,
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
-                      + (f"; saving to {path}, open it later with `gasviz view {path}`." if path else "."))
+                      + (f"; saving to {path}, then see it in a browser with `gasviz view {path} --web`." if path
+                         else "."))
         spawn = False
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
-    recorder = Recorder(path, spawn=spawn, box_every=box_every) if (path is not None or spawn) else None
+    about = {"quality": quality.value, "command": shlex.join(["gasviz", *sys.argv[1:]])}
+    recorder = (Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
+                         collisions=collisions, about=about) if (path is not None or spawn) else None)
     fraction, goal = progress_of(scene)
     with Progress(TextColumn(f"{scene.name} to {goal}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                   TimeElapsedColumn(), console=console, transient=True) as bar:
@@ -135,8 +149,9 @@ def report(result):
         report_run(run_result, prefix)
     if "recording" in result:
         r = result["recording"]
-        console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB, "
-                      f"{r['share_of_wall_time']:.0%} of the wall time")
+        # The recorder works on a thread of its own: this is the time the run waited for it.
+        console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; the run waited "
+                      f"{r['share_of_wall_time']:.0%} of its wall time for the recorder")
 
 
 def report_run(result, prefix):
@@ -168,9 +183,13 @@ NoSave = Annotated[bool, typer.Option("--no-save", help=NO_SAVE_HELP)]
 Summary = Annotated[Optional[Path], typer.Option(help=SUMMARY_HELP)]
 Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
 BoxEvery = Annotated[Optional[int], typer.Option(min=1, metavar="K", help=BOX_EVERY_HELP)]
+Color = Annotated[Optional[Coloring], typer.Option(help=COLOR_HELP, show_default=False)]
+Fields = Annotated[Optional[bool], typer.Option("--fields/--no-fields", help=FIELDS_HELP, show_default=False)]
+Collisions = Annotated[Optional[bool], typer.Option("--collisions/--no-collisions", help=COLLISIONS_HELP,
+                                                    show_default=False)]
 Radius = Annotated[float, typer.Option(callback=positive, help="disc radius (unit box)")]
 V0 = Annotated[float, typer.Option(callback=positive, help="initial speed of every disc")]
-Collisions = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
+PerDisc = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
 LightMass = Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")]
 MassRatio = Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")]
 
@@ -183,14 +202,15 @@ def equilibrium(
     radius: Radius = 0.0005,
     mass: Annotated[float, typer.Option(callback=positive, help="disc mass")] = 10.0,
     v0: V0 = 1.0,
-    collisions: Collisions = 50.0,
+    collisions_per_disc: PerDisc = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None,
+    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
     quality: Annotated[Quality, typer.Option(help=preset_help("equilibrium"))] = Quality.standard,
 ):
     """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
     run(ctx, EquilibriumScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                             collisions=collisions), save, no_save, summary, spawn, box_every)
+                                             collisions_per_disc=collisions_per_disc), save, no_save, summary, spawn,
+        box_every, color, fields, collisions)
 
 
 @app.command()
@@ -202,15 +222,15 @@ def mixture(
     mass: LightMass = 10.0,
     mass_ratio: MassRatio = 4.0,
     v0: V0 = 5.0,
-    collisions: Collisions = 50.0,
+    collisions_per_disc: PerDisc = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None,
+    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
     quality: Annotated[Quality, typer.Option(help=preset_help("mixture"))] = Quality.standard,
 ):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
     run(ctx, MixtureScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                         collisions=collisions, mass_ratio=mass_ratio),
-        save, no_save, summary, spawn, box_every)
+                                         collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio),
+        save, no_save, summary, spawn, box_every, color, fields, collisions)
 
 
 @app.command()
@@ -222,17 +242,18 @@ def dissipation(
     mass: LightMass = 1.0,
     mass_ratio: MassRatio = 4.0,
     v0: V0 = 2.0,
-    collisions: Collisions = 15.0,
+    collisions_per_disc: PerDisc = 15.0,
     xi: Annotated[list[float], typer.Option(callback=restitutions, help="restitution coefficient, walls "
                                             "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None,
+    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
     quality: Annotated[Quality, typer.Option(help=preset_help("dissipation"))] = Quality.standard,
 ):
     """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
     run(ctx, DissipationScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                             collisions=collisions, mass_ratio=mass_ratio, xis=tuple(xi)),
-        save, no_save, summary, spawn, box_every)
+                                             collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio,
+                                             xis=tuple(xi)),
+        save, no_save, summary, spawn, box_every, color, fields, collisions)
 
 
 # The crater scene's options, shared by `crater` and `scan crater`.
@@ -260,14 +281,14 @@ def crater(
     speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
     until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
     save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None,
+    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
     quality: Annotated[Quality, typer.Option(help=preset_help("crater"))] = Quality.standard,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
     run(ctx, CraterScene, quality, dict(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio,
                                         radius_ratio=radius_ratio, speed=speed, xi=xi, tc=tc,
                                         energy_left=energy_left, threshold=threshold, until=until),
-        save, no_save, summary, spawn, box_every)
+        save, no_save, summary, spawn, box_every, color, fields, collisions)
 
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.
@@ -395,15 +416,52 @@ def scan_crater_command(
 
 
 @app.command()
-def view(path: Path = typer.Argument(..., exists=True, dir_okay=False, help="a recording (.rrd)")):
-    """Open a recording in the rerun viewer."""
+def view(
+    path: Path = typer.Argument(..., exists=True, dir_okay=False, help="a recording (.rrd)"),
+    web: Annotated[bool, typer.Option("--web", help="serve it to a browser on 127.0.0.1 instead of opening the "
+                                      "viewer (for a machine without a display); Ctrl-C stops the server")] = False,
+    port: Annotated[int, typer.Option(min=1, max=65535, help="with --web: the web viewer's port")] = 9090,
+    grpc_port: Annotated[int, typer.Option(min=1, max=65535, help="with --web: the port the viewer reads the "
+                                           "recording from")] = 9876,
+):
+    """Open a recording in the rerun viewer, or with --web serve it to a browser."""
+    if web:
+        serve(path, port, grpc_port)
+        return
     if not has_display():
         fail(f"no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset). Serve it to a browser "
-             f"instead: rerun --serve-web --bind 127.0.0.1 {path}  (then open http://127.0.0.1:9090)")
+             f"instead: gasviz view {path} --web")
     viewer = shutil.which("rerun")
     if viewer is None:
         fail("the rerun viewer is not on PATH; install rerun-sdk")
     raise typer.Exit(subprocess.call([viewer, str(path)]))
+
+
+def serve(path, port, grpc_port):
+    """Serve `path` in rerun's web viewer until Ctrl-C (or SIGTERM, SIGHUP), then end the server."""
+    from .webview import WebViewer
+
+    if port == grpc_port:
+        fail(f"--port and --grpc-port must differ, got {port} for both")
+    try:
+        viewer = WebViewer(path, port, grpc_port).start()
+    except OSError as error:
+        fail(f"{error}; choose others with --port and --grpc-port")
+
+    def stop(signum, _frame):
+        raise KeyboardInterrupt
+
+    for signum in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, stop)
+    console.print(f"Serving {path} on this machine's loopback address only; Ctrl-C stops the server. Open:")
+    typer.echo(viewer.url)  # on stdout, in one piece
+    try:
+        code = viewer.wait()
+        fail(f"the viewer's server stopped on its own (exit code {code})")
+    except KeyboardInterrupt:
+        console.print("Stopped the viewer's server.")
+    finally:
+        viewer.stop()
 
 
 def main():

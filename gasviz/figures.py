@@ -160,7 +160,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     results = run_all(experiments.cooling_series, tasks, **run)
     p = results[0]["parameters"]
     where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
-             f"v0 = {p['v0']}, to {p['collisions']:g} collisions per disc; mean ± std over seeds "
+             f"v0 = {p['v0']}, to {p['collisions_per_disc']:g} collisions per disc; mean ± std over seeds "
              f"{seeds[0]}-{seeds[-1]}")
     parameters = {**{k: v for k, v in p.items() if k != "xi"}, "xis": list(xis), "seeds": seeds,
                   "sizes": sizes.label}

@@ -13,9 +13,10 @@ QUALITIES = ("draft", "standard", "precise")
 
 PRESETS = {
     # precise: 4 x the discs halve the sampling noise; 200 000 discs a frame would make the file 10 x larger.
-    "equilibrium": {"draft": {"n": 5000, "collisions": 10.0}, "standard": {},
+    "equilibrium": {"draft": {"n": 5000, "collisions_per_disc": 10.0}, "standard": {},
                     "precise": {"n": 200_000, "box_every": 5}},
-    "mixture": {"draft": {"n": 5000, "collisions": 10.0}, "standard": {}, "precise": {"n": 200_000, "box_every": 5}},
+    "mixture": {"draft": {"n": 5000, "collisions_per_disc": 10.0}, "standard": {},
+                "precise": {"n": 200_000, "box_every": 5}},
     "dissipation": {"draft": {"n": 1000}, "standard": {}, "precise": {"n": 16_000}},
     # The crater's spread over seeds is 3-5 % at any bed size (bed randomness, docs/tradeoffs.md), and
     # another bed size is another crater (the projectile scales with the bed's discs): the presets
@@ -27,18 +28,18 @@ PRESETS = {
 # Measured cost and error of each preset (benchmarks/presets.py: wall time of the whole command, 1.2-1.5 s of
 # which is starting Python and loading the compiled kernels; docs/tradeoffs.md has the rest).
 MEASURED = {
-    "equilibrium": {"draft": "2.4 s, 4 MB, KS distance from Maxwell 0.009",
-                    "standard": "6.2 s, 38 MB, KS 0.0034",
-                    "precise": "20 s, 28 MB, KS 0.0015"},
-    "mixture": {"draft": "2.2 s, 4 MB, |T heavy / T light - 1| 0.016",
-                "standard": "7.0 s, 32 MB, 0.010",
-                "precise": "19 s, 23 MB, 0.008"},
-    "dissipation": {"draft": "1.8 s, 1.2 MB, spread of the final T ratio over seeds 0.06",
-                    "standard": "2.0 s, 2.9 MB, 0.040",
-                    "precise": "3.2 s, 9.7 MB, 0.016"},
-    "crater": {"draft": "1.8 s, 0.3 MB, energy curve between frames off by 1.4 %",
-               "standard": "1.9 s, 0.9 MB, 0.6 %, t_c shifts the crater 0.8 %",
-               "precise": "2.3 s, 2.4 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-4 % in all three"},
+    "equilibrium": {"draft": "1.8 s, 5 MB, KS distance from Maxwell 0.009",
+                    "standard": "4.1 s, 62 MB, KS 0.0034",
+                    "precise": "9.7 s, 45 MB, KS 0.0015"},
+    "mixture": {"draft": "1.6 s, 5 MB, |T heavy / T light - 1| 0.016",
+                "standard": "4.0 s, 53 MB, 0.010",
+                "precise": "10 s, 38 MB, 0.008"},
+    "dissipation": {"draft": "2.0 s, 2.0 MB, spread of the final T ratio over seeds 0.06",
+                    "standard": "2.0 s, 4.3 MB, 0.040",
+                    "precise": "2.4 s, 14 MB, 0.016"},
+    "crater": {"draft": "1.4 s, 0.3 MB, energy curve between frames off by 1.4 %",
+               "standard": "1.4 s, 1.2 MB, 0.6 %, t_c shifts the crater 0.8 %",
+               "precise": "1.7 s, 3.0 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-4 % in all three"},
 }
 
 

@@ -1,230 +1,384 @@
-"""Streaming a scene to a rerun recording (.rrd), one frame at a time.
+"""Streaming a scene to a rerun recording (.rrd) as it runs.
 
-Entity paths:
-- box/walls          the box outline (static)
-- box/discs          disc positions per frame; radii and species (class ids) static
-- box/collisions     contact points of the pair collisions since the previous frame
-- energy/total, energy/<species>   kinetic energy (Scalars)
-- speed/<species>    speed histogram (BarChart), running; fixed bins, the last one open-ended
-- quality/..., crater/..., collisions_per_disc   the scene's own numbers
-A scene made of several simulations (dissipation) logs each under its own
-prefix, e.g. `xi_0.8/box/discs`.
+Entity paths (a scene made of several simulations logs each under its own
+prefix, e.g. `xi_0.8/box/discs`):
+- box                    the box's frame, drawn with y up (rerun's 2D views put y down)
+- box/walls              the box outline (static)
+- box/discs              disc positions at each snapshot, and their colours unless
+                         coloured by species; radii and species (class ids) static
+- box/legend/...         what the disc colours mean, under the box (static)
+- box/collisions         contact points of the pair collisions since the previous frame
+- box/<disc>/path, box/<disc>/velocity   a tracked disc's path so far and its
+                         velocity (the crater's projectile)
+- box/fields/<field>     coarse-grained fields as images (density, energy,
+                         collisions: cell values over the box's mean); legend under
+                         box/fields/legend
+- energy/total, energy/<species>   kinetic energy, every frame
+- speed/<species>        speed histogram at each snapshot (its bins change with
+                         the temperature); speed/<species>/maxwell the law beside it
+- collisions_per_disc and the scene's own scalars (quality/..., crater/..., ...)
 Timelines: `sim_time` (simulated time, as a duration in seconds) and `frame`.
-Per-disc constants and the histogram bins are logged once, statically; the
-scalars go in columns when the stream is flushed, every `flush_seconds` of
-wall time (a flush waits for the file: 3-4 ms each).
+Recording properties: the scene and its parameters, and the run (seed,
+quality, what is drawn, gasviz version, command line, date).
+The rules for colours, histograms and fields are in gasviz.picture.
+
+What keeps it cheap: frames are turned into pictures and logged on a thread
+of its own while the engine goes on (gasviz.pipeline); rows are gathered and
+sent as columns at each flush, every `flush_seconds` of wall time (a log call
+costs about 70 us, a column of many rows little more).
 """
 
+import datetime
 import hashlib
+import importlib.metadata
 import json
+import subprocess
+import sys
 import time
 
 import numpy as np
-import pyarrow as pa
 import rerun as rr
-import rerun.blueprint as rrb
-from rerun._baseclasses import DescribedComponentBatch
 
 import sim
 
-# Species colours: light blue bed or gas, orange second species / projectile.
-COLOURS = [(80, 150, 230), (240, 140, 40), (90, 200, 120), (200, 80, 160)]
+from . import picture
+from .columns import Bars, Images, Rows
+from .layout import LEGEND_DEPTH, blueprint
+from .pipeline import Pipeline
+
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
-BINS = 40
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
-
-
-class _Arrow:
-    """A component batch that is already an Arrow array."""
-
-    def __init__(self, array):
-        self.array = array
-
-    def as_arrow_array(self):
-        return self.array
-
-
-class BarValues:
-    """BarChart values for fixed-length integer histograms, built straight as
-    Arrow arrays: rerun 0.41's Python conversion of a BarChart costs 0.4-0.5 ms,
-    this 0.1 ms. The layout (shape, names, and which variant of the buffer
-    union holds int64 lists) is taken from a BarChart that rerun itself built,
-    so only the numbers change."""
-
-    def __init__(self, bins):
-        template = next(iter(rr.BarChart.from_fields(values=np.zeros(bins, np.int64)).as_component_batches()))
-        self.descriptor = template.component_descriptor()
-        array = template.as_arrow_array()
-        self.fields = list(array.type)
-        self.shape = array.field("shape")
-        self.names = array.field("names")
-        self.union = array.type.field("buffer").type
-        self.slot = next(k for k in range(self.union.num_fields) if self.union.field(k).name == "I64")
-        self.children = [pa.array([], type=self.union.field(k).type) for k in range(self.union.num_fields)]
-        self.type_ids = pa.array([self.union.type_codes[self.slot]], pa.int8()).buffers()[1]
-        self.offsets = pa.array([0], pa.int32()).buffers()[1]
-        self.list_offsets = pa.array([0, bins], pa.int32())
-
-    def __call__(self, counts):
-        children = list(self.children)
-        children[self.slot] = pa.ListArray.from_arrays(self.list_offsets, pa.array(counts, pa.int64()),
-                                                       type=self.union.field(self.slot).type)
-        buffer = pa.Array.from_buffers(self.union, 1, [None, self.type_ids, self.offsets], children=children)
-        values = pa.StructArray.from_arrays([self.shape, self.names, buffer], fields=self.fields)
-        return [DescribedComponentBatch(_Arrow(values), self.descriptor)]
-
-
+PIPELINE_DEPTH = 8  # frames that may wait for the recorder's thread (a hard kill loses these and the unflushed)
+STEM = 0.3  # width of the Maxwell law's bars, in bins: drawn inside the histogram's
+ARROW_LENGTH = 0.1  # a tracked disc's velocity arrow at its initial speed, in box widths
 VIEWER_PORT = 9876  # rerun's default
 
 
-def launch_viewer(port=VIEWER_PORT):
-    """Start a rerun viewer (or find the one already on `port`); return the URL to stream to."""
-    rr.spawn(port=port, connect=False)
+COUNTS = ("n", "seed", "box_every")  # the whole numbers among the properties
+
+
+def counted(key, value):
+    """A property's value with one type per name: rerun keeps the first type a
+    name is logged with in a process (fps = 200 after fps = 200.0 is refused)."""
+    if isinstance(value, (int, float, np.number)) and not isinstance(value, bool):
+        return int(value) if key in COUNTS else float(value)
+    return value
+
+
+def moved(last, value):
+    """Whether `value` differs from the `last` one logged (None: nothing yet) beyond round-off."""
+    return last is None or abs(value - last) > 1e-9 * abs(last)
+
+
+def launch_viewer(port=VIEWER_PORT, timeout=20.0):
+    """Start a native rerun viewer listening on 127.0.0.1 only (rr.spawn's
+    binds every interface), or find the one already on `port`; return the URL
+    to stream to. The viewer is the user's: it outlives the run."""
+    from .webview import port_in_use
+
+    if not port_in_use(port):
+        subprocess.Popen([sys.executable, "-m", "rerun", "--bind", "127.0.0.1", "--port", str(port),
+                          "--expect-data-soon"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+        deadline = time.monotonic() + timeout
+        while not port_in_use(port):
+            if time.monotonic() > deadline:
+                raise OSError(f"the rerun viewer did not start listening on 127.0.0.1:{port} within {timeout:g} s")
+            time.sleep(0.1)
     return f"rerun+http://127.0.0.1:{port}/proxy"
 
 
-def recording_id(scene, box_every):
-    """The same scene, parameters and recording resolution give the same recording id."""
-    key = json.dumps({"scene": scene.name, **scene.parameters(), "box_every": box_every}, sort_keys=True)
+def recording_id(scene, drawing):
+    """The same scene, parameters and drawing options give the same recording id."""
+    key = json.dumps({"scene": scene.name, **scene.parameters(), **drawing}, sort_keys=True)
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
-def blueprint(scene, prefixes, histograms):
-    """The default layout: for each part (one simulation) its box, its energies,
-    its speed histograms and the scene's own plots, side by side."""
-    columns = []
-    for prefix in prefixes:
-        columns.append(rrb.Vertical(
-            rrb.Spatial2DView(origin=f"/{prefix}box", name=f"{prefix}box",
-                              visual_bounds=rrb.VisualBounds2D(x_range=[0, 1], y_range=[0, 1])),
-            rrb.TimeSeriesView(origin=f"/{prefix}energy", name=f"{prefix}kinetic energy"),
-            rrb.Horizontal(*(rrb.BarChartView(origin=f"/{prefix}speed/{name}", name=f"{prefix}{name} speeds")
-                             for name in histograms)),
-            *(rrb.TimeSeriesView(origin=f"/{prefix}{root}", name=f"{prefix}{root}") for root in scene.plots),
-            row_shares=[3, 2, 2] + [2] * len(scene.plots),
-        ))
-    return rrb.Blueprint(rrb.Horizontal(*columns), rrb.TimePanel(state="collapsed"))
+class Part:
+    """What the recorder keeps of one simulation of a scene while it runs."""
+
+    def __init__(self, prefix, scene, simulation, color, fields, collisions):
+        self.prefix, self.scene, self.simulation = prefix, scene, simulation
+        self.title = scene.title
+        self.box = simulation.box
+        self.labels = simulation.species
+        self.n = simulation.n
+        self.initial_energy = simulation.initial_kinetic_energy
+        self.color = color
+        self.collisions = collisions
+        self.fields = [f for f in picture.FIELDS if fields and (f != "collisions" or collisions)]
+        self.grid = picture.FieldGrid(self.box, self.n) if self.fields else None
+        masses = simulation.masses
+        present = {int(s): float(masses[self.labels == s][0]) for s in np.unique(self.labels)}
+        self.species = {s: (name, present[s]) for s, name in scene.species.items() if s in present}
+        self.histograms = [(s, name, m) for s, (name, m) in self.species.items()
+                           if (self.labels == s).sum() >= MIN_HISTOGRAM]
+        self.start = simulation.positions
+        self.radius = float(simulation.radii.min())
+        self.to_scale = self.radius >= picture.SMALLEST_TO_SCALE * max(self.box)
+        velocities = simulation.velocities
+        kT = picture.temperatures(scene.temperature, sim.kinetic_energies(velocities, masses), self.labels,
+                                  list(self.species))
+        self.speed_range = max(picture.speed_top(m, kT[s]) for s, (_, m) in self.species.items())
+        self.tracked = dict(scene.tracked)
+        self.paths = {name: [] for name in self.tracked}
+        self.arrow_scale = {name: ARROW_LENGTH * self.box[0] / (np.hypot(*velocities[i]) or self.speed_range)
+                            for name, i in self.tracked.items()}
+        self.tops, self.laws = {}, {}  # last logged histogram range and law temperature per species
+        self.images = None  # the fields' image builder
+        self.unrecorded = None  # the last frame, if it got no snapshot
 
 
 class Recorder:
     """Logs a scene to `path` (and to a live viewer with `spawn`): the scalars at
-    every frame, the discs and speed histograms at every `box_every`-th frame
-    (default: the scene's own `box_every`)."""
+    every frame, the discs, fields and histograms at every `box_every`-th frame
+    (default: the scene's own). color, fields and collisions choose what the box
+    shows (default: the scene's choice); `about` adds recording properties
+    (quality, command line)."""
 
-    def __init__(self, path=None, spawn=False, box_every=None, flush_seconds=FLUSH_SECONDS):
+    def __init__(self, path=None, spawn=False, box_every=None, color=None, fields=None, collisions=None,
+                 about=None, flush_seconds=FLUSH_SECONDS):
         if box_every is not None and box_every < 1:
             raise ValueError(f"box_every must be a positive number of frames, got {box_every}")
+        if color is not None and color not in picture.COLORINGS:
+            raise ValueError(f"color must be one of {', '.join(picture.COLORINGS)}, got {color!r}")
         self.path = path
         self.spawn = spawn
         self.box_every = box_every
+        self.choices = {"color": color, "fields": fields, "collisions": collisions}
+        self.about = dict(about or {})
         self.flush_seconds = flush_seconds
         self.frames = 0
 
+    # ---- on the caller's thread ----
     def begin(self, scene, parts):
-        """Open the recording for `scene`, whose parts are (entity prefix, Simulation)."""
+        """Open the recording for `scene`, whose parts are (entity prefix, scene of the part, Simulation)."""
         self.scene = scene
         self.every = self.box_every or scene.box_every
-        first = parts[0][1]
-        # Histograms only for species with enough discs to make one (not the projectile).
-        self.histograms = [(label, name) for label, name in scene.species.items()
-                           if (first.species == label).sum() >= MIN_HISTOGRAM]
-        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, self.every),
-                                      send_properties=False)
-        bp = blueprint(scene, [prefix for prefix, _ in parts], [name for _, name in self.histograms])
+        self.drawing = {key: getattr(scene, key) if value is None else value for key, value in self.choices.items()}
+        self.parts = {prefix: Part(prefix, part, simulation, **self.drawing) for prefix, part, simulation in parts}
+        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, {**self.drawing,
+                                                                                  "box_every": self.every}))
         # One set of sinks: save() and spawn() each replace the sinks before them.
         sinks = [rr.FileSink(str(self.path))] if self.path is not None else []
         if self.spawn:
             sinks.append(rr.GrpcSink(launch_viewer()))
-        self.rec.set_sinks(*sinks, default_blueprint=bp)
+        self.rec.set_sinks(*sinks, default_blueprint=blueprint(scene, list(self.parts.values())))
+        self.describe()
         self.rec.log("/", rr.AnnotationContext([
-            rr.AnnotationInfo(id=label, label=name, color=COLOURS[label % len(COLOURS)])
+            rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
             for label, name in scene.species.items()]), static=True)
-        self.bar_values = BarValues(BINS)
-        self.pending = []
-        self.unrecorded = {}  # prefix -> its last frame, if that got no snapshot
+        self.bars = Bars()
+        for part in self.parts.values():
+            self.statics(part)
+        self.rows = Rows()
+        self.scalars = []
+        self.styled = set()
         self.flushed = time.perf_counter()
-        self.events = scene.records_events
-        self.labels = max(scene.species) + 1
-        self.parts = {}
-        for prefix, simulation in parts:
-            self.add(prefix, simulation)
+        self.pipeline = Pipeline(self.handle, depth=PIPELINE_DEPTH)
 
-    def add(self, prefix, simulation):
-        """Static entities of one part: walls, disc radii and species, histogram bins."""
-        lx, ly = simulation.box
-        self.rec.log(f"{prefix}box/walls", rr.LineStrips2D([[[0, 0], [lx, 0], [lx, ly], [0, ly], [0, 0]]],
-                                                           colors=[(200, 200, 200)]), static=True)
-        self.rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(radii=simulation.radii,
-                                                                   class_ids=simulation.species), static=True)
-        edges = np.linspace(0.0, self.scene.top_speed(simulation), BINS + 1)  # fixed for the run
-        # The bin centres once, statically; each frame then logs only the counts.
-        # (BarChart.from_fields(abscissa=...) fails to convert in rerun 0.41, so
-        # the abscissa batch is taken from a whole BarChart.)
-        abscissa = [batch for batch in
-                    rr.BarChart(np.zeros(BINS), abscissa=0.5 * (edges[1:] + edges[:-1])).as_component_batches()
-                    if "abscissa" in str(batch.component_descriptor())]
-        for _, name in self.histograms:
-            self.rec.log(f"{prefix}speed/{name}", abscissa, static=True)
-        self.parts[prefix] = (simulation.species, edges)
+    def wants_events(self, prefix):
+        return self.parts[prefix].collisions
 
-    def frame(self, frame, simulation, observed, prefix=""):
-        labels, _ = self.parts[prefix]
-        if frame.index % self.every == 0:
-            self.snapshot(frame, prefix)
-            self.unrecorded.pop(prefix, None)
-        else:
-            self.unrecorded[prefix] = frame
-        energy = np.bincount(labels, weights=frame.kinetic_energies, minlength=self.labels)
-        scalars = {"energy/total": energy.sum(), "collisions_per_disc": simulation.collisions_per_disc, **observed}
-        for label, name in self.scene.species.items():
-            scalars[f"energy/{name}"] = energy[label]
-        self.pending.append((prefix, frame.index, frame.time, scalars))
+    def frame(self, frame, prefix=""):
+        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTH frames behind)."""
+        self.pipeline.put(("frame", prefix, frame))
         self.frames += 1
-        if time.perf_counter() - self.flushed >= self.flush_seconds:
-            self.flush()
 
     def end_part(self, prefix=""):
         """A part's run is over: its last frame gets a snapshot even off the box_every grid."""
-        frame = self.unrecorded.pop(prefix, None)
-        if frame is not None:
-            self.snapshot(frame, prefix)
+        self.pipeline.put(("end", prefix, None))
 
-    def snapshot(self, frame, prefix):
-        """The discs, the collisions since the previous frame (not since the previous
-        snapshot), and the speed histograms."""
+    def end(self):
+        """Wait for the frames still being logged, then close the recording
+        (also after an error in the recorder's thread, which is raised then)."""
+        try:
+            self.pipeline.close()
+        finally:
+            self.flush()
+            self.rec.disconnect()
+
+    # ---- the recording's fixed content ----
+    def describe(self):
+        """The recording's name and properties: what was run, and how it is drawn."""
+        scene, rec = self.scene, self.rec
+        parameters = scene.parameters()
+        quality = self.about.get("quality")
+        rec.send_recording_name(" · ".join([scene.name, f"seed {parameters['seed']}"] + ([quality] if quality else [])))
+        rec.send_property("scene", rr.AnyValues(name=scene.name, **{k: counted(k, v) for k, v in parameters.items()}))
+        run = {"command": " ".join(sys.argv), **self.about, "disc_colors": self.drawing["color"],
+               "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
+               "collision_points": "drawn" if self.drawing["collisions"] else "not drawn", "box_every": self.every,
+               "gasviz": importlib.metadata.version("gasviz"),
+               "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+        rec.send_property("run", rr.AnyValues(**run))
+
+    def statics(self, part):
+        """Per part: the y-up frame, walls, disc radii and species, legends, styles."""
+        p, rec = part.prefix, self.rec
+        lx, ly = part.box
+        rec.log(f"{p}box", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
+        rec.log(f"{p}box/walls", rr.LineStrips2D([[[0, 0], [lx, 0], [lx, ly], [0, ly], [0, 0]]],
+                                                 colors=[picture.WALL_COLOUR]), static=True)
+        radii = part.simulation.radii if part.to_scale else rr.components.Radius.ui_points(picture.SMALL_DISC_POINTS)
+        rec.log(f"{p}box/discs", rr.Points2D.from_fields(radii=radii, class_ids=part.labels), static=True)
+        if part.collisions:
+            rec.log(f"{p}box/collisions", rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6),
+                                                                  colors=[picture.COLLISION_COLOUR]), static=True)
+        for name in part.tracked:
+            rec.log(f"{p}box/{name}/path", rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR],
+                                                                       radii=rr.components.Radius.ui_points(1.0)),
+                    static=True)
+            rec.log(f"{p}box/{name}/velocity", rr.Arrows2D.from_fields(colors=[picture.ARROW_COLOUR]), static=True)
+        if part.color == "species":
+            names = list(part.species.items())
+            xs = [lx * (k + 0.5) / len(names) for k in range(len(names))]
+            rec.log(f"{p}box/legend/swatches", rr.Points2D([[x, -0.25 * LEGEND_DEPTH * ly] for x in xs],
+                                                           radii=rr.components.Radius.ui_points(5.0),
+                                                           class_ids=[s for s, _ in names], show_labels=False),
+                    static=True)
+            self.labels(f"{p}box/legend/labels", part, xs, [name for _, (name, _) in names])
+        else:
+            top, what = ((part.speed_range, "speed") if part.color == "speed"
+                         else (picture.DISPLACEMENT_RADII, "displacement in radii"))
+            self.scale(f"{p}box/legend", part, picture.colormap(picture.DISC_COLORMAP), ["0", what, f"{top:.3g}"])
+        if part.grid is not None:
+            part.images = Images(part.grid.shape)
+            for name in part.fields:
+                rec.log(f"{p}box/fields/{name}", rr.Transform3D(scale=[*part.grid.cell, 1.0]), static=True)
+                rec.log(f"{p}box/fields/{name}", part.images.format, static=True)
+            self.scale(f"{p}box/fields/legend", part, picture.colormap(picture.FIELD_COLORMAP),
+                       ["0", "mean", f"{picture.FIELD_TOP:g} x"])
+        for s, name, _ in part.histograms:
+            rec.log(f"{p}speed/{name}", self.bars.color(picture.species_colour(s)), static=True)
+            if part.scene.maxwell:
+                rec.log(f"{p}speed/{name}/maxwell", self.bars.color(picture.LAW_COLOUR), static=True)
+
+    def scale(self, entity, part, colormap, labels):
+        """A colour bar under the box, labelled at its start, middle and end."""
+        lx, ly = part.box
         rec = self.rec
-        labels, edges = self.parts[prefix]
-        rec.set_time("frame", sequence=frame.index)
-        rec.set_time("sim_time", duration=frame.time)
-        rec.log(f"{prefix}box/discs", rr.Points2D.from_fields(positions=frame.positions))
-        if self.events:
-            pair = frame.events.kind == sim.Events.PAIR
-            rec.log(f"{prefix}box/collisions", rr.Points2D(frame.events.point[pair], radii=0.002,
-                                                           colors=[(255, 255, 255)]))
-        for label, name in self.histograms:
-            # The last bin also holds every speed above the range, so each histogram counts every disc.
-            # Equal bins from 0: the bin index is a division (np.histogram's search costs 5x more).
-            index = (frame.speeds[labels == label] * (BINS / edges[-1])).astype(np.int64)
-            counts = np.bincount(np.minimum(index, BINS - 1), minlength=BINS)
-            rec.log(f"{prefix}speed/{name}", self.bar_values(counts))
+        # Two rows: rerun reads an image of one row as a column.
+        strip = colormap.image(np.tile(np.linspace(0.0, 1.0, colormap.levels), (2, 1)), 1.0)
+        rec.log(f"{entity}/bar", rr.Transform3D(translation=[0.0, -0.3 * LEGEND_DEPTH * ly, 0.0],
+                                               scale=[lx / colormap.levels, 0.1 * LEGEND_DEPTH * ly, 1.0]),
+                static=True)
+        rec.log(f"{entity}/bar", rr.Image(strip), static=True)
+        # The end labels a little inside: a label is centred on its point, and views sit side by side.
+        self.labels(f"{entity}/labels", part, [0.03 * lx, 0.5 * lx, 0.97 * lx], labels)
+
+    def labels(self, entity, part, xs, texts):
+        """Texts under the box's legend, at `xs` (points of no size carry them)."""
+        ly = part.box[1]
+        self.rec.log(entity, rr.Points2D([[x, -0.55 * LEGEND_DEPTH * ly] for x in xs], radii=0.0, labels=texts,
+                                         show_labels=True, colors=[picture.WALL_COLOUR]), static=True)
+
+    # ---- on the recorder's thread ----
+    def handle(self, item):
+        kind, prefix, frame = item
+        part = self.parts[prefix]
+        if kind == "end":
+            if part.unrecorded is not None:
+                self.snapshot(part, part.unrecorded)
+                part.unrecorded = None
+        else:
+            for name, i in part.tracked.items():
+                part.paths[name].append(frame.positions[i])
+            if frame.index % self.every == 0:
+                self.snapshot(part, frame)
+                part.unrecorded = None
+            else:
+                part.unrecorded = frame
+            self.scalars.append((prefix, frame, self.frame_scalars(part, frame)))
+        if time.perf_counter() - self.flushed >= self.flush_seconds:
+            self.flush()
+
+    def frame_scalars(self, part, frame):
+        energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(part.species) + 1)
+        scalars = {"energy/total": energy.sum(), "collisions_per_disc": 2.0 * frame.pair_collisions / part.n,
+                   **part.scene.observe(frame, part.simulation)}
+        for s, (name, _) in part.species.items():
+            scalars[f"energy/{name}"] = energy[s]
+        return scalars
+
+    def snapshot(self, part, frame):
+        """The discs, the collisions since the previous frame (not since the
+        previous snapshot), the tracked discs, the fields and the histograms."""
+        p, rows = part.prefix, self.rows
+        discs = {"positions": frame.positions}
+        if part.color == "speed":
+            discs["colors"] = picture.colormap(picture.DISC_COLORMAP)(frame.speeds, part.speed_range)
+        elif part.color == "displacement":
+            distance = picture.displacement(frame.positions, part.start, part.radius)
+            discs["colors"] = picture.colormap(picture.DISC_COLORMAP)(distance, picture.DISPLACEMENT_RADII)
+        if "colors" in discs:
+            for i in part.tracked.values():  # a tracked disc keeps its species' colour
+                discs["colors"][i] = picture.packed(picture.species_colour(part.labels[i]))
+        rows.add(f"{p}box/discs", frame, rr.Points2D.from_fields(**discs).as_component_batches())
+        points = None
+        if part.collisions:
+            points = frame.events.point[frame.events.kind == sim.Events.PAIR]
+            rows.add(f"{p}box/collisions", frame, rr.Points2D.from_fields(positions=points).as_component_batches())
+        for name, i in part.tracked.items():
+            rows.add(f"{p}box/{name}/path", frame,
+                     rr.LineStrips2D.from_fields(strips=[np.array(part.paths[name])]).as_component_batches())
+            v = frame.velocities[i]
+            rows.add(f"{p}box/{name}/velocity", frame, rr.Arrows2D.from_fields(
+                origins=[frame.positions[i]], vectors=[v * part.arrow_scale[name]],
+                labels=[f"{name}: speed {np.hypot(*v):.3g}"]).as_component_batches())
+        if part.grid is not None:
+            for name, values in part.grid.fields(frame.positions, frame.kinetic_energies, points).items():
+                image = picture.colormap(picture.FIELD_COLORMAP).image(values, picture.FIELD_TOP)
+                rows.add(f"{p}box/fields/{name}", frame, part.images(image))
+        self.histograms(part, frame)
+
+    def histograms(self, part, frame):
+        """Each species' speed histogram; its bins when they move (the rms speed
+        they follow changed by more than BIN_STEP); the Maxwell law at the
+        species' temperature whenever that moved."""
+        p, rows, bars = part.prefix, self.rows, self.bars
+        kT = picture.temperatures(part.scene.temperature, frame.kinetic_energies, frame.species,
+                                  [s for s, _, _ in part.histograms])
+        for s, name, mass in part.histograms:
+            speeds = frame.speeds[part.labels == s]
+            top, wanted = part.tops.get(s), picture.speed_top(mass, kT[s])
+            bins_moved = top is None or abs(wanted - top) > picture.BIN_STEP * top
+            if bins_moved:
+                top = part.tops[s] = wanted
+                rows.add(f"{p}speed/{name}", frame, bars.placement(top))
+            rows.add(f"{p}speed/{name}", frame, [bars.counts(picture.speed_histogram(speeds, top))])
+            if part.scene.maxwell and (bins_moved or moved(part.laws.get(s), kT[s])):
+                law = [bars.expected(picture.maxwell_counts(int((speeds > 0).sum()), mass, kT[s], top))]
+                rows.add(f"{p}speed/{name}/maxwell", frame, law + (bars.placement(top, STEM) if bins_moved else []))
+                part.laws[s] = kT[s]
 
     def flush(self):
-        """Send the scalars of the frames since the last flush, one column per
-        entity (one call instead of one per frame and entity: a rerun log call
-        costs about 45 us), then flush the stream."""
+        """Send the rows and scalars gathered since the last flush, as columns,
+        and flush the stream (which waits for the file: 3-4 ms)."""
         series = {}
-        for prefix, index, t, scalars in self.pending:
+        for prefix, frame, scalars in self.scalars:
             for key, value in scalars.items():
-                series.setdefault(prefix + key, []).append((index, t, value))
-        for entity, rows in series.items():
-            index, t, value = (np.array(c) for c in zip(*rows))
-            self.rec.send_columns(entity, indexes=[rr.TimeColumn("frame", sequence=index),
-                                                   rr.TimeColumn("sim_time", duration=t)],
+                series.setdefault((prefix, key), []).append((frame.index, frame.time, value))
+        for (prefix, key), values in series.items():
+            if (prefix, key) not in self.styled:
+                self.style(self.parts[prefix], key)
+            index, t, value = (np.array(c) for c in zip(*values))
+            self.rec.send_columns(prefix + key, indexes=[rr.TimeColumn("frame", sequence=index),
+                                                         rr.TimeColumn("sim_time", duration=t)],
                                   columns=rr.Scalars.columns(scalars=value))
-        self.pending = []
+        self.scalars = []
+        self.rows.send(self.rec)
         self.rec.flush()
         self.flushed = time.perf_counter()
 
-    def end(self):
-        self.flush()
-        self.rec.disconnect()
+    def style(self, part, key):
+        """How a scalar series is drawn, logged once: named by the scene (or by
+        its last path part); in a species' colour where that part names one,
+        and grey for a total."""
+        self.styled.add((part.prefix, key))
+        last = key.rpartition("/")[2]
+        labels = {name: s for s, (name, _) in part.species.items()}
+        colour = picture.species_colour(labels[last]) if last in labels else (
+            picture.TOTAL_COLOUR if last == "total" else None)
+        self.rec.log(part.prefix + key, rr.SeriesLines(names=[part.scene.series.get(key, last)],
+                                                       colors=None if colour is None else [colour]), static=True)

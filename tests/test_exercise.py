@@ -1,4 +1,4 @@
-"""The test cases of the exercise (shared/exercise.md), one by one."""
+"""The test cases of the study (docs/results.md lists its four problems), one by one."""
 
 import numpy as np
 import pytest

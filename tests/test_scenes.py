@@ -49,7 +49,8 @@ def test_crater_stops_at_a_tenth_of_the_energy_and_its_recording_matches_the_run
     assert energy[0][0] == pytest.approx(summary["energy"]["initial"], rel=1e-12)
     assert energy[-1][0] == pytest.approx(summary["energy"]["final"], rel=1e-12)
     bars = column(save, "/speed/bed", "BarChart:values")
-    assert all(sum(b[0]["buffer"]) == 400 for b in bars)  # every bed disc in a bin
+    assert len(bars) == summary["frames"] and all(sum(b[0]["buffer"]) <= 400 for b in bars)
+    assert sum(bars[-1][0]["buffer"]) > 50  # every moving bed disc in a bin; those at rest left out
 
 
 def test_the_same_seed_gives_the_same_recording_content(tmp_path):
@@ -65,8 +66,8 @@ def test_the_same_seed_gives_the_same_recording_content(tmp_path):
 
 def test_mixture_reaches_equal_kT(tmp_path):
     summary = tmp_path / "mixture.json"
-    result = runner.invoke(app, ["mixture", "--n", "2000", "--radius", "0.004", "--collisions", "40", "--no-save",
-                                 "--summary", str(summary)])
+    result = runner.invoke(app, ["mixture", "--n", "2000", "--radius", "0.004", "--collisions-per-disc", "40",
+                                 "--no-save", "--summary", str(summary)])
     assert result.exit_code == 0, result.output
     s = json.loads(summary.read_text())
     assert s["temperature_ratio"] == pytest.approx(1.0, abs=0.1)
@@ -76,7 +77,7 @@ def test_mixture_reaches_equal_kT(tmp_path):
 
 def test_equilibrium_records_its_distance_from_maxwell_and_an_energy_drift_at_round_off(tmp_path):
     save = tmp_path / "eq.rrd"
-    result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions", "30",
+    result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions-per-disc", "30",
                                  "--save", str(save)])
     assert result.exit_code == 0, result.output
     ks = np.array(column(save, "/quality/maxwell_ks/discs", "Scalars:scalars")).ravel()
@@ -105,18 +106,18 @@ def test_impossible_scene_fails_with_a_one_line_error(tmp_path):
     assert "does not fit" in result.output and "Traceback" not in result.output
 
 
-def test_speed_histograms_keep_their_bins_static_and_counts_per_frame(tmp_path):
+def test_speed_histograms_log_counts_per_frame_and_no_static_values(tmp_path):
     save, _ = crater(tmp_path)
     store = RrdReader(str(save)).store()
     static = [c.to_record_batch().schema.names for c in store.stream().filter(content="/speed/bed", is_static=True)]
-    assert static and all("BarChart:values" not in names for names in static)  # static values would hide the counts
-    assert any("BarChart:abscissa" in names for names in static)
+    assert all("BarChart:values" not in names for names in static)  # static values would hide the counts
+    assert column(save, "/speed/bed", "BarChart:abscissa")  # the bins, logged as they move
     assert "/speed/projectile" not in store.schema().entity_paths()  # one disc makes no histogram
 
 
 def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tmp_path):
     save, summary = tmp_path / "d.rrd", tmp_path / "d.json"
-    result = runner.invoke(app, ["dissipation", "--n", "1000", "--collisions", "8", "--xi", "1", "--xi", "0.8",
+    result = runner.invoke(app, ["dissipation", "--n", "1000", "--collisions-per-disc", "8", "--xi", "1", "--xi", "0.8",
                                  "--save", str(save), "--summary", str(summary)])
     assert result.exit_code == 0, result.output
     runs = json.loads(summary.read_text())["runs"]
@@ -187,6 +188,8 @@ def test_spawn_without_a_display_says_so_and_keeps_saving(tmp_path, monkeypatch)
 def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(tmp_path, monkeypatch):
     """This machine has no screen, so a headless rerun gRPC server stands in for
     the viewer that `--spawn` would start; the recording must not lose a frame."""
+    import os
+    import signal
     import socket
     import sys
     import time
@@ -196,8 +199,11 @@ def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(t
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-grpc", "--port", str(port)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # In a process group of its own: `python -m rerun` starts the server binary as a child, and ending
+    # the group ends both (killing the wrapper alone left the server running).
+    server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-grpc", "--bind", "127.0.0.1", "--port",
+                               str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
     try:
         deadline = time.monotonic() + 20
         while socket.socket().connect_ex(("127.0.0.1", port)) != 0:
@@ -209,7 +215,8 @@ def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(t
         live, live_summary = crater(tmp_path / "live", "--spawn")
         assert server.poll() is None  # the run streamed to the server without bringing it down
     finally:
-        server.kill()
+        os.killpg(server.pid, signal.SIGKILL)
+        server.wait()
     saved, _ = crater(tmp_path)
     assert len(column(live, "/box/discs", "Points2D:positions")) == live_summary["frames"]
     for entity, component in (("/box/discs", "Points2D:positions"), ("/energy/total", "Scalars:scalars")):
@@ -221,7 +228,7 @@ def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     save, _ = crater(tmp_path)
     result = runner.invoke(app, ["view", str(save)])
-    assert result.exit_code == 2 and "--serve-web" in result.output
+    assert result.exit_code == 2 and "--web" in result.output
 
 
 KILLED_RUN = """
@@ -243,6 +250,8 @@ def test_a_killed_run_leaves_a_readable_recording(tmp_path):
     import sys
     import warnings
 
+    from gasviz.record import PIPELINE_DEPTH
+
     save = tmp_path / "killed.rrd"
     done = subprocess.run([sys.executable, "-c", KILLED_RUN, str(save)], capture_output=True, text=True)
     assert done.returncode == 9, done.stderr
@@ -251,7 +260,9 @@ def test_a_killed_run_leaves_a_readable_recording(tmp_path):
         store = RrdReader(str(save)).stream().collect()
     frames = sum(c.to_record_batch().num_rows
                  for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
-    assert frames >= 24  # everything up to the last flush (here after every frame)
+    # Everything up to the last flush (here after every frame the recorder's thread logged), which is
+    # at most the pipeline's depth behind the 25 frames handed over.
+    assert frames >= 25 - PIPELINE_DEPTH - 1
 
 
 def test_an_interrupted_run_still_closes_its_recording(tmp_path):
@@ -270,3 +281,45 @@ def test_an_interrupted_run_still_closes_its_recording(tmp_path):
     if shutil.which("rerun"):
         assert subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True).returncode == 0
     assert len(column(save, "/box/discs", "Points2D:positions")) == 30  # frames 0-29 were logged
+
+
+def listening(port):
+    """Local addresses listening on `port` (IPv4 and IPv6), read from /proc/net."""
+    found = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        with open(table) as f:
+            for line in f.readlines()[1:]:
+                local, state = line.split()[1], line.split()[3]
+                address, hex_port = local.rsplit(":", 1)
+                if state == "0A" and int(hex_port, 16) == port:  # 0A: LISTEN
+                    found.append(address)
+    return found
+
+
+def test_view_web_serves_on_loopback_only_and_ends_its_server(tmp_path):
+    import signal
+    import sys
+    import time
+    import urllib.request
+
+    from gasviz.webview import free_port
+
+    save, _ = crater(tmp_path)
+    web, grpc = free_port(), free_port()
+    view = subprocess.Popen([sys.executable, "-m", "gasviz", "view", str(save), "--web", "--port", str(web),
+                             "--grpc-port", str(grpc)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        url = view.stdout.readline().strip()
+        assert url.startswith(f"http://127.0.0.1:{web}/?url=") and f"127.0.0.1%3A{grpc}" in url
+        with urllib.request.urlopen(f"http://127.0.0.1:{web}/", timeout=10) as page:
+            assert page.status == 200
+        for port in (web, grpc):  # 127.0.0.1 only: 0100007F in /proc/net/tcp
+            assert listening(port) and all(address == "0100007F" for address in listening(port)), listening(port)
+    finally:
+        view.send_signal(signal.SIGTERM)
+        assert view.wait(timeout=20) == 0
+    deadline = time.monotonic() + 10
+    while listening(web) or listening(grpc):  # the server's own process ended with it
+        assert time.monotonic() < deadline, "the viewer's server outlived `gasviz view --web`"
+        time.sleep(0.1)
+    assert "Stopped" in view.stderr.read()

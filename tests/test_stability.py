@@ -1,4 +1,4 @@
-"""Stability at the extremes (issue 5): dense packings, extreme mass ratios, zero
+"""Stability at the extremes: dense packings, extreme mass ratios, zero
 and tiny restitution, tiny and huge discs, contacts at the start, grazing and
 simultaneous collisions, large times, and nothing to simulate.
 

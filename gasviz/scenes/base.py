@@ -12,13 +12,21 @@ class Scene:
     """A scene: `build()` makes the Simulation; `stop` holds its stop rule (keyword
     arguments of Simulation.frames); `fps` frames per unit of simulated time;
     `species` names each species label; `observe()` adds the scene's own scalars
-    to each frame; `summary()` its headline numbers."""
+    to each frame; `summary()` its headline numbers. The class attributes say
+    how a recording draws it (gasviz.record, gasviz.picture)."""
 
     name = "scene"
+    title = ""  # what names this part of a scene made of several, in view titles
     species = {0: "discs"}
-    records_events = True  # whether recordings of this scene show collision points
-    plots = ()  # entity roots of the scene's own time series, shown in the default layout
+    plots = {}  # entity root of the scene's own time series -> the title of its view
+    series = {}  # scalar entity -> its name in the plot's legend (default: the entity's last part)
     box_every = 1  # frames between recorded snapshots of the discs and histograms (the scalars: every frame)
+    color = "species"  # the discs' colours by default: species, speed or displacement
+    fields = False  # whether recordings show coarse-grained fields by default
+    collisions = True  # whether recordings show the collisions by default
+    maxwell = True  # whether the speed histograms are drawn beside the Maxwell-Boltzmann law
+    temperature = "run"  # kT of that law: the run's ("run") or each species' own ("species")
+    tracked = {}  # name -> index of a disc whose path and velocity are drawn
 
     def __init__(self, n, seed, fps):
         self.n = n
@@ -39,17 +47,14 @@ class Scene:
     def stop(self):
         raise NotImplementedError
 
-    def top_speed(self, simulation):
-        """Upper end of the speed histograms: 3 x the equilibrium rms speed of
-        the lightest discs (Maxwell: P(v > 3 v_rms) = exp(-9))."""
-        kT = simulation.kinetic_energy() / max(simulation.n, 1)
-        return 3.0 * np.sqrt(2.0 * kT / simulation.masses.min()) if kT > 0 else 1.0
-
     def track(self, frame, simulation):
         """Follow what the summary needs from every frame (recorded or not)."""
 
     def observe(self, frame, simulation):
-        """The scene's scalars at a frame for the recording, as {name: value}."""
+        """The scene's scalars at a frame for the recording, as {name: value}.
+        Called on the recorder's thread while the simulation goes on: read the
+        frame, and of the simulation only what never changes (n, box, radii,
+        masses, species, initial_kinetic_energy)."""
         return {}
 
     def summary(self, simulation):
@@ -76,13 +81,13 @@ def run_part(scene, simulation, recorder, prefix, progress):
     Returns (frames, seconds spent recording)."""
     frames = 0
     recording = 0.0
-    events = recorder is not None and scene.records_events
+    events = recorder is not None and recorder.wants_events(prefix)
     for frame in simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop):
         frames += 1
         scene.track(frame, simulation)
         if recorder is not None:
             t = time.perf_counter()
-            recorder.frame(frame, simulation, scene.observe(frame, simulation), prefix)
+            recorder.frame(frame, prefix)
             recording += time.perf_counter() - t
     if recorder is not None:
         recorder.end_part(prefix)
@@ -126,7 +131,7 @@ def run_scene(scene, recorder=None, progress=None):
     recording = 0.0
     if recorder is not None:
         t = time.perf_counter()
-        recorder.begin(scene, [(prefix, simulation) for prefix, _, simulation in built])
+        recorder.begin(scene, built)
         recording += time.perf_counter() - t
     summaries = {}
     try:

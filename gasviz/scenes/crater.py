@@ -52,7 +52,10 @@ def check_parameters(n, fps, packing, mass_ratio, radius_ratio, speed, xi, tc, e
 class CraterScene(Scene):
     name = "crater"
     species = {BED: "bed", PROJECTILE: "projectile"}
-    plots = ("crater",)
+    plots = {"crater": "bed discs displaced"}
+    series = {"crater/displaced": "displaced by more than the threshold"}
+    color = "displacement"  # the crater's shape at a glance, as in the study's figure
+    maxwell = False  # a bed struck from above is no gas in equilibrium
 
     def __init__(self, n=2000, seed=0, fps=200.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
                  speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0, until=None):
@@ -99,9 +102,9 @@ class CraterScene(Scene):
     def stop(self):
         return {"energy_fraction": self.energy_left} if self.until is None else {"until_time": self.until}
 
-    def top_speed(self, simulation):
-        # A bed disc struck head-on leaves with (1 + xi) M / (M + m) < 2 times the projectile's speed.
-        return 2.0 * self.speed
+    @property
+    def tracked(self):
+        return {"projectile": self.n}
 
     def displaced(self, positions):
         moved = np.linalg.norm(positions[: self.n] - self.bed, axis=1)

@@ -2,7 +2,7 @@
 alone (EquilibriumScene) or as a mixture of light and heavy discs (MixtureScene).
 
 N discs of radius `radius` placed at random in the unit box, all with speed
-`v0` in random directions, elastic; the run stops at `collisions` pair
+`v0` in random directions, elastic; the run stops at `collisions_per_disc` pair
 collisions per disc (2 x pairs / N).
 """
 
@@ -25,22 +25,25 @@ def mean_free_time(n, radius, speed):
 class EquilibriumScene(Scene):
     name = "equilibrium"
     species = {0: "discs"}
-    records_events = False  # 50 000 discs: the collision points of a frame are a blur
-    plots = ("quality",)
+    plots = {"quality": "distance from Maxwell-Boltzmann (KS), energy drift"}
+    series = {"quality/energy_drift": "relative energy drift"}
+    # 50 000 discs are each under a pixel: their speeds and the fields show the relaxation.
+    color = "speed"
+    fields = True
 
-    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=1.0, collisions=50.0,
+    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=1.0, collisions_per_disc=50.0,
                  frames=100):
         # Frames spread over the expected duration unless fps is given.
-        expected = collisions * mean_free_time(n, radius, 0.886 * v0)
+        expected = collisions_per_disc * mean_free_time(n, radius, 0.886 * v0)
         super().__init__(n, seed, fps if fps is not None else frames / expected)
         self.radius = radius
         self.mass = mass
         self.v0 = v0
-        self.collisions = collisions
+        self.collisions_per_disc = collisions_per_disc
 
     def parameters(self):
         return {**super().parameters(), "radius": self.radius, "mass": self.mass, "v0": self.v0,
-                "collisions": self.collisions}
+                "collisions_per_disc": self.collisions_per_disc}
 
     def masses(self):
         return np.full(self.n, self.mass)
@@ -60,7 +63,7 @@ class EquilibriumScene(Scene):
 
     @property
     def stop(self):
-        return {"collisions_per_disc": self.collisions}
+        return {"collisions_per_disc": self.collisions_per_disc}
 
     def observe(self, frame, simulation):
         """Distance of each species' speeds from its Maxwell-Boltzmann law at
@@ -87,9 +90,9 @@ class MixtureScene(EquilibriumScene):
     name = "mixture"
     species = {0: "light", 1: "heavy"}
 
-    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=5.0, collisions=50.0,
+    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=5.0, collisions_per_disc=50.0,
                  frames=100, mass_ratio=4.0, xi=1.0):
-        super().__init__(n, seed, fps, radius, mass, v0, collisions, frames)
+        super().__init__(n, seed, fps, radius, mass, v0, collisions_per_disc, frames)
         self.mass_ratio = mass_ratio
         self.xi = xi
 
@@ -125,9 +128,16 @@ def temperature_ratio(kinetic_energies, labels):
 class CoolingMixture(MixtureScene):
     """One run of the dissipation scene: the mixture, with the species'
     temperature ratio in place of the Maxwell distances (a cooling gas is not
-    Maxwellian, and nothing shows the comparison)."""
+    Maxwellian: its histograms are drawn beside the law at each species' own
+    temperature, as a guide to how far it is from it)."""
 
-    plots = ("temperature",)
+    plots = {"temperature": "temperature ratio, heavy over light"}
+    series = {"temperature/heavy_over_light": "T heavy / T light"}
+    temperature = "species"
+
+    @property
+    def title(self):
+        return f"ξ = {self.xi:g}: "
 
     def observe(self, frame, simulation):
         return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, simulation.species)}
@@ -141,23 +151,29 @@ class DissipationScene(Scene):
 
     name = "dissipation"
     species = MixtureScene.species
-    records_events = False
     plots = CoolingMixture.plots
+    series = CoolingMixture.series
+    temperature = CoolingMixture.temperature
+    color = "speed"
+    fields = True  # a cooling gas clusters: the density field shows it
     # The energies are the result: every frame. The boxes of 4 000 discs cost
     # 10x the simulation per frame, so they are recorded every 5th.
     box_every = 5
 
-    def __init__(self, n=4000, seed=0, fps=None, radius=0.001, mass=1.0, v0=2.0, collisions=15.0,
+    def __init__(self, n=4000, seed=0, fps=None, radius=0.001, mass=1.0, v0=2.0, collisions_per_disc=15.0,
                  frames=100, mass_ratio=4.0, xis=(1.0, 0.9, 0.8)):
         super().__init__(n, seed, fps)
         if not xis:
             raise ValueError("give at least one restitution coefficient")
-        self.runs = [CoolingMixture(n, seed, fps, radius, mass, v0, collisions, frames, mass_ratio, xi) for xi in xis]
+        self.runs = [CoolingMixture(n, seed, fps, radius, mass, v0, collisions_per_disc, frames, mass_ratio, xi)
+                     for xi in xis]
         self.fps = self.runs[0].fps
         self.xis = tuple(xis)
 
     def parameters(self):
-        return {**self.runs[0].parameters(), "xis": list(self.xis)}
+        parameters = {**self.runs[0].parameters(), "xis": list(self.xis)}
+        del parameters["xi"]  # each part's own
+        return parameters
 
     def parts(self):
         return [(f"xi_{run.xi:g}/", run) for run in self.runs]
@@ -165,6 +181,3 @@ class DissipationScene(Scene):
     @property
     def stop(self):
         return self.runs[0].stop
-
-    def top_speed(self, simulation):
-        return self.runs[0].top_speed(simulation)

@@ -1,0 +1,70 @@
+"""The layout a recording opens on: for each part (one simulation) the box
+large, its fields beside it, then the energies, the speed histograms and the
+scene's own plots. Every view is titled in words."""
+
+import rerun.blueprint as rrb
+
+from .picture import BOX_BACKGROUND, FIELDS
+
+LEGEND_DEPTH = 0.18  # room under the box, as a fraction of its height, for the colour legend
+
+
+def box_bounds(box):
+    """The box and its legend, in the view's coordinates: the box's frame flips
+    y (rerun's 2D views put y down), so the box spans y from -Ly to 0."""
+    lx, ly = box
+    margin = 0.02 * max(lx, ly)
+    return rrb.VisualBounds2D(x_range=[-margin, lx + margin], y_range=[-ly - margin, LEGEND_DEPTH * ly])
+
+
+def box_views(part):
+    """The box, and a view per field (walls and legend included)."""
+    p, title = part.prefix, part.title
+    origin = f"/{p}" if p else "/"
+    bounds = box_bounds(part.box)
+    scale = "" if part.to_scale else " (drawn larger than to scale)"
+    views = [rrb.Spatial2DView(origin=origin, contents=[f"+ /{p}box/**", f"- /{p}box/fields/**"],
+                               name=f"{title}discs, coloured by {part.color}{scale}", visual_bounds=bounds,
+                               background=BOX_BACKGROUND)]
+    for name in part.fields:
+        views.append(rrb.Spatial2DView(origin=origin, contents=[f"+ /{p}box/walls", f"+ /{p}box/fields/{name}",
+                                                                f"+ /{p}box/fields/legend/**"],
+                                       name=f"{title}{FIELDS[name]} / box mean", visual_bounds=bounds,
+                                       background=BOX_BACKGROUND))
+    return views
+
+
+def plot_views(part, scene):
+    """The energies (from 0 to just above the start's), the speed histograms, the scene's plots."""
+    p, title = part.prefix, part.title
+    views = [rrb.TimeSeriesView(origin=f"/{p}energy", name=f"{title}kinetic energy",
+                                axis_y=rrb.ScalarAxis(range=[0.0, 1.05 * part.initial_energy]))]
+    # No legend (it hides the peak in a narrow view): the title says which bars are which.
+    speeds = [rrb.BarChartView(origin=f"/{p}speed/{name}", plot_legend=rrb.PlotLegend(visible=False),
+                               name=f"{title}{name}: speeds" + (" (bars), Maxwell-Boltzmann (dark)" if scene.maxwell
+                                                                 else " of the moving discs"))
+              for _, name, _ in part.histograms]
+    if speeds:
+        views.append(rrb.Horizontal(*speeds))
+    views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}") for root, name in scene.plots.items()]
+    return views
+
+
+def blueprint(scene, parts):
+    """One part: the box, its fields in a column, the plots. Several: a column each."""
+    if len(parts) == 1:
+        part = parts[0]
+        box, *fields = box_views(part)
+        plots = rrb.Vertical(*plot_views(part, scene))
+        layout = (rrb.Horizontal(box, rrb.Vertical(*fields), plots, column_shares=[3, 1.3, 2]) if fields
+                  else rrb.Horizontal(box, plots, column_shares=[3, 2]))
+    else:  # parts side by side, each a column
+        columns = []
+        for part in parts:
+            box, *fields = box_views(part)
+            top = rrb.Horizontal(box, rrb.Tabs(*fields)) if fields else box
+            plots = plot_views(part, scene)
+            columns.append(rrb.Vertical(top, *plots, row_shares=[3] + [2] * len(plots)))
+        layout = rrb.Horizontal(*columns)
+    # The selection panel stays open: with nothing selected it shows the recording's properties.
+    return rrb.Blueprint(layout, rrb.TimePanel(state="collapsed"), rrb.BlueprintPanel(state="collapsed"))
