@@ -37,6 +37,7 @@ import sys
 import time
 
 import numpy as np
+import pyarrow.compute  # noqa: F401  rerun's annotation context needs it (0.06-0.09 s): loaded with rerun, not mid-run
 import rerun as rr
 
 import sim
