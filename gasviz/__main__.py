@@ -1,5 +1,5 @@
 """python -m gasviz: the same as the gasviz command."""
 
-from .cli import main
+from .main import main
 
 main()

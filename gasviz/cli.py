@@ -4,7 +4,6 @@ import json
 import os
 import shlex
 import shutil
-import signal
 import subprocess
 import sys
 from enum import Enum
@@ -19,6 +18,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from .picture import COLORINGS
 from .presets import PRESETS, QUALITIES, preset_help
 from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
+from .scenes.checks import ParameterError
 
 app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer.",
                   no_args_is_help=True, add_completion=False)
@@ -45,29 +45,20 @@ FIELDS_HELP = ("record coarse-grained fields as images: density, kinetic energy 
 COLLISIONS_HELP = "record the pair collisions of each frame as points (and a collision-rate field). Default: on"
 
 
-def positive(value):
-    if value is not None and not value > 0:
-        raise typer.BadParameter(f"must be positive, got {value}")
+def at_least(low):
+    """A check for a whole-number option that is no scene's parameter (the
+    scenes check their own, naming the option and the range that works)."""
+    def check(value):
+        if value is not None and value < low:
+            raise typer.BadParameter(f"must be at least {low}, got {value}")
+        return value
+    return check
+
+
+def port_number(value):
+    if not 1 <= value <= 65535:
+        raise typer.BadParameter(f"must be a port from 1 to 65535, got {value}")
     return value
-
-
-def open_fraction(value):
-    if not 0 < value < 1:
-        raise typer.BadParameter(f"must be between 0 and 1 (exclusive), got {value}")
-    return value
-
-
-def bed_packing(value):
-    if not 0 < value <= 0.54:
-        raise typer.BadParameter(f"must be in (0, 0.54]: random placement jams near 0.547, got {value}")
-    return value
-
-
-def restitutions(values):
-    bad = [v for v in values if not 0.0 <= v <= 1.0]
-    if bad:
-        raise typer.BadParameter(f"restitution coefficients must be between 0 and 1, got {bad}")
-    return values
 
 
 def has_display():
@@ -93,12 +84,36 @@ def progress_of(scene):
             f"{left:.0%} of the energy left")
 
 
+def option_name(parameter):
+    """The command-line option of a scene parameter."""
+    return {"xis": "--xi"}.get(parameter, "--" + parameter.replace("_", "-"))
+
+
 def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
         spawn: bool, box_every: Optional[int], color: Optional[Coloring], fields: Optional[bool],
         collisions: Optional[bool]):
     """Build the scene from `options` with the quality preset filling every option
-    left at its default, run it, record it, report it."""
+    left at its default, check that it can run and that its files can be
+    written, run it, record it, report it. Nothing is written before the run
+    starts; a run that fails leaves every file as it was."""
+    from .stopping import exit_now, signals_interrupt
+
+    with signals_interrupt() as received:
+        try:
+            prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, spawn, box_every, color,
+                            fields, collisions, received)
+        except KeyboardInterrupt:  # an interrupt the run itself did not catch: it had not begun
+            console.print(f"Interrupted ({received.name}) before the run started; nothing was written.")
+            exit_now(received.exit_code)
+
+
+def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, spawn, box_every, color, fields,
+                    collisions, received):
+    os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
+    from .files import OutputError, check_target, free_bytes, write_text
     from .record import Recorder  # rerun loads only when something is recorded
+    from .resources import memory_available, memory_needed, recording_size
+    from .scenes import RunInterrupted
 
     options = {**options, "box_every": box_every}
     for key, value in PRESETS[scene_class.name][quality.value].items():
@@ -108,19 +123,42 @@ def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool,
     box_every = options.pop("box_every")
     try:
         scene = scene_class(**options)
-    except ValueError as error:
-        fail(str(error))
+    except ParameterError as error:
+        fail(error.spelled(option_name))
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
                       + (f"; saving to {path}, then see it in a browser with `gasviz view {path} --web`." if path
                          else "."))
         spawn = False
-    if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
+    recording = path is not None or spawn
+    needed, available = memory_needed(scene, recording), memory_available()
+    if available is not None and needed > available:
+        fail(f"--n {scene.n}: the run needs about {needed / 1e9:.3g} GB of memory and this machine has "
+             f"{available / 1e9:.3g} GB available")
     about = {"quality": quality.value, "command": shlex.join(["gasviz", *sys.argv[1:]])}
-    recorder = (Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
-                         collisions=collisions, about=about) if (path is not None or spawn) else None)
+    try:
+        if summary is not None:
+            check_target(summary, "--summary")
+        recorder = (Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
+                             collisions=collisions, about=about) if recording else None)
+    except OutputError as error:
+        fail(str(error).replace("the recording", "--save", 1))
+    if recording:
+        from .record import LATEST_TIME
+
+        longest = max(part.expected_duration() for _, part in scene.parts())
+        if longest > LATEST_TIME:
+            fail(f"the run would last about {longest:.3g} units of simulated time, and a recording's timeline ends "
+                 f"at {LATEST_TIME:.3g}: choose faster or denser discs, or --no-save")
+    if path is not None:
+        drawing = {key: getattr(scene, key) if value is None else value
+                   for key, value in (("color", color and color.value), ("fields", fields),
+                                      ("collisions", collisions))}
+        size, free = recording_size(scene, box_every or scene.box_every, **drawing), free_bytes(path)
+        if free < 0.5 * size:
+            fail(f"--save {path}: the recording will take about {size / 1e6:.3g} MB and the disk has "
+                 f"{free / 1e6:.3g} MB free")
     fraction, goal = progress_of(scene)
     with Progress(TextColumn(f"{scene.name} to {goal}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                   TimeElapsedColumn(), console=console, transient=True) as bar:
@@ -128,20 +166,34 @@ def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool,
         try:
             result = run_scene(scene, recorder,
                                progress=lambda s: bar.update(task, completed=min(max(fraction(s), 0.0), 1.0)))
+            stopped = None
+        except RunInterrupted as interrupt:
+            result, stopped = interrupt.summary, received
+            result["interrupted"]["signal"] = received.name
+        except OutputError as error:
+            console.print(f"[red]Error:[/red] {escape(str(error))}")
+            raise typer.Exit(1) from None
         except ValueError as error:
             fail(str(error))
-        except KeyboardInterrupt:
-            console.print("Interrupted" + (f"; the recording {path} holds the run so far." if path else "."))
-            raise typer.Exit(130) from None
     result["quality"] = quality.value
-    if path is not None:
-        result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": result["frames"],
-                               "box_every": recorder.every,
+    if path is not None and path.exists() and (stopped is None or result["frames"]):
+        result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": recorder.frames,
+                               "box_every": recorder.every, "frames_beyond_timeline": recorder.beyond,
                                "share_of_wall_time": result["recording_time"] / result["wall_time"]}
     report(result)
     if summary is not None:
-        summary.parent.mkdir(parents=True, exist_ok=True)
-        summary.write_text(json.dumps(result, indent=2))
+        try:
+            write_text(summary, json.dumps(result, indent=2), "--summary")
+        except OutputError as error:
+            fail(str(error))
+    if stopped is not None:
+        where = result["interrupted"]
+        at = f" at t = {where['simulated_time']:.4g}" if where["simulated_time"] is not None else ""
+        part = f" in {where['part']}" if where["part"] else ""
+        kept = (f"; the recording {path} holds the run so far ({where['frames']} frames of this part)"
+                if "recording" in result else "")
+        console.print(f"Interrupted ({stopped.name}){part}{at}{kept}.")
+        raise typer.Exit(stopped.exit_code)
 
 
 def report(result):
@@ -152,6 +204,9 @@ def report(result):
         # The recorder works on a thread of its own: this is the time the run waited for it.
         console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; the run waited "
                       f"{r['share_of_wall_time']:.0%} of its wall time for the recorder")
+        if r["frames_beyond_timeline"]:
+            console.print(f"[yellow]Warning:[/yellow] the last {r['frames_beyond_timeline']} frames came after "
+                          f"t = 9.2e9, where a recording's timeline ends: they are not in it")
 
 
 def report_run(result, prefix):
@@ -167,7 +222,15 @@ def report_run(result, prefix):
             console.print(f"  {name}: {s['n']} discs, mean speed {s['mean_speed']:.6g}, "
                           f"mean kinetic energy {s['mean_kinetic_energy']:.6g}")
     if "temperature_ratio" in result:
-        console.print(f"  heavy / light temperature: {result['temperature_ratio']:.4f}")
+        ratio = result["temperature_ratio"]
+        console.print("  heavy / light temperature: " + (f"{ratio:.4f}" if ratio is not None else
+                                                          "undefined (the light discs are at rest)"))
+    if "collapse" in result:
+        c = result["collapse"]
+        tc = "--tc" if result["scene"] in ("crater", "dissipation", "mixture") else "the TC model"
+        console.print(f"[yellow]Warning:[/yellow] inelastic collapse at t = {c['simulated_time']:.4g} "
+                      f"({escape(c['sign'])}): a cluster colliding ever faster at almost one instant; what comes "
+                      f"after is not physics. Give {tc} a contact time (e.g. 1e-5) to run through it.")
     if "crater" in result:
         c = result["crater"]
         console.print(f"crater: {c['size']} bed discs displaced by more than {c['displaced_threshold']:.3g}, "
@@ -176,31 +239,31 @@ def report_run(result, prefix):
 
 
 # Options several scenes take, defined once (defaults stay with each command).
-Seed = Annotated[int, typer.Option(min=0, help=SEED_HELP)]
-Fps = Annotated[Optional[float], typer.Option(callback=positive, help=FPS_HELP)]
+Seed = Annotated[int, typer.Option(callback=at_least(0), help=SEED_HELP)]
+Fps = Annotated[Optional[float], typer.Option(help=FPS_HELP)]
 Save = Annotated[Optional[Path], typer.Option(help=SAVE_HELP)]
 NoSave = Annotated[bool, typer.Option("--no-save", help=NO_SAVE_HELP)]
 Summary = Annotated[Optional[Path], typer.Option(help=SUMMARY_HELP)]
 Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
-BoxEvery = Annotated[Optional[int], typer.Option(min=1, metavar="K", help=BOX_EVERY_HELP)]
+BoxEvery = Annotated[Optional[int], typer.Option(callback=at_least(1), metavar="K", help=BOX_EVERY_HELP)]
 Color = Annotated[Optional[Coloring], typer.Option(help=COLOR_HELP, show_default=False)]
 Fields = Annotated[Optional[bool], typer.Option("--fields/--no-fields", help=FIELDS_HELP, show_default=False)]
 Collisions = Annotated[Optional[bool], typer.Option("--collisions/--no-collisions", help=COLLISIONS_HELP,
                                                     show_default=False)]
-Radius = Annotated[float, typer.Option(callback=positive, help="disc radius (unit box)")]
-V0 = Annotated[float, typer.Option(callback=positive, help="initial speed of every disc")]
-PerDisc = Annotated[float, typer.Option(callback=positive, help="stop at this many pair collisions per disc")]
-LightMass = Annotated[float, typer.Option(callback=positive, help="mass m0 of the light discs")]
-MassRatio = Annotated[float, typer.Option(callback=positive, help="mass of the heavy discs over m0")]
+Radius = Annotated[float, typer.Option(help="disc radius (unit box)")]
+V0 = Annotated[float, typer.Option(help="initial speed of every disc")]
+PerDisc = Annotated[float, typer.Option(help="stop at this many pair collisions per disc")]
+LightMass = Annotated[float, typer.Option(help="mass m0 of the light discs")]
+MassRatio = Annotated[float, typer.Option(help="mass of the heavy discs over m0")]
 
 
 @app.command()
 def equilibrium(
     ctx: typer.Context,
-    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
+    n: Annotated[int, typer.Option(help=N_HELP)] = 50_000,
     seed: Seed = 0,
     radius: Radius = 0.0005,
-    mass: Annotated[float, typer.Option(callback=positive, help="disc mass")] = 10.0,
+    mass: Annotated[float, typer.Option(help="disc mass")] = 10.0,
     v0: V0 = 1.0,
     collisions_per_disc: PerDisc = 50.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
@@ -216,7 +279,7 @@ def equilibrium(
 @app.command()
 def mixture(
     ctx: typer.Context,
-    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 50_000,
+    n: Annotated[int, typer.Option(help=N_HELP)] = 50_000,
     seed: Seed = 0,
     radius: Radius = 0.0005,
     mass: LightMass = 10.0,
@@ -236,15 +299,17 @@ def mixture(
 @app.command()
 def dissipation(
     ctx: typer.Context,
-    n: Annotated[int, typer.Option(min=2, help=N_HELP)] = 4000,
+    n: Annotated[int, typer.Option(help=N_HELP)] = 4000,
     seed: Seed = 0,
     radius: Radius = 0.001,
     mass: LightMass = 1.0,
     mass_ratio: MassRatio = 4.0,
     v0: V0 = 2.0,
     collisions_per_disc: PerDisc = 15.0,
-    xi: Annotated[list[float], typer.Option(callback=restitutions, help="restitution coefficient, walls "
+    xi: Annotated[list[float], typer.Option(help="restitution coefficient, walls "
                                             "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
+    tc: Annotated[float, typer.Option(help="TC-model contact duration (0: off). Strongly inelastic gases "
+                                      "(xi = 0.3 and below) collapse without it; 1e-5 carries them through")] = 0.0,
     fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
     box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
     quality: Annotated[Quality, typer.Option(help=preset_help("dissipation"))] = Quality.standard,
@@ -252,30 +317,30 @@ def dissipation(
     """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
     run(ctx, DissipationScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
                                              collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio,
-                                             xis=tuple(xi)),
+                                             xis=tuple(xi), tc=tc),
         save, no_save, summary, spawn, box_every, color, fields, collisions)
 
 
 # The crater scene's options, shared by `crater` and `scan crater`.
-Packing = Annotated[float, typer.Option(callback=bed_packing, help="packing fraction of the bed")]
-ProjectileMass = Annotated[float, typer.Option(callback=positive, help="projectile mass over a bed disc's")]
-ProjectileRadius = Annotated[float, typer.Option(callback=positive, help="projectile radius over a bed disc's")]
-ProjectileSpeed = Annotated[float, typer.Option(callback=positive, help="projectile speed (straight down)")]
-CraterXi = Annotated[float, typer.Option(min=0.0, max=1.0, help="restitution coefficient, walls included")]
-Tc = Annotated[float, typer.Option(min=0.0, help="TC-model contact duration (0: off; the bed collapses)")]
-EnergyLeft = Annotated[float, typer.Option(callback=open_fraction,
-                                           help="stop when this fraction of the initial energy is left")]
-Until = Annotated[Optional[float], typer.Option(callback=positive, help="stop at this simulated time instead of "
+Packing = Annotated[float, typer.Option(help="packing fraction of the bed (at most 0.54: random placement jams "
+                                        "near 0.547)")]
+ProjectileMass = Annotated[float, typer.Option(help="projectile mass over a bed disc's")]
+ProjectileRadius = Annotated[float, typer.Option(help="projectile radius over a bed disc's")]
+ProjectileSpeed = Annotated[float, typer.Option(help="projectile speed (straight down)")]
+CraterXi = Annotated[float, typer.Option(help="restitution coefficient, walls included (0 to 1)")]
+Tc = Annotated[float, typer.Option(help="TC-model contact duration (0: off; the bed collapses)")]
+EnergyLeft = Annotated[float, typer.Option(help="stop when this fraction of the initial energy is left")]
+Until = Annotated[Optional[float], typer.Option(help="stop at this simulated time instead of "
                                                 "at energy_left (needed with xi = 1; a scan in xi: default 0.3)")]
-Threshold = Annotated[float, typer.Option(min=0.0, help="a bed disc counts as displaced beyond this many radii")]
-CraterFps = Annotated[float, typer.Option(callback=positive, help="frames per unit of simulated time (recorded, "
+Threshold = Annotated[float, typer.Option(help="a bed disc counts as displaced beyond this many radii")]
+CraterFps = Annotated[float, typer.Option(help="frames per unit of simulated time (recorded, "
                                           "and where the projectile's depth is sampled)")]
 
 
 @app.command()
 def crater(
     ctx: typer.Context,
-    n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
+    n: Annotated[int, typer.Option(help=N_HELP)] = 2000,
     seed: Seed = 0,
     packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
     speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
@@ -294,8 +359,8 @@ def crater(
 # Ensembles: several independent runs, on local processes or a Dask cluster.
 Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask scheduler (tcp://host:8786) to run on; "
                                                   "needs pip install -e .\\[cluster]. Default: local processes")]
-Workers = Annotated[Optional[int], typer.Option(min=1, help="local processes (default: one per core; not used "
-                                                "with --scheduler)")]
+Workers = Annotated[Optional[int], typer.Option(callback=at_least(1), help="local processes (default: one per "
+                                                "core; not used with --scheduler)")]
 
 
 def run_ensemble(label, out, job):
@@ -312,6 +377,8 @@ def run_ensemble(label, out, job):
     try:
         with bar:
             return job(lambda done, total: bar.update(task, completed=done, total=total))
+    except ParameterError as error:
+        fail(error.spelled(option_name))
     except (ValueError, OSError, RuntimeError) as error:  # RuntimeError: Dask asked for but not installed
         fail(str(error))
 
@@ -339,7 +406,7 @@ def tradeoff(
     quick: Annotated[bool, typer.Option("--quick", help="small sizes and two seeds (about 15 s)")] = False,
     knob: Annotated[Optional[list[str]], typer.Option(help="measure only this knob (repeatable): gas-size, stop, "
                                                       "tc, crater-n, recording, engine")] = None,
-    workers: Annotated[int, typer.Option(min=1, help="local processes; the default 1 keeps the timings "
+    workers: Annotated[int, typer.Option(callback=at_least(1), help="local processes; the default 1 keeps the timings "
                                          "undisturbed (no cluster: its timings would measure the cluster)")] = 1,
 ):
     """Wall time (and file size) against accuracy for every knob a user can turn."""
@@ -373,10 +440,10 @@ def scan_crater_command(
     vary: Annotated[str, typer.Option(help="the projectile parameter to scan: mass, speed, radius (ratios to a "
                                       "bed disc's) or xi")],
     values: Annotated[str, typer.Option(callback=values_list, help="comma-separated values, e.g. 5,10,20")],
-    seeds: Annotated[int, typer.Option(min=1, help="runs per value, seeds 0 to K-1 (the same beds for every "
-                                       "value)")] = 3,
+    seeds: Annotated[int, typer.Option(callback=at_least(1), help="runs per value, seeds 0 to K-1 (the same beds "
+                                       "for every value)")] = 3,
     out: Annotated[Path, typer.Option(help="directory for crater-<vary>.csv, .json, .png and .pdf")] = Path("scan"),
-    n: Annotated[int, typer.Option(min=1, help=N_HELP)] = 2000,
+    n: Annotated[int, typer.Option(help=N_HELP)] = 2000,
     packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
     speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
     until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
@@ -420,8 +487,8 @@ def view(
     path: Path = typer.Argument(..., exists=True, dir_okay=False, help="a recording (.rrd)"),
     web: Annotated[bool, typer.Option("--web", help="serve it to a browser on 127.0.0.1 instead of opening the "
                                       "viewer (for a machine without a display); Ctrl-C stops the server")] = False,
-    port: Annotated[int, typer.Option(min=1, max=65535, help="with --web: the web viewer's port")] = 9090,
-    grpc_port: Annotated[int, typer.Option(min=1, max=65535, help="with --web: the port the viewer reads the "
+    port: Annotated[int, typer.Option(callback=port_number, help="with --web: the web viewer's port")] = 9090,
+    grpc_port: Annotated[int, typer.Option(callback=port_number, help="with --web: the port the viewer reads the "
                                            "recording from")] = 9876,
 ):
     """Open a recording in the rerun viewer, or with --web serve it to a browser."""
@@ -439,6 +506,7 @@ def view(
 
 def serve(path, port, grpc_port):
     """Serve `path` in rerun's web viewer until Ctrl-C (or SIGTERM, SIGHUP), then end the server."""
+    from .stopping import signals_interrupt
     from .webview import WebViewer
 
     if port == grpc_port:
@@ -448,21 +516,14 @@ def serve(path, port, grpc_port):
     except OSError as error:
         fail(f"{error}; choose others with --port and --grpc-port")
 
-    def stop(signum, _frame):
-        raise KeyboardInterrupt
-
-    for signum in (signal.SIGTERM, signal.SIGHUP):
-        signal.signal(signum, stop)
     console.print(f"Serving {path} on this machine's loopback address only; Ctrl-C stops the server. Open:")
     typer.echo(viewer.url)  # on stdout, in one piece
-    try:
-        code = viewer.wait()
-        fail(f"the viewer's server stopped on its own (exit code {code})")
-    except KeyboardInterrupt:
-        console.print("Stopped the viewer's server.")
-    finally:
-        viewer.stop()
+    with signals_interrupt():
+        try:
+            code = viewer.wait()
+            fail(f"the viewer's server stopped on its own (exit code {code})")
+        except KeyboardInterrupt:
+            console.print("Stopped the viewer's server.")
+        finally:
+            viewer.stop()
 
-
-def main():
-    app()

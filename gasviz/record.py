@@ -35,6 +35,7 @@ import json
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pyarrow.compute  # noqa: F401  rerun's annotation context needs it (0.06-0.09 s): loaded with rerun, not mid-run
@@ -44,6 +45,7 @@ import sim
 
 from . import picture
 from .columns import Bars, Images, Rows
+from .files import OutputError, Partial, check_target, free_bytes
 from .layout import LEGEND_DEPTH, blueprint
 from .pipeline import Pipeline
 
@@ -53,6 +55,9 @@ PIPELINE_DEPTH = 8  # frames that may wait for the recorder's thread (a hard kil
 STEM = 0.3  # width of the Maxwell law's bars, in bins: drawn inside the histogram's
 ARROW_LENGTH = 0.1  # a tracked disc's velocity arrow at its initial speed, in box widths
 VIEWER_PORT = 9876  # rerun's default
+# rerun keeps a duration timeline in int64 nanoseconds: simulated times from
+# 2^63 ns = 9.2e9 units on cannot be recorded.
+LATEST_TIME = 9.2e9
 
 
 COUNTS = ("n", "seed", "box_every")  # the whole numbers among the properties
@@ -135,7 +140,10 @@ class Recorder:
     every frame, the discs, fields and histograms at every `box_every`-th frame
     (default: the scene's own). color, fields and collisions choose what the box
     shows (default: the scene's choice); `about` adds recording properties
-    (quality, command line)."""
+    (quality, command line).
+
+    The file is written beside `path` and moved there by `end()`: a run that
+    fails, or whose recording cannot be written, leaves `path` as it was."""
 
     def __init__(self, path=None, spawn=False, box_every=None, color=None, fields=None, collisions=None,
                  about=None, flush_seconds=FLUSH_SECONDS):
@@ -143,13 +151,18 @@ class Recorder:
             raise ValueError(f"box_every must be a positive number of frames, got {box_every}")
         if color is not None and color not in picture.COLORINGS:
             raise ValueError(f"color must be one of {', '.join(picture.COLORINGS)}, got {color!r}")
-        self.path = path
+        self.path = None if path is None else Path(path)
+        if self.path is not None:
+            check_target(self.path, "the recording")  # before the run, so that a bad path costs nothing
+        self.partial = None
+        self.started = False
         self.spawn = spawn
         self.box_every = box_every
         self.choices = {"color": color, "fields": fields, "collisions": collisions}
         self.about = dict(about or {})
         self.flush_seconds = flush_seconds
         self.frames = 0
+        self.beyond = 0  # frames past LATEST_TIME, left out
 
     # ---- on the caller's thread ----
     def begin(self, scene, parts):
@@ -161,7 +174,9 @@ class Recorder:
         self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, {**self.drawing,
                                                                                   "box_every": self.every}))
         # One set of sinks: save() and spawn() each replace the sinks before them.
-        sinks = [rr.FileSink(str(self.path))] if self.path is not None else []
+        if self.path is not None:
+            self.partial = Partial(self.path, "the recording")
+        sinks = [rr.FileSink(str(self.partial.path))] if self.partial is not None else []
         if self.spawn:
             sinks.append(rr.GrpcSink(launch_viewer()))
         self.rec.set_sinks(*sinks, default_blueprint=blueprint(scene, list(self.parts.values())))
@@ -177,12 +192,17 @@ class Recorder:
         self.styled = set()
         self.flushed = time.perf_counter()
         self.pipeline = Pipeline(self.handle, depth=PIPELINE_DEPTH)
+        self.started = True
 
     def wants_events(self, prefix):
         return self.parts[prefix].collisions
 
     def frame(self, frame, prefix=""):
-        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTH frames behind)."""
+        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTH frames behind).
+        A frame past LATEST_TIME is counted in `beyond` and not recorded."""
+        if not frame.time < LATEST_TIME:
+            self.beyond += 1
+            return
         self.pipeline.put(("frame", prefix, frame))
         self.frames += 1
 
@@ -190,14 +210,46 @@ class Recorder:
         """A part's run is over: its last frame gets a snapshot even off the box_every grid."""
         self.pipeline.put(("end", prefix, None))
 
-    def end(self):
-        """Wait for the frames still being logged, then close the recording
-        (also after an error in the recorder's thread, which is raised then)."""
+    def end(self, keep=True):
+        """Wait for the frames still being logged and close the recording. With
+        `keep` its file goes into place (the whole run, or after an interrupt the
+        run so far), without it the file is removed; a recording with no frame is
+        never kept. Raises OutputError if the file could not be written (it is
+        removed then, and whatever was at `path` stays)."""
+        if not self.started:
+            if self.partial is not None:
+                self.partial.discard()
+            return
+        self.started = False
+        failure = None
         try:
             self.pipeline.close()
-        finally:
+        except RuntimeError as error:  # rerun's file writer gave up, in the recorder's thread
+            failure = error
+        try:
             self.flush()
             self.rec.disconnect()
+        except RuntimeError as error:
+            failure = failure or error
+        if self.partial is None:
+            if failure is not None:
+                raise failure
+            return
+        if failure is not None or not keep or not self.frames:
+            message = self.write_failure(failure) if failure is not None else None  # while the disk is still full
+            self.partial.discard()
+            if message is not None:
+                raise OutputError(message) from None
+            return
+        self.partial.commit()
+
+    def write_failure(self, error):
+        """What went wrong writing the recording, in one line."""
+        folder, written = self.path.absolute().parent, self.partial.size()
+        if free_bytes(self.path) < max(1 << 20, written // 100):
+            return (f"the disk holding {folder} is full: the recording had written {written / 1e6:.1f} MB; it "
+                    f"was removed, and {self.path} is as it was")
+        return f"could not write the recording {self.path}: {error}"
 
     # ---- the recording's fixed content ----
     def describe(self):

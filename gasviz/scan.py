@@ -18,6 +18,7 @@ from .analysis import summarize
 from .ensemble import run_all
 from .output import plt, save_figure
 from .scenes import CraterScene
+from .scenes.checks import ParameterError
 
 # Scanned name -> CraterScene parameter.
 PARAMETERS = {"mass": "mass_ratio", "speed": "speed", "radius": "radius_ratio", "xi": "xi"}
@@ -50,8 +51,8 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
     for value in values:
         try:
             CraterScene(**{**crater, name: value})
-        except ValueError as error:
-            raise ValueError(f"{vary} = {value:g}: {error}") from None
+        except ParameterError as error:
+            raise ParameterError(f"{vary} = {value:g}: {error.template}", *error.names) from None
     tasks = [{**crater, name: value, "seed": seed} for value in values for seed in range(seeds)]
     results = run_all(experiments.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
     rows = [{"value": task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,

@@ -246,15 +246,18 @@ base.run_scene(CraterScene(n=300), Dies(sys.argv[1], flush_seconds=0.0))
 """
 
 
-def test_a_killed_run_leaves_a_readable_recording(tmp_path):
+def test_a_killed_run_leaves_its_target_as_it_was_and_a_readable_partial_recording(tmp_path):
     import sys
     import warnings
 
     from gasviz.record import PIPELINE_DEPTH
 
-    save = tmp_path / "killed.rrd"
-    done = subprocess.run([sys.executable, "-c", KILLED_RUN, str(save)], capture_output=True, text=True)
+    target = tmp_path / "killed.rrd"
+    target.write_text("an earlier recording")
+    done = subprocess.run([sys.executable, "-c", KILLED_RUN, str(target)], capture_output=True, text=True)
     assert done.returncode == 9, done.stderr
+    assert target.read_text() == "an earlier recording"
+    (save,) = tmp_path.glob("killed.partial-*.rrd")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "no footer": expected after a kill
         store = RrdReader(str(save)).stream().collect()

@@ -1,7 +1,8 @@
 """The scenes of the study, one per problem."""
 
-from .base import Scene, run_scene
+from .base import RunInterrupted, Scene, run_scene
 from .crater import CraterScene
 from .gas import DissipationScene, EquilibriumScene, MixtureScene
 
-__all__ = ["CraterScene", "DissipationScene", "EquilibriumScene", "MixtureScene", "Scene", "run_scene"]
+__all__ = ["CraterScene", "DissipationScene", "EquilibriumScene", "MixtureScene", "RunInterrupted", "Scene",
+           "run_scene"]

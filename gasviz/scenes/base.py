@@ -1,11 +1,14 @@
 """What every scene shares: build a Simulation, run it frame by frame to its
 stop rule, hand each frame to a recorder, and sum up the run."""
 
+import dataclasses
 import time
 
 import numpy as np
 
 import sim
+
+FAR = 1e300  # a frame interval no run reaches
 
 
 class Scene:
@@ -27,6 +30,10 @@ class Scene:
     maxwell = True  # whether the speed histograms are drawn beside the Maxwell-Boltzmann law
     temperature = "run"  # kT of that law: the run's ("run") or each species' own ("species")
     tracked = {}  # name -> index of a disc whose path and velocity are drawn
+    # Frames every `fps`-th of simulated time, or, where set, every this many
+    # pair collisions per disc (a gas whose clock slows as it cools still gets
+    # its frames spread over its run, not piled up at its end).
+    frame_collisions = None
 
     def __init__(self, n, seed, fps):
         self.n = n
@@ -47,6 +54,14 @@ class Scene:
     def stop(self):
         raise NotImplementedError
 
+    def expected_duration(self):
+        """Simulated time the run is expected to take (an estimate, for sizes)."""
+        raise NotImplementedError
+
+    def expected_frames(self):
+        return sum((part.stop["collisions_per_disc"] / part.frame_collisions if part.frame_collisions
+                    else part.fps * part.expected_duration()) + 1 for _, part in self.parts())
+
     def track(self, frame, simulation):
         """Follow what the summary needs from every frame (recorded or not)."""
 
@@ -59,6 +74,16 @@ class Scene:
 
     def summary(self, simulation):
         return {}
+
+    def collapse(self, simulation):
+        """How the run collapsed, if it did (a cluster colliding ever faster at
+        almost one instant: an inelastic collapse), as {simulated_time, sign};
+        None if not. The engine's own sign: a window of events that left the
+        clock where it was."""
+        if simulation.stop_reason == sim.StopReason.STALLED:
+            return {"simulated_time": simulation.time,
+                    "sign": "2^20 events without the clock moving: the run stopped there"}
+        return None
 
 
 def species_summary(scene, simulation):
@@ -76,25 +101,43 @@ def species_summary(scene, simulation):
     return out
 
 
-def run_part(scene, simulation, recorder, prefix, progress):
-    """Run one simulation of `scene` to its stop rule, logging under `prefix`.
-    Returns (frames, seconds spent recording)."""
-    frames = 0
-    recording = 0.0
+def frames_of(scene, simulation, events, progress):
+    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`)."""
+    if scene.frame_collisions is None:
+        yield from simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop)
+        return
+    target = scene.stop["collisions_per_disc"]
+    goal, index = 0.0, 0
+    while True:
+        goal = min(goal + scene.frame_collisions, target)
+        # One step: frames() yields the state it starts from (already yielded, but for the first), then the
+        # step's end with the collisions since its start; its frame interval is beyond any run's length.
+        start, end = simulation.frames(FAR, events=events, progress=progress, collisions_per_disc=goal)
+        if index == 0:
+            yield start
+        index += 1
+        yield dataclasses.replace(end, index=index)
+        if simulation.stop_reason != sim.StopReason.COLLISIONS or goal >= target:
+            return
+
+
+def run_part(scene, simulation, recorder, prefix, progress, tally):
+    """Run one simulation of `scene` to its stop rule, logging under `prefix`;
+    `tally` counts its frames and the seconds spent waiting for the recorder
+    as they pass (an interrupted run reports them too)."""
     events = recorder is not None and recorder.wants_events(prefix)
-    for frame in simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop):
-        frames += 1
+    for frame in frames_of(scene, simulation, events, progress):
         scene.track(frame, simulation)
         if recorder is not None:
             t = time.perf_counter()
             recorder.frame(frame, prefix)
-            recording += time.perf_counter() - t
+            tally["recording"] += time.perf_counter() - t
+        tally["frames"] += 1  # last: a frame an interrupt cut off is neither recorded nor counted
     if recorder is not None:
         recorder.end_part(prefix)
-    return frames, recording
 
 
-def part_summary(scene, simulation, frames, wall, recording):
+def part_summary(scene, simulation, frames, wall, recording, interrupted=False):
     e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
     summary = {
         "scene": scene.name,
@@ -110,12 +153,32 @@ def part_summary(scene, simulation, frames, wall, recording):
         "collisions_per_disc": simulation.collisions_per_disc,
         "tc_elastic": simulation.tc_elastic,
         "pair_collisions_per_second": simulation.pair_collisions / max(wall - recording, 1e-12),
-        "stop_reason": simulation.stop_reason.value,
+        "stop_reason": "interrupted" if interrupted else simulation.stop_reason.value,
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
         "species": species_summary(scene, simulation),
     }
     summary.update(scene.summary(simulation))
+    collapse = scene.collapse(simulation)
+    if collapse is not None:
+        summary["collapse"] = collapse
     return summary
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run cut short (Ctrl-C, or a signal turned into one): its recording is
+    closed and kept, and `summary` says what was done, where it stopped
+    ("interrupted": the part, its simulated time and frames)."""
+
+    def __init__(self, summary):
+        super().__init__("interrupted")
+        self.summary = summary
+
+
+def interrupt(error):
+    """Whether `error` is an interrupt: a KeyboardInterrupt, or the SystemError
+    Numba turns one into when it arrives while a kernel loads."""
+    return isinstance(error, KeyboardInterrupt) or (
+        isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt))
 
 
 def run_scene(scene, recorder=None, progress=None):
@@ -123,31 +186,56 @@ def run_scene(scene, recorder=None, progress=None):
     and return the summary (a JSON-ready dict). A scene made of parts (one
     simulation each, see `Scene.parts`) runs them one after the other into
     one recording, each under its own entity subtree, and its summary holds
-    each part's under "runs"."""
-    parts = scene.parts()
+    each part's under "runs". On an interrupt the recording keeps the run so
+    far and RunInterrupted carries its summary; on an error it is removed."""
     start = time.perf_counter()
-    built = [(prefix, part, part.build()) for prefix, part in parts]
-    setup = time.perf_counter() - start
-    recording = 0.0
-    if recorder is not None:
-        t = time.perf_counter()
-        recorder.begin(scene, built)
-        recording += time.perf_counter() - t
-    summaries = {}
+    built, summaries = [], {}
+    setup = recording = 0.0
+    current = None  # (prefix, part, simulation, start time, tally) of the part running
     try:
-        for prefix, part, simulation in built:
-            t = time.perf_counter()
-            frames, seconds = run_part(part, simulation, recorder, prefix, progress)
-            summaries[prefix] = part_summary(part, simulation, frames, time.perf_counter() - t, seconds)
-            recording += seconds
-    finally:
-        # Also on Ctrl-C or an error: the recording gets what was logged, and its footer.
+        built = [(prefix, part, part.build()) for prefix, part in scene.parts()]
+        setup = time.perf_counter() - start
         if recorder is not None:
             t = time.perf_counter()
-            recorder.end()
+            recorder.begin(scene, built)
             recording += time.perf_counter() - t
-    wall = time.perf_counter() - start
-    if len(built) == 1:
+        for prefix, part, simulation in built:
+            current = (prefix, part, simulation, time.perf_counter(), {"frames": 0, "recording": 0.0})
+            run_part(part, simulation, recorder, prefix, progress, current[4])
+            summaries[prefix] = part_summary(part, simulation, current[4]["frames"],
+                                             time.perf_counter() - current[3], current[4]["recording"])
+            recording += current[4]["recording"]
+            current = None
+    except BaseException as error:
+        stopped = interrupt(error)
+        if recorder is not None:
+            recorder.end(keep=stopped)  # the run so far, after an interrupt
+        if not stopped:
+            raise
+        if not built:  # before anything ran (while the kernels loaded, say)
+            raise KeyboardInterrupt from None
+        if current is not None:
+            prefix, part, simulation, began, tally = current
+            summaries[prefix] = part_summary(part, simulation, tally["frames"], time.perf_counter() - began,
+                                             tally["recording"], interrupted=True)
+            recording += tally["recording"]
+            where = {"part": prefix.rstrip("/") or None, "simulated_time": simulation.time,
+                     "frames": tally["frames"]}
+        else:
+            where = {"part": None, "simulated_time": None, "frames": 0}
+        summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recording)
+        summary["interrupted"] = where
+        raise RunInterrupted(summary) from None
+    if recorder is not None:
+        t = time.perf_counter()
+        recorder.end()
+        recording += time.perf_counter() - t
+    return assemble(scene, built, summaries, time.perf_counter() - start, setup, recording)
+
+
+def assemble(scene, built, summaries, wall, setup, recording):
+    """The scene's summary from its parts' (those that ran)."""
+    if len(built) == 1 and summaries:
         summary = summaries[built[0][0]]
         summary.update(wall_time=wall, setup_time=setup, recording_time=recording,
                        pair_collisions_per_second=summary["pair_collisions"] / max(wall - setup - recording, 1e-12))

@@ -22,31 +22,38 @@ import numpy as np
 
 import sim
 
+from . import checks
 from .base import Scene
+from .checks import ParameterError
 
 BED, PROJECTILE = 0, 1
 
 
 def check_parameters(n, fps, packing, mass_ratio, radius_ratio, speed, xi, tc, energy_left, threshold, until):
-    """ValueError naming the first parameter out of its range."""
-    positive = {"fps": fps, "mass_ratio": mass_ratio, "radius_ratio": radius_ratio, "speed": speed}
-    for name, value in positive.items():
-        if not value > 0:
-            raise ValueError(f"{name} must be positive, got {value!r}")
-    if not (isinstance(n, (int, np.integer)) and n >= 1):
-        raise ValueError(f"n must be a positive number of bed discs, got {n!r}")
-    if not 0 < packing <= 0.54:
-        raise ValueError(f"packing must be in (0, 0.54] (random placement jams near 0.547), got {packing!r}")
-    if not 0 <= xi <= 1:
-        raise ValueError(f"xi must be between 0 and 1, got {xi!r}")
-    if not tc >= 0 or not threshold >= 0:
-        raise ValueError(f"tc and threshold must not be negative, got tc = {tc!r}, threshold = {threshold!r}")
-    if not 0 < energy_left < 1:
-        raise ValueError(f"energy_left must be between 0 and 1 (exclusive), got {energy_left!r}")
-    if until is not None and not until > 0:
-        raise ValueError(f"until must be a positive time, got {until!r}")
+    """ParameterError naming the first parameter out of its range."""
+    checks.count("n", n)
+    checks.number("fps", fps)
+    checks.number("packing", packing, high=checks.RANDOM_PACKING)
+    checks.number("mass_ratio", mass_ratio, *checks.MASS_RATIOS)
+    checks.number("radius_ratio", radius_ratio, 0.01, math.inf, low_included=True)
+    checks.number("speed", speed, *checks.SPEEDS, low_included=True)
+    checks.fraction("xi", xi)
+    checks.number("tc", tc, low_included=True)
+    checks.fraction("energy_left", energy_left, open_ends=True)
+    checks.number("threshold", threshold, low_included=True)
+    if until is not None:
+        checks.number("until", until)
     if xi == 1 and until is None:
-        raise ValueError("with xi = 1 the bed never loses energy, so the energy_left stop never comes: give until")
+        raise ParameterError("with {xi} = 1 the bed never loses energy, so the {energy_left} stop never comes: "
+                             "give {until}", "xi", "energy_left", "until")
+    checks.energy(0.5 * mass_ratio * speed**2, ("speed", "mass_ratio"))
+    checks.frames(fps * impact_time(speed, until), ("fps",) + (("until",) if until else ()))
+
+
+def impact_time(speed, until):
+    """The simulated time a run takes: `until`, or about 1.6 / speed for the
+    energy to fall to a tenth (0.31 at the default speed of 5)."""
+    return until if until is not None else 1.6 / speed
 
 
 class CraterScene(Scene):
@@ -73,8 +80,9 @@ class CraterScene(Scene):
         self.until = until
         self.radius = math.sqrt(packing * 0.5 / (n * math.pi))
         if radius_ratio * self.radius >= 0.25:
-            raise ValueError(f"the projectile (radius {radius_ratio * self.radius:.3g}) does not fit above the bed; "
-                             f"lower radius_ratio ({radius_ratio:g})")
+            raise ParameterError(f"the projectile (radius {radius_ratio * self.radius:.3g}, {{radius_ratio}} "
+                                 f"{radius_ratio:g} bed radii) does not fit above the bed: at most "
+                                 f"{0.25 / self.radius:.3g}", "radius_ratio")
         self.lowest = np.inf
 
     def parameters(self):
@@ -101,6 +109,9 @@ class CraterScene(Scene):
     @property
     def stop(self):
         return {"energy_fraction": self.energy_left} if self.until is None else {"until_time": self.until}
+
+    def expected_duration(self):
+        return impact_time(self.speed, self.until)
 
     @property
     def tracked(self):

@@ -1,0 +1,99 @@
+"""Scene parameters checked before anything is built. Each error names the
+parameters at fault and the value given, and says the range that works; the
+command line names the parameters as its options.
+
+The ranges keep the engine's float64 arithmetic exact enough and finite: a
+kinetic energy or a time that overflows turns into inf and NaN, and a run
+with such values never ends.
+"""
+
+import math
+import numbers
+
+SPEEDS = (1e-100, 1e100)
+MASSES = (1e-100, 1e100)
+MASS_RATIOS = (1e-12, 1e12)
+SMALLEST_RADIUS = 1e-12  # contacts must stay far above the round-off of positions in a unit box (1e-16)
+LARGEST_ENERGY = 1e300  # the total kinetic energy; float64 ends at 1.8e308
+MOST_FRAMES = 100_000  # frames of one run: more than a viewer can show, and files of many GB
+MOST_DISCS = 2**31 - 1  # the engine's disc indices
+MOST_COLLISIONS = 1e9  # pair collisions per disc in a stop rule: the engine counts pairs in int64
+RANDOM_PACKING = 0.54  # random placement jams near 0.547
+
+
+class ParameterError(ValueError):
+    """Parameters out of range. `template` speaks of them as {name} fields:
+    str(error) fills them with the parameters' names, `spelled(spell)` with
+    what `spell(name)` makes of each (the command line: its options)."""
+
+    def __init__(self, template, *names):
+        self.template = template
+        self.names = names
+        super().__init__(self.spelled(str))
+
+    def spelled(self, spell):
+        return self.template.format(**{name: spell(name) for name in self.names})
+
+
+def number(name, value, low=0.0, high=math.inf, low_included=False):
+    """`value` finite and in (low, high] (or [low, high] with low_included)."""
+    real = isinstance(value, numbers.Real) and not isinstance(value, bool)
+    if not (real and math.isfinite(value) and (value >= low if low_included else value > low) and value <= high):
+        raise ParameterError(f"{{{name}}} must be {span(low, high, low_included)}, got {value!r}", name)
+    return float(value)
+
+
+def span(low, high, low_included):
+    """The range of a number, in words."""
+    if high == math.inf:
+        if low == 0:
+            return "0 or more (and finite)" if low_included else "a positive finite number"
+        return f"{low:g} or more (and finite)" if low_included else f"above {low:g} (and finite)"
+    return f"from {low:g} to {high:g}" if low_included else f"above {low:g} and at most {high:g}"
+
+
+def count(name, value, low=1, high=MOST_DISCS):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
+        raise ParameterError(f"{{{name}}} must be a whole number from {low} to {high}, got {value!r}", name)
+    return value
+
+
+def fraction(name, value, open_ends=False):
+    """In [0, 1], or (0, 1) with open_ends."""
+    if not open_ends:
+        return number(name, value, 0.0, 1.0, low_included=True)
+    if not (isinstance(value, numbers.Real) and not isinstance(value, bool) and 0 < value < 1):
+        raise ParameterError(f"{{{name}}} must be between 0 and 1, both excluded, got {value!r}", name)
+    return float(value)
+
+
+def listed(names):
+    """{a}, {b} and {c}, and the verb that goes with them."""
+    fields = [f"{{{name}}}" for name in names]
+    return (" and ".join([", ".join(fields[:-1]), fields[-1]]) if len(fields) > 1 else fields[0],
+            "give" if len(fields) > 1 else "gives")
+
+
+def energy(total, names):
+    """The total kinetic energy the parameters give, below LARGEST_ENERGY."""
+    if not total <= LARGEST_ENERGY:
+        fields, verb = listed(names)
+        raise ParameterError(f"{fields} {verb} a kinetic energy of {total:.3g}, beyond what float64 holds in a run "
+                             f"(at most {LARGEST_ENERGY:g}): choose smaller speeds or masses", *names)
+
+
+def frames(expected, names):
+    """The frames a run is expected to make, at most MOST_FRAMES."""
+    if not expected <= MOST_FRAMES:
+        fields, verb = listed(names)
+        raise ParameterError(f"{fields} {verb} about {expected:.3g} frames, more than {MOST_FRAMES:,}: choose a lower "
+                             f"frame rate or a shorter run", *names)
+
+
+def placement(n, radius, area, names):
+    """n discs of `radius` fit at random in `area`."""
+    packing = n * math.pi * radius**2 / area
+    if packing > RANDOM_PACKING:
+        fields, _ = listed(names)
+        raise ParameterError(f"{fields}: {n} discs of radius {radius:g} would fill {packing:.3g} of the box; random "
+                             f"placement jams near 0.547, so at most {RANDOM_PACKING}", *names)
