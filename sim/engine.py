@@ -25,6 +25,8 @@ from .state import (
 (STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_LOG_FULL, STOP_SORT,
  STOP_STALLED) = range(8)
 
+NOT_LOGGED = -1  # an event that changed nothing (a stale pair event)
+
 # Events per window of the stall check, and how little the clock may advance
 # in one (relative to the time) before the run is called stalled. A healthy
 # run advances by about one mean free time per N events.
@@ -185,32 +187,37 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             continue
         j = e.partner
         advance_disc(disc, i, t)
+        kind = NOT_LOGGED
+        second = -1  # the partner of a pair that collides: predicted after i
         if e.kind == EV_PAIR:
             if disc[j].counter != e.count:
                 n_stale += 1
-                prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
-                predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
-                continue
-            prefetch_cells(head, ipar, event[j].cell)
-            prefetch_path(tree_t, tree_i, tree_off, j)
-            advance_disc(disc, j, t)
-            contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
-            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
-            kind = LOG_PAIR
-            n_pair += 1
-            disc[i].counter += 1
-            disc[j].counter += 1
-            # Each excludes the other: a pair that just collided can only separate.
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t, j)
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, j, t, i)
+            else:
+                prefetch_cells(head, ipar, event[j].cell)
+                prefetch_path(tree_t, tree_i, tree_off, j)
+                advance_disc(disc, j, t)
+                contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
+                kind = LOG_PAIR
+                n_pair += 1
+                disc[i].counter += 1
+                disc[j].counter += 1
+                second = j
         elif e.kind == EV_WALL:
             contact = collide_wall(disc, event, body, fpar, counts, clock, i, j, t)
-            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
         else:
+            continue
+        prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+        # One call site for the one or two discs to predict: each inlined copy
+        # of predict (and its neighbour scan) costs seconds of compile time.
+        # The two of a pair exclude each other: they can only separate.
+        k, exclude = i, second
+        for _ in range(2 if second >= 0 else 1):
+            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, k, t, exclude)
+            k, exclude = second, i
+        if kind == NOT_LOGGED:  # a stale event: nothing happened
             continue
         if capacity > 0:
             partner = ident[j] if kind == LOG_PAIR else j

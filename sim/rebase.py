@@ -48,13 +48,24 @@ def _renumber(disc, event, words, body, ident, head):
         c = event[i].cell
         new_index[i] = start[c]
         start[c] += 1
-    old_words, old_body, old_ident = words.copy(), body.copy(), ident.copy()
+    # Scalar loops rather than row slices and copy(): those cost seconds of
+    # compile time, these nothing at run time.
+    old_words, old_body, old_ident = np.empty_like(words), np.empty_like(body), np.empty_like(ident)
+    for i in range(n):
+        for w in range(words.shape[1]):
+            old_words[i, w] = words[i, w]
+        for w in range(body.shape[1]):
+            old_body[i, w] = body[i, w]
+        old_ident[i] = ident[i]
     for i in range(n):
         k = new_index[i]
-        words[k, :] = old_words[i, :]
-        body[k, :] = old_body[i, :]
+        for w in range(words.shape[1]):
+            words[k, w] = old_words[i, w]
+        for w in range(body.shape[1]):
+            body[k, w] = old_body[i, w]
         ident[k] = old_ident[i]
-    head[:] = -1
+    for c in range(head.shape[0]):
+        head[c] = -1
     keys = np.empty(n)
     for k in range(n):
         e = event[k]
