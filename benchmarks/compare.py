@@ -29,10 +29,11 @@ WORKER = """
 import sys, time
 sys.path.insert(0, ".")
 import sim
-from gasviz.experiments import load_kernels, packed_gas
+from gasviz.experiments import packed_gas
 assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-load_kernels()  # compiled in the fresh checkout, untimed
+if hasattr(sim, "load_kernels"):  # compiled in the fresh checkout, untimed (older revisions: in the warm-up)
+    sim.load_kernels()
 s = packed_gas(n, eta, 0)
 s.run(collisions_per_disc=2)
 print("ready", flush=True)

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 import sim
-from gasviz.experiments import load_kernels, packed_gas
+from gasviz.experiments import packed_gas
 
 
 def outside_box(s):
@@ -35,7 +35,7 @@ def main():
     parser.add_argument("--chunks", type=int, default=20, help="progress reports (default 20)")
     args = parser.parse_args()
 
-    load_kernels()  # before the clock starts
+    sim.load_kernels()  # before the clock starts
     s = packed_gas(args.n, args.eta, args.seed)
     e0 = s.kinetic_energy()
     total = int(args.collisions)

@@ -1,12 +1,14 @@
 """What a recording costs each scene at its defaults: the figures the README
-quotes. For each scene, the real command (`gasviz <scene>`, Numba's kernel
-loading included) runs alternately with its recording and with `--no-save`,
-`--rounds` times each, and the script prints:
-- the recorder's share of the wall time as the run's report prints it (the
-  time the run waited for the recorder, over its wall time);
+quotes. For each scene, the real command (`gasviz <scene>`) runs alternately
+with its recording and with `--no-save`, `--rounds` times each, and the
+script prints:
+- the recorder's share as the run's report prints it (the time the run
+  waited for the recorder, over the run's own time: the engine's loading and
+  the scene's set-up apart);
 - the wall time the recording adds, from the medians of the two kinds of run
-  (the recorder works on a thread of its own: this counts what it takes from
-  the engine too);
+  (the summaries' wall time: from building the scene to closing the
+  recording; the recorder works on a thread of its own, so this counts what
+  it takes from the engine too);
 - the recording's size and frames.
 
     python benchmarks/recording.py                    # every scene (about a minute)
@@ -48,7 +50,7 @@ def main():
                 bare.append(run(scene, directory, False, args.extra))
             wall = statistics.median(r["wall_time"] for r in recorded)
             plain = statistics.median(r["wall_time"] for r in bare)
-            shares = [r["recording"]["share_of_wall_time"] for r in recorded]
+            shares = [r["recording"]["share_of_run_time"] for r in recorded]
             last = recorded[-1]["recording"]
             print(f"| {scene} | {last['frames']} | {last['bytes'] / 1e6:.1f} | {min(shares):.0%}-{max(shares):.0%} "
                   f"| {(wall - plain) / wall:.0%} | {wall:.2f} s | {plain:.2f} s |", flush=True)

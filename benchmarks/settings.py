@@ -19,7 +19,8 @@ import time
 
 import numpy as np
 
-from gasviz.experiments import load_kernels, packed_gas
+import sim
+from gasviz.experiments import packed_gas
 
 
 def main():
@@ -30,7 +31,7 @@ def main():
     parser.add_argument("--per-disc", type=float, default=8.0, help="collisions per disc per stretch")
     parser.add_argument("--rounds", type=int, default=30)
     args = parser.parse_args()
-    load_kernels()
+    sim.load_kernels()
     gases = [packed_gas(args.n, args.eta, 0, **setting) for setting in args.settings]
     for gas in gases:
         gas.run(collisions_per_disc=2)

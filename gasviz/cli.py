@@ -1,4 +1,7 @@
-"""The `gasviz` command: one sub-command per scene, and `view`."""
+"""The `gasviz` command: one sub-command per scene, and `view`.
+
+The engine (numpy, Numba) and rerun are imported by the commands that use
+them, not here: `gasviz --help` and a bad option answer at once."""
 
 import json
 import os
@@ -6,6 +9,7 @@ import shlex
 import shutil
 import subprocess
 import sys
+from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -17,12 +21,23 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .picture import COLORINGS
 from .presets import PRESETS, QUALITIES, preset_help
-from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
-from .scenes.checks import ParameterError
 
-app = typer.Typer(help="Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer.",
-                  no_args_is_help=True, add_completion=False)
+app = typer.Typer(no_args_is_help=True, add_completion=False)
 console = Console(stderr=True)
+
+
+def show_version(value):
+    if value:
+        from . import __version__
+
+        typer.echo(f"gasviz {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def gasviz(version: Annotated[bool, typer.Option("--version", callback=show_version, is_eager=True,
+                                                 help="print gasviz's version and exit")] = False):
+    """Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer."""
 
 RECORDINGS = Path("recordings")
 Quality = Enum("Quality", {q: q for q in QUALITIES}, type=str)
@@ -89,7 +104,7 @@ def option_name(parameter):
     return {"xis": "--xi"}.get(parameter, "--" + parameter.replace("_", "-"))
 
 
-def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
+def run(ctx, scene_name, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
         spawn: bool, box_every: Optional[int], color: Optional[Coloring], fields: Optional[bool],
         collisions: Optional[bool]):
     """Build the scene from `options` with the quality preset filling every option
@@ -100,29 +115,29 @@ def run(ctx, scene_class, quality, options, save: Optional[Path], no_save: bool,
 
     with signals_interrupt() as received:
         try:
-            prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, spawn, box_every, color,
+            prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, spawn, box_every, color,
                             fields, collisions, received)
         except KeyboardInterrupt:  # an interrupt the run itself did not catch: it had not begun
             console.print(f"Interrupted ({received.name}) before the run started; nothing was written.")
             exit_now(received.exit_code)
 
 
-def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, spawn, box_every, color, fields,
+def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, spawn, box_every, color, fields,
                     collisions, received):
     os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
     from .files import OutputError, check_target, free_bytes, write_text
-    from .record import Recorder  # rerun loads only when something is recorded
     from .resources import memory_available, memory_needed, recording_size
-    from .scenes import RunInterrupted
+    from .scenes import SCENES, RunInterrupted, run_scene
+    from .scenes.checks import ParameterError
 
     options = {**options, "box_every": box_every}
-    for key, value in PRESETS[scene_class.name][quality.value].items():
+    for key, value in PRESETS[scene_name][quality.value].items():
         # By name: typer 0.29 carries its own copy of click's ParameterSource.
         if ctx.get_parameter_source(key).name == "DEFAULT":
             options[key] = value
     box_every = options.pop("box_every")
     try:
-        scene = scene_class(**options)
+        scene = SCENES[scene_name](**options)
     except ParameterError as error:
         fail(error.spelled(option_name))
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
@@ -137,11 +152,15 @@ def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, 
         fail(f"--n {scene.n}: the run needs about {needed / 1e9:.3g} GB of memory and this machine has "
              f"{available / 1e9:.3g} GB available")
     about = {"quality": quality.value, "command": shlex.join(["gasviz", *sys.argv[1:]])}
+    recorder = None
     try:
         if summary is not None:
             check_target(summary, "--summary")
-        recorder = (Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
-                             collisions=collisions, about=about) if recording else None)
+        if recording:
+            from .record import Recorder  # rerun (a quarter of a second) loads only when something is recorded
+
+            recorder = Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
+                                collisions=collisions, about=about)
     except OutputError as error:
         fail(str(error).replace("the recording", "--save", 1))
     if recording:
@@ -159,13 +178,11 @@ def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, 
         if free < 0.5 * size:
             fail(f"--save {path}: the recording will take about {size / 1e6:.3g} MB and the disk has "
                  f"{free / 1e6:.3g} MB free")
+    load = load_engine()
     fraction, goal = progress_of(scene)
-    with Progress(TextColumn(f"{scene.name} to {goal}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                  TimeElapsedColumn(), console=console, transient=True) as bar:
-        task = bar.add_task("run", total=1.0)
+    with progress_line(f"{scene.name} to {goal}") as show:
         try:
-            result = run_scene(scene, recorder,
-                               progress=lambda s: bar.update(task, completed=min(max(fraction(s), 0.0), 1.0)))
+            result = run_scene(scene, recorder, progress=lambda s: show(fraction(s)))
             stopped = None
         except RunInterrupted as interrupt:
             result, stopped = interrupt.summary, received
@@ -175,11 +192,11 @@ def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, 
             raise typer.Exit(1) from None
         except ValueError as error:
             fail(str(error))
-    result["quality"] = quality.value
+    result.update(command=about["command"], quality=quality.value, engine_load_time=load)
     if path is not None and path.exists() and (stopped is None or result["frames"]):
         result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": recorder.frames,
                                "box_every": recorder.every, "frames_beyond_timeline": recorder.beyond,
-                               "share_of_wall_time": result["recording_time"] / result["wall_time"]}
+                               "share_of_run_time": result["recording_time"] / run_time(result)}
     report(result)
     if summary is not None:
         try:
@@ -196,6 +213,72 @@ def prepare_and_run(ctx, scene_class, quality, options, save, no_save, summary, 
         raise typer.Exit(stopped.exit_code)
 
 
+def run_time(result):
+    """The wall time of the run itself: the scene's set-up (placing the discs) apart."""
+    return max(result["wall_time"] - result["setup_time"], 1e-12)
+
+
+# A cold start's kernels take 10 s and more to compile; a warm start loads them in under a second.
+COMPILING_AFTER = 1.5
+
+
+def load_engine():
+    """Load the engine's kernels before the run, so that its report times the
+    run alone; say so when they are being compiled (the first run after an
+    install or an update). Returns the seconds it took."""
+    import threading
+    import time
+
+    import sim
+
+    from .scenes.base import interrupt
+
+    start, loaded = time.perf_counter(), threading.Event()
+
+    def notice():
+        if not loaded.wait(COMPILING_AFTER):
+            console.print("compiling the engine (first run only: about 10-30 s, cached afterwards)")
+
+    threading.Thread(target=notice, daemon=True).start()
+    try:
+        sim.load_kernels()
+    except SystemError as error:
+        if interrupt(error):
+            raise KeyboardInterrupt from None
+        raise
+    finally:
+        loaded.set()
+    return time.perf_counter() - start
+
+
+# Without a terminal (a log file, a batch job), a line every this many seconds.
+PLAIN_PROGRESS_SECONDS = 10.0
+
+
+@contextmanager
+def progress_line(label):
+    """A progress bar on a terminal, else a plain line every PLAIN_PROGRESS_SECONDS;
+    yields show(fraction done)."""
+    import time
+
+    if console.is_terminal:
+        with Progress(TextColumn(label), BarColumn(), TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(),
+                      console=console, transient=True) as bar:
+            task = bar.add_task("run", total=1.0)
+            yield lambda done: bar.update(task, completed=min(max(done, 0.0), 1.0))
+        return
+    start = time.perf_counter()
+    last = [start]
+
+    def show(done):
+        now = time.perf_counter()
+        if now - last[0] >= PLAIN_PROGRESS_SECONDS:
+            last[0] = now
+            console.print(f"{label}: {min(max(done, 0.0), 1.0):.0%} after {now - start:.0f} s", highlight=False)
+
+    yield show
+
+
 def report(result):
     for prefix, run_result in (result["runs"].items() if "runs" in result else [("", result)]):
         report_run(run_result, prefix)
@@ -203,7 +286,7 @@ def report(result):
         r = result["recording"]
         # The recorder works on a thread of its own: this is the time the run waited for it.
         console.print(f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; the run waited "
-                      f"{r['share_of_wall_time']:.0%} of its wall time for the recorder")
+                      f"{r['share_of_run_time']:.0%} of its time for the recorder")
         if r["frames_beyond_timeline"]:
             console.print(f"[yellow]Warning:[/yellow] the last {r['frames_beyond_timeline']} frames came after "
                           f"t = 9.2e9, where a recording's timeline ends: they are not in it")
@@ -218,8 +301,8 @@ def report_run(result, prefix):
     console.print(f"kinetic energy {energy['initial']:.6g} -> {energy['final']:.6g} "
                   f"({energy['fraction'] - 1:+.3e} relative)")
     for name, s in result["species"].items():
-        if s["n"]:
-            console.print(f"  {name}: {s['n']} discs, mean speed {s['mean_speed']:.6g}, "
+        if s["discs"]:
+            console.print(f"  {name}: {s['discs']} discs, mean speed {s['mean_speed']:.6g}, "
                           f"mean kinetic energy {s['mean_kinetic_energy']:.6g}")
     if "temperature_ratio" in result:
         ratio = result["temperature_ratio"]
@@ -271,7 +354,7 @@ def equilibrium(
     quality: Annotated[Quality, typer.Option(help=preset_help("equilibrium"))] = Quality.standard,
 ):
     """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
-    run(ctx, EquilibriumScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+    run(ctx, "equilibrium", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
                                              collisions_per_disc=collisions_per_disc), save, no_save, summary, spawn,
         box_every, color, fields, collisions)
 
@@ -291,7 +374,7 @@ def mixture(
     quality: Annotated[Quality, typer.Option(help=preset_help("mixture"))] = Quality.standard,
 ):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
-    run(ctx, MixtureScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+    run(ctx, "mixture", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
                                          collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio),
         save, no_save, summary, spawn, box_every, color, fields, collisions)
 
@@ -315,7 +398,7 @@ def dissipation(
     quality: Annotated[Quality, typer.Option(help=preset_help("dissipation"))] = Quality.standard,
 ):
     """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
-    run(ctx, DissipationScene, quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
+    run(ctx, "dissipation", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
                                              collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio,
                                              xis=tuple(xi), tc=tc),
         save, no_save, summary, spawn, box_every, color, fields, collisions)
@@ -350,7 +433,7 @@ def crater(
     quality: Annotated[Quality, typer.Option(help=preset_help("crater"))] = Quality.standard,
 ):
     """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
-    run(ctx, CraterScene, quality, dict(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio,
+    run(ctx, "crater", quality, dict(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio,
                                         radius_ratio=radius_ratio, speed=speed, xi=xi, tc=tc,
                                         energy_left=energy_left, threshold=threshold, until=until),
         save, no_save, summary, spawn, box_every, color, fields, collisions)
@@ -374,6 +457,8 @@ def run_ensemble(label, out, job):
     bar = Progress(TextColumn(label), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
                    TimeElapsedColumn(), console=console, transient=True)
     task = bar.add_task("runs", total=None)
+    from .scenes.checks import ParameterError
+
     try:
         with bar:
             return job(lambda done, total: bar.update(task, completed=done, total=total))

@@ -3,7 +3,6 @@ are made of. Each is a module-level function of plain arguments that returns
 plain numbers and arrays, so `ensemble.run_all` can ship it to another process
 or a Dask worker, and the same arguments always give the same result."""
 
-import functools
 import math
 import time
 from pathlib import Path
@@ -26,6 +25,7 @@ def gas_snapshots(scene, seed, snapshots_at, **parameters):
     to each (simulation only: building the scene is not counted)."""
     if list(snapshots_at) != sorted(snapshots_at) or min(snapshots_at, default=1) <= 0:
         raise ValueError(f"snapshot points must be positive and increasing, got {list(snapshots_at)}")
+    sim.load_kernels()
     built = GASES[scene](seed=seed, **parameters)
     simulation = built.build()
     start = time.perf_counter()
@@ -157,19 +157,12 @@ def packed_gas(n, packing, seed=0, cell_factor=None, **engine):
     return sim.Simulation(positions, velocities, radius, 1.0, **engine)
 
 
-@functools.cache
-def load_kernels():
-    """Compile (or load from the cache) every kernel a run may call, re-basing
-    included, once per process: so that none loads inside a timed stretch."""
-    packed_gas(256, 0.3, sort_interval=256).run(collisions_per_disc=1)
-
-
 def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interval=None):
     """A packed gas timed over `collisions` per disc (after WARMUP) with the given
     engine settings (cell size as a multiple of the disc diameter; events
     between re-basings): throughput, and what must not change: energy, overlaps,
     the Maxwell distance."""
-    load_kernels()
+    sim.load_kernels()
     simulation = packed_gas(n, packing, seed, cell_factor=cell_factor, sort_interval=sort_interval)
     simulation.run(collisions_per_disc=WARMUP)  # loses the start, as the benchmark does
     before = simulation.pair_collisions

@@ -30,7 +30,6 @@ costs about 70 us, a column of many rows little more).
 
 import datetime
 import hashlib
-import importlib.metadata
 import json
 import subprocess
 import sys
@@ -41,6 +40,7 @@ import numpy as np
 import pyarrow.compute  # noqa: F401  rerun's annotation context needs it (0.06-0.09 s): loaded with rerun, not mid-run
 import rerun as rr
 
+import gasviz
 import sim
 
 from . import picture
@@ -262,7 +262,7 @@ class Recorder:
         run = {"command": " ".join(sys.argv), **self.about, "disc_colors": self.drawing["color"],
                "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
                "collision_points": "drawn" if self.drawing["collisions"] else "not drawn", "box_every": self.every,
-               "gasviz": importlib.metadata.version("gasviz"),
+               "gasviz": gasviz.__version__,
                "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
         rec.send_property("run", rr.AnyValues(**run))
 

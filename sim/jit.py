@@ -5,16 +5,56 @@ raising), so that the predictions can be written without branches. Compiled
 code is cached on disk: only the first run pays for compilation.
 """
 
+import hashlib
+from pathlib import Path
+
 import numpy as np
 from llvmlite import ir
 from numba import carray, njit, types
+from numba.core import caching
 from numba.extending import intrinsic
+
+ENGINE = Path(__file__).resolve().parent
+
+
+def sources_digest(folder=ENGINE):
+    """A digest of every Python source in `folder`."""
+    digest = hashlib.sha256()
+    for path in sorted(folder.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
+class EngineSources:
+    """Numba tells a cached kernel is stale from its own file alone, but the
+    event loop in engine.py has predict.py, cells.py, queue.py... compiled into
+    it: after an edit there, the cached loop would run the old code. So every
+    kernel of the engine is stamped with a digest of all the engine's sources,
+    and any edit to any of them recompiles them all."""
+
+    digest = sources_digest()
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if Path(py_file).resolve().parent != ENGINE:
+            return None
+        return super().from_function(py_func, py_file)
+
+    def get_source_stamp(self):
+        return self.digest
+
+
+# Tried before Numba's own, in Numba's order: a NUMBA_CACHE_DIR if set, the
+# package's __pycache__, else the user's cache directory.
+caching.CacheImpl._locator_classes[:0] = [
+    type(f"Engine{base.__name__}", (EngineSources, base), {})
+    for base in (caching.UserProvidedCacheLocator, caching.InTreeCacheLocator, caching.UserWideCacheLocator)]
 
 kernel = njit(cache=True, error_model="numpy", nogil=True)
 inline_kernel = njit(cache=True, error_model="numpy", inline="always")
 
 
-@inline_kernel
+@kernel
 def unsigned(index):
     """`index` (known to be >= 0) as an unsigned integer, for indexing: Numba
     guards every signed index against wrapping around from the end, which in

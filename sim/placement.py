@@ -7,7 +7,8 @@ All of it works on a grid, so it costs O(n) expected rather than O(n^2).
 import math
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 # Random sequential addition of equal discs jams near this packing fraction
 # (about 0.547 in 2D); well before it, attempts per placed disc explode.
@@ -30,7 +31,7 @@ def _check_region(n, radius, region):
     return radius, (x0, y0, x1, y1), fraction
 
 
-@njit(cache=True)
+@kernel
 def _add_random(candidates, r, x0, y0, head, following, ncx, ncy, cell, out, placed, n):
     """Accept each candidate centre that overlaps no placed disc, until n are placed.
 
@@ -160,7 +161,7 @@ def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
     return pts
 
 
-@njit(cache=True)
+@kernel
 def _overlaps(positions, radii, cell, ncx, ncy, limit, tolerance):
     """Up to `limit` overlapping pairs (i < j), found through a grid."""
     n = positions.shape[0]

@@ -67,8 +67,36 @@ class Recording:
         return None
 
 
+    def content(self):
+        """Every logged value of every entity and component, static or on the
+        `frame` and `sim_time` timelines; wall-clock columns left out."""
+        wall_clock = {"rerun.controls.RowId", "log_time", "RecordingInfo:start_time", "date"}
+        out = {}
+        for chunk in self.store.stream():
+            batch = chunk.to_record_batch()
+            times = [name for name in batch.schema.names if name in chunk.timeline_names and name not in wall_clock]
+            keys = list(zip(*(batch.column(t).cast("int64").to_pylist() for t in times)))
+            for name in batch.schema.names:
+                if name not in wall_clock and name not in chunk.timeline_names:
+                    values = batch.column(name).to_pylist()
+                    out.setdefault((chunk.entity_path, chunk.is_static, name), []).extend(
+                        zip(keys or [()] * len(values), map(repr, values)))
+        return {key: sorted(rows) for key, rows in out.items()}
+
+
 def packed(rgb):
     return int(picture.packed(rgb))
+
+
+@pytest.mark.parametrize("scene", ["dissipation", "crater"])
+def test_the_same_seed_and_options_record_the_same_content(tmp_path, scene):
+    first = tmp_path / "first.rrd"
+    record(tmp_path, scene)[0].rename(first)
+    again = Recording(record(tmp_path, scene)[0]).content()
+    content = Recording(first).content()
+    assert content.keys() == again.keys() and len(content) > 40
+    assert [key for key in content if content[key] != again[key]] == []
+    assert any(key[0] == "/__properties/run" for key in content)  # the properties are compared too
 
 
 @pytest.mark.parametrize("scene", SMALL)
@@ -124,18 +152,18 @@ def test_recordings_describe_themselves(recordings, scene):
 def test_the_law_beside_each_histogram_is_maxwell_at_the_runs_kT(recordings, scene):
     path, summary = recordings[scene]
     rec = Recording(path)
-    kT = summary["energy"]["initial"] / summary["n"]
+    kT = summary["energy"]["initial"] / summary["discs"]
     masses = {"discs": 10.0, "light": 10.0, "heavy": 40.0}
     for name, species in summary["species"].items():
         laws = rec.rows(f"/speed/{name}/maxwell", "BarChart:values")
         assert len(laws) == 1  # elastic: the temperature never moves, nor the law
         law = np.array(laws[0][1][0]["buffer"])
         top = picture.speed_top(masses[name], kT)
-        assert np.allclose(law, picture.maxwell_counts(species["n"], masses[name], kT, top))
+        assert np.allclose(law, picture.maxwell_counts(species["discs"], masses[name], kT, top))
         # Relaxed: the last histogram within the noise of the law.
         last = np.array(rec.rows(f"/speed/{name}", "BarChart:values")[-1][1][0]["buffer"])
-        assert last.sum() == species["n"]
-        assert np.abs(last - law).sum() < 0.25 * species["n"]
+        assert last.sum() == species["discs"]
+        assert np.abs(last - law).sum() < 0.25 * species["discs"]
 
 
 def test_a_cooling_gas_is_drawn_beside_the_law_at_each_species_temperature(recordings):
@@ -154,7 +182,7 @@ def test_a_cooling_gas_is_drawn_beside_the_law_at_each_species_temperature(recor
     # and the last law is the one at that temperature on those bins.
     kT = lossy["species"]["heavy"]["mean_kinetic_energy"]
     assert tops[-1] == pytest.approx(picture.speed_top(4.0, kT), rel=picture.BIN_STEP)
-    n = lossy["species"]["heavy"]["n"]
+    n = lossy["species"]["heavy"]["discs"]
     assert np.allclose(laws[-1][1][0]["buffer"], picture.maxwell_counts(n, 4.0, kT, tops[-1]))
     assert "/xi_1/speed/heavy/maxwell" in rec.entities
 
@@ -201,7 +229,7 @@ def test_gas_scenes_record_fields_as_images_over_the_box(recordings, scene):
     path, summary = recordings[scene]
     rec = Recording(path)
     prefix = PARTS.get(scene, [""])[-1]
-    n = summary["n"] if "n" in summary else summary["runs"][prefix]["n"]
+    n = summary["discs"] if "discs" in summary else summary["runs"][prefix]["discs"]
     rows, cols = picture.FieldGrid((1.0, 1.0), n).shape
     for name in picture.FIELDS:
         images = rec.rows(f"/{prefix}box/fields/{name}", "Image:buffer")

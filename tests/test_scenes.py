@@ -36,7 +36,7 @@ def test_crater_stops_at_a_tenth_of_the_energy_and_its_recording_matches_the_run
     assert summary["stop_reason"] == "energy_fraction"
     assert 0.09 < summary["energy"]["fraction"] <= 0.1
     assert summary["crater"]["size"] > 50 and summary["crater"]["depth"] > 0 and summary["crater"]["area"] > 0
-    assert summary["tc_elastic"] > 0 and summary["species"]["bed"]["n"] == 400
+    assert summary["tc_elastic"] > 0 and summary["species"]["bed"]["discs"] == 400
     if shutil.which("rerun"):
         verify = subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True, text=True)
         assert verify.returncode == 0, verify.stderr

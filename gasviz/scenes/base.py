@@ -2,10 +2,12 @@
 stop rule, hand each frame to a recorder, and sum up the run."""
 
 import dataclasses
+import datetime
 import time
 
 import numpy as np
 
+import gasviz
 import sim
 
 FAR = 1e300  # a frame interval no run reaches
@@ -94,7 +96,7 @@ def species_summary(scene, simulation):
     for label, name in scene.species.items():
         mask = labels == label
         out[name] = {
-            "n": int(mask.sum()),
+            "discs": int(mask.sum()),
             "mean_speed": float(speeds[mask].mean()) if mask.any() else None,
             "mean_kinetic_energy": float(energy[mask].mean()) if mask.any() else None,
         }
@@ -137,12 +139,20 @@ def run_part(scene, simulation, recorder, prefix, progress, tally):
         recorder.end_part(prefix)
 
 
+# The units of every quantity a summary gives: the simulation's own.
+UNITS = {"length": "the box's width ('box' gives its sides in it)",
+         "mass": "the unit the scene's masses are given in (the crater's: a bed disc's mass)",
+         "time": "a length over the unit of speed (a disc at speed 1 crosses the box in 1)",
+         "energy": "mass x (length / time)^2"}
+
+
 def part_summary(scene, simulation, frames, wall, recording, interrupted=False):
     e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
     summary = {
         "scene": scene.name,
         "parameters": scene.parameters(),
-        "n": simulation.n,
+        "discs": simulation.n,
+        "box": list(simulation.box),
         "simulated_time": simulation.time,
         "wall_time": wall,
         "recording_time": recording,
@@ -187,8 +197,11 @@ def run_scene(scene, recorder=None, progress=None):
     simulation each, see `Scene.parts`) runs them one after the other into
     one recording, each under its own entity subtree, and its summary holds
     each part's under "runs". On an interrupt the recording keeps the run so
-    far and RunInterrupted carries its summary; on an error it is removed."""
+    far and RunInterrupted carries its summary; on an error it is removed.
+    The engine's kernels are loaded first, untimed."""
+    sim.load_kernels()
     start = time.perf_counter()
+    date = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     built, summaries = [], {}
     setup = recording = 0.0
     current = None  # (prefix, part, simulation, start time, tally) of the part running
@@ -223,24 +236,25 @@ def run_scene(scene, recorder=None, progress=None):
                      "frames": tally["frames"]}
         else:
             where = {"part": None, "simulated_time": None, "frames": 0}
-        summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recording)
+        summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recording, date)
         summary["interrupted"] = where
         raise RunInterrupted(summary) from None
     if recorder is not None:
         t = time.perf_counter()
         recorder.end()
         recording += time.perf_counter() - t
-    return assemble(scene, built, summaries, time.perf_counter() - start, setup, recording)
+    return assemble(scene, built, summaries, time.perf_counter() - start, setup, recording, date)
 
 
-def assemble(scene, built, summaries, wall, setup, recording):
-    """The scene's summary from its parts' (those that ran)."""
+def assemble(scene, built, summaries, wall, setup, recording, date):
+    """The scene's summary from its parts' (those that ran); `date` is when it started."""
+    about = {"gasviz": gasviz.__version__, "date": date, "units": UNITS}
     if len(built) == 1 and summaries:
         summary = summaries[built[0][0]]
         summary.update(wall_time=wall, setup_time=setup, recording_time=recording,
                        pair_collisions_per_second=summary["pair_collisions"] / max(wall - setup - recording, 1e-12))
-        return summary
-    return {"scene": scene.name, "parameters": scene.parameters(), "wall_time": wall, "setup_time": setup,
+        return {**about, **summary}
+    return {**about, "scene": scene.name, "parameters": scene.parameters(), "wall_time": wall, "setup_time": setup,
             "recording_time": recording, "frames": sum(s["frames"] for s in summaries.values()),
             "runs": summaries}
 

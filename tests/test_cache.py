@@ -1,0 +1,53 @@
+"""The compiled-kernel cache never runs stale code: a kernel compiled with
+code from another of the engine's files is recompiled after an edit there."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import sim
+from sim.jit import sources_digest
+
+ENGINE = Path(sim.__file__).parent
+
+# A kernel whose body comes from another file, as the event loop's does.
+CALLER = "from .jit import kernel\nfrom .probe_part import part\n\n\n@kernel\ndef probe():\n    return part()\n"
+PART = "from .jit import inline_kernel\n\n\n@inline_kernel\ndef part():\n    return {}\n"
+RUN = "import sys; sys.path.insert(0, sys.argv[1]); from sim.probe import probe; print(probe(), " \
+      "sum(probe.stats.cache_hits.values()))"
+
+
+def probe(root, cache):
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(cache)
+    result = subprocess.run([sys.executable, "-c", RUN, str(root)], capture_output=True, text=True, env=env,
+                            cwd=root, check=True)
+    value, hits = result.stdout.split()
+    return int(value), int(hits)
+
+
+def test_an_edit_in_an_inlined_file_recompiles_the_kernel_that_inlines_it(tmp_path):
+    root = tmp_path / "tree"
+    shutil.copytree(ENGINE, root / "sim", ignore=shutil.ignore_patterns("__pycache__"))
+    (root / "sim" / "probe.py").write_text(CALLER)
+    (root / "sim" / "probe_part.py").write_text(PART.format(1))
+    for cache in (None, tmp_path / "cache"):  # the package's __pycache__, then a NUMBA_CACHE_DIR
+        assert probe(root, cache) == (1, 0)  # compiled
+        assert probe(root, cache) == (1, 1)  # from the cache
+        (root / "sim" / "probe_part.py").write_text(PART.format(2))  # probe.py itself unchanged
+        assert probe(root, cache) == (2, 0)  # recompiled, not the stale kernel
+        (root / "sim" / "probe_part.py").write_text(PART.format(1))
+
+
+def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
+    copy = tmp_path / "sim"
+    shutil.copytree(ENGINE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    assert sources_digest(copy) == sources_digest(ENGINE)
+    (copy / "README.txt").write_text("not a source")
+    assert sources_digest(copy) == sources_digest(ENGINE)
+    queue = copy / "queue.py"
+    queue.write_text(queue.read_text() + "\n")
+    assert sources_digest(copy) != sources_digest(ENGINE)
