@@ -139,7 +139,7 @@ def maxwell_counts(n, mass, kT, top):
 def temperatures(rule, energies, species, labels):
     """kT of each species label from the discs' kinetic energies, by `rule`:
     "run", the run's (energy per disc), or "species", each species' own."""
-    if rule == "species":
+    if rule == "species" and labels:
         sums = np.bincount(species, weights=energies, minlength=max(labels) + 1)
         counts = np.bincount(species, minlength=max(labels) + 1)
         return {s: sums[s] / counts[s] if counts[s] else 0.0 for s in labels}

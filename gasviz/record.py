@@ -22,10 +22,11 @@ Recording properties: the scene and its parameters, and the run (seed,
 quality, what is drawn, gasviz version, command line, date).
 The rules for colours, histograms and fields are in gasviz.picture.
 
-What keeps it cheap: frames are turned into pictures and logged on a thread
-of its own while the engine goes on (gasviz.pipeline); rows are gathered and
-sent as columns at each flush, every `flush_seconds` of wall time (a log call
-costs about 70 us, a column of many rows little more).
+What keeps it cheap: the stream is opened, and frames are turned into
+pictures and logged, on a thread of its own while the engine goes on
+(gasviz.pipeline), with room for a short run's every frame; rows are gathered
+and sent as columns at each flush, every `flush_seconds` of wall time (a log
+call costs about 70 us, a column of many rows little more).
 """
 
 import datetime
@@ -48,10 +49,20 @@ from .columns import Bars, Images, Rows
 from .files import OutputError, Partial, check_target, free_bytes
 from .layout import LEGEND_DEPTH, blueprint
 from .pipeline import Pipeline
+from .resources import QUEUED_BYTES
 
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
-PIPELINE_DEPTH = 8  # frames that may wait for the recorder's thread (a hard kill loses these and the unflushed)
+# Streams whose file writer died, kept from the garbage collector until the process ends.
+ABANDONED = []
+STUCK_FLUSH_SECONDS = 5.0  # a flush that writes nothing for this long never will (healthy ones write at disk speed)
+# Frames that may wait for the recorder's thread: as many as QUEUED_BYTES hold
+# (FRAME_BYTES a disc: positions, velocities, speeds, energies), from 8 to 64.
+# The frames of a short run then never wait for the recorder to catch up (the
+# crater's 2 001 discs: 64, its whole run) while large gases keep 8 in memory.
+# A hard kill loses these and the unflushed.
+FRAME_BYTES = 48
+PIPELINE_DEPTHS = (8, 64)
 STEM = 0.3  # width of the Maxwell law's bars, in bins: drawn inside the histogram's
 ARROW_LENGTH = 0.1  # a tracked disc's velocity arrow at its initial speed, in box widths
 VIEWER_PORT = 9876  # rerun's default
@@ -166,16 +177,32 @@ class Recorder:
 
     # ---- on the caller's thread ----
     def begin(self, scene, parts):
-        """Open the recording for `scene`, whose parts are (entity prefix, scene of the part, Simulation)."""
+        """Open the recording for `scene`, whose parts are (entity prefix, scene
+        of the part, Simulation). rerun's stream, its file and the recording's
+        fixed content are made on the recorder's thread, while the run starts."""
         self.scene = scene
         self.every = self.box_every or scene.box_every
         self.drawing = {key: getattr(scene, key) if value is None else value for key, value in self.choices.items()}
         self.parts = {prefix: Part(prefix, part, simulation, **self.drawing) for prefix, part, simulation in parts}
+        if self.path is not None:
+            self.partial = Partial(self.path, "the recording")
+        self.rec = None
+        self.bars = Bars()
+        self.rows = Rows()
+        self.scalars = []
+        self.styled = set()
+        self.flushed = time.perf_counter()
+        discs = max(part.n for part in self.parts.values())
+        self.pipeline = Pipeline(self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs),
+                                                            PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1]))
+        self.pipeline.put(("open", None, None))
+        self.started = True
+
+    def open(self):
+        scene = self.scene
         self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, {**self.drawing,
                                                                                   "box_every": self.every}))
         # One set of sinks: save() and spawn() each replace the sinks before them.
-        if self.path is not None:
-            self.partial = Partial(self.path, "the recording")
         sinks = [rr.FileSink(str(self.partial.path))] if self.partial is not None else []
         if self.spawn:
             sinks.append(rr.GrpcSink(launch_viewer()))
@@ -184,21 +211,14 @@ class Recorder:
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
             for label, name in scene.species.items()]), static=True)
-        self.bars = Bars()
         for part in self.parts.values():
             self.statics(part)
-        self.rows = Rows()
-        self.scalars = []
-        self.styled = set()
-        self.flushed = time.perf_counter()
-        self.pipeline = Pipeline(self.handle, depth=PIPELINE_DEPTH)
-        self.started = True
 
     def wants_events(self, prefix):
         return self.parts[prefix].collisions
 
     def frame(self, frame, prefix=""):
-        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTH frames behind).
+        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTHS frames behind).
         A frame past LATEST_TIME is counted in `beyond` and not recorded."""
         if not frame.time < LATEST_TIME:
             self.beyond += 1
@@ -221,25 +241,36 @@ class Recorder:
                 self.partial.discard()
             return
         self.started = False
-        failure = None
+        dead = None  # rerun's file writer gave up (a full disk)
+        error = None  # anything else raised in the recorder's thread
         try:
             self.pipeline.close()
-        except RuntimeError as error:  # rerun's file writer gave up, in the recorder's thread
-            failure = error
-        try:
-            self.flush()
-            self.rec.disconnect()
-        except RuntimeError as error:
-            failure = failure or error
+        except RuntimeError as raised:
+            dead = raised
+        except Exception as raised:
+            error = raised
+        if self.rec is not None:  # None: the stream itself could not be made
+            try:
+                if dead is None:
+                    self.flush()
+                    self.rec.disconnect()
+            except RuntimeError as raised:
+                dead = raised
+            if dead is not None:
+                # Disconnecting the stream, or collecting it, would wait for the dead writer for ever.
+                ABANDONED.append(self.rec)
+            self.rec = None
         if self.partial is None:
-            if failure is not None:
-                raise failure
+            if dead is not None or error is not None:
+                raise error or dead
             return
-        if failure is not None or not keep or not self.frames:
-            message = self.write_failure(failure) if failure is not None else None  # while the disk is still full
+        if dead is not None or error is not None or not keep or not self.frames:
+            message = self.write_failure(dead) if dead is not None else None  # while the disk is still full
             self.partial.discard()
             if message is not None:
                 raise OutputError(message) from None
+            if error is not None:
+                raise error
             return
         self.partial.commit()
 
@@ -329,6 +360,9 @@ class Recorder:
     # ---- on the recorder's thread ----
     def handle(self, item):
         kind, prefix, frame = item
+        if kind == "open":
+            self.open()
+            return
         part = self.parts[prefix]
         if kind == "end":
             if part.unrecorded is not None:
@@ -421,8 +455,29 @@ class Recorder:
                                   columns=rr.Scalars.columns(scalars=value))
         self.scalars = []
         self.rows.send(self.rec)
-        self.rec.flush()
+        self.flush_stream()
         self.flushed = time.perf_counter()
+
+    def flush_stream(self):
+        """Flush rerun's stream. Where rerun's file writer has died (a full
+        disk) its flush would wait for ever: a flush that has not written a
+        byte of the file in STUCK_FLUSH_SECONDS raises RuntimeError instead."""
+        if self.partial is None:
+            self.rec.flush()
+            return
+        size, since = -1, time.perf_counter()
+        while True:
+            try:
+                self.rec.flush(timeout_sec=FLUSH_SECONDS)
+                return
+            except RuntimeError as error:
+                if "timed out" not in str(error):
+                    raise
+            now = time.perf_counter()
+            if self.partial.size() != size:
+                size, since = self.partial.size(), now
+            elif now - since > STUCK_FLUSH_SECONDS:
+                raise RuntimeError(f"rerun wrote nothing to the file for {STUCK_FLUSH_SECONDS:g} s") from None
 
     def style(self, part, key):
         """How a scalar series is drawn, logged once: named by the scene (or by

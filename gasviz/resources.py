@@ -6,11 +6,13 @@ import os
 
 from .picture import FIELDS, FieldGrid
 
+QUEUED_BYTES = 32 << 20  # the frames waiting for the recorder's thread hold at most this, or 8 frames
+
 # Bytes per disc: the engine's state (about 170), the caller's copies made at
 # the start and placement's grid; with a recording, the frames waiting for the
 # recorder's thread (positions, velocities, speeds and energies: 48 bytes each,
-# PIPELINE_DEPTH of them and a few more) and the snapshots gathered between two
-# flushes (positions and colours).
+# 8 of them and a few more, or more frames of a small run, within QUEUED_BYTES)
+# and the snapshots gathered between two flushes (positions and colours).
 ENGINE_BYTES = 350
 RECORDING_BYTES = 750
 
@@ -33,7 +35,7 @@ def memory_available():
 def memory_needed(scene, recording):
     """Bytes a run of `scene` needs: its parts are all built before the first runs."""
     discs = sum(part.n + 1 for _, part in scene.parts())
-    return discs * (ENGINE_BYTES + (RECORDING_BYTES if recording else 0))
+    return discs * ENGINE_BYTES + (discs * RECORDING_BYTES + QUEUED_BYTES if recording else 0)
 
 
 def recording_size(scene, box_every, color, fields, collisions):

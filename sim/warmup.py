@@ -1,24 +1,77 @@
 """Every kernel loaded before a run, so that timing a run times the run.
 
-A kernel is compiled (on a fresh install: about 10 s in all) or loaded from
-Numba's on-disk cache the first time it is called. A tiny gas run past a
-re-basing calls every kernel a run may call: the kernel signatures do not
-depend on the sizes, the radii, masses or restitution, or on whether
-collisions are logged.
+A kernel is compiled (on a fresh install) or loaded from Numba's on-disk
+cache the first time it is called. A tiny gas run past a re-basing calls
+every kernel a run may call: the kernel signatures do not depend on the
+sizes, the radii, masses or restitution, or on whether collisions are logged.
+
+Compiling takes 10 s and more, and Numba compiles one kernel at a time in a
+process. The event loop is 60 % of it, so on a cold cache the other kernels
+are compiled in a second process meanwhile, on the other core, and this one
+then loads them from the cache: 8-9 s instead of 11 s.
 """
 
 import functools
+import subprocess
+import sys
+import threading
+from pathlib import Path
 
 import numpy as np
 
+from . import engine
 from .placement import random_positions
+from .rebase import rebase_and_sort
 from .simulation import Simulation
+from .state import allocate, empty_log
+
+# Loading the cached event loop takes about 0.1 s: still busy after this, it is being compiled.
+COMPILING_AFTER = 1.0
+HELPER = ("import sys; sys.path.insert(0, sys.argv[1]); from sim.warmup import compile_all_but_the_event_loop; "
+          "compile_all_but_the_event_loop()")
+
+
+def tiny_gas():
+    n, radius = 256, 0.01
+    velocities = np.random.default_rng(0).normal(size=(n, 2))
+    return Simulation(random_positions(n, radius, seed=0), velocities, radius, 1.0, sort_interval=n)
+
+
+def compile_the_event_loop():
+    """Compile (or load) `engine.advance` alone, with the argument types a
+    Simulation passes it, on an empty state: it processes no event."""
+    engine.advance(allocate(1, 1), *empty_log(0), 0.0, 0, 0.0, 0)
+
+
+def compile_all_but_the_event_loop():
+    """Compile (or load) placement, validation, set-up and re-basing."""
+    rebase_and_sort(tiny_gas()._st)
 
 
 @functools.cache
 def load_kernels():
     """Compile or load every kernel, once per process."""
-    n, radius = 256, 0.01
-    velocities = np.random.default_rng(0).normal(size=(n, 2))
-    Simulation(random_positions(n, radius, seed=0), velocities, radius, 1.0,
-               sort_interval=n).run(collisions_per_disc=1)
+    helper = []
+
+    def start_helper():
+        try:
+            helper.append(subprocess.Popen([sys.executable, "-c", HELPER, str(Path(__file__).parent.parent)],
+                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        except OSError:  # no second process: this one compiles everything
+            pass
+
+    timer = threading.Timer(COMPILING_AFTER, start_helper)
+    timer.start()
+    try:
+        compile_the_event_loop()
+        timer.cancel()
+        timer.join()
+        for process in helper:
+            process.wait()
+        tiny_gas().run(collisions_per_disc=1)  # everything else, now from the cache
+    finally:
+        timer.cancel()
+        for process in helper:  # an interrupt: leave no process behind
+            if process.poll() is None:
+                process.kill()
+                process.wait()

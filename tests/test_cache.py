@@ -7,7 +7,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 import sim
+import sim.cells
+import sim.engine
+import sim.placement
+import sim.queue
+import sim.rebase
 from sim.jit import sources_digest
 
 ENGINE = Path(sim.__file__).parent
@@ -51,3 +58,23 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
     queue = copy / "queue.py"
     queue.write_text(queue.read_text() + "\n")
     assert sources_digest(copy) != sources_digest(ENGINE)
+
+
+def test_after_loading_the_kernels_no_run_compiles_another(tmp_path):
+    """load_kernels compiles the event loop on its own, from an empty state: its
+    argument types must be those of every run, or runs would compile again."""
+    from numba.core.registry import CPUDispatcher
+
+    from tests.helpers import gas
+
+    sim.load_kernels()
+    kernels = {f"{module.__name__}.{name}": kernel for module in (sim.engine, sim.rebase, sim.placement, sim.queue,
+                                                                   sim.cells)
+               for name, kernel in vars(module).items() if isinstance(kernel, CPUDispatcher)}
+    before = {name: len(kernel.signatures) for name, kernel in kernels.items()}
+    assert before["sim.engine.advance"] == 1 and before["sim.rebase._renumber"] == 1
+    simulation = gas(300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300)
+    assert sum(len(frame.events.t) for frame in simulation.frames(0.02, until_time=0.1, buffer=64)) > 64
+    simulation.run(collisions_per_disc=simulation.collisions_per_disc + 2)
+    assert simulation.sorts > 0
+    assert {name: len(kernel.signatures) for name, kernel in kernels.items()} == before

@@ -233,8 +233,11 @@ def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
 
 KILLED_RUN = """
 import os, sys
+from gasviz import record
 from gasviz.record import Recorder
 from gasviz.scenes import CraterScene, base
+
+record.PIPELINE_DEPTHS = (8, 8)  # as a large run's: 8 frames may wait for the recorder's thread
 
 class Dies(Recorder):
     def frame(self, *args, **kwargs):
@@ -250,8 +253,6 @@ def test_a_killed_run_leaves_its_target_as_it_was_and_a_readable_partial_recordi
     import sys
     import warnings
 
-    from gasviz.record import PIPELINE_DEPTH
-
     target = tmp_path / "killed.rrd"
     target.write_text("an earlier recording")
     done = subprocess.run([sys.executable, "-c", KILLED_RUN, str(target)], capture_output=True, text=True)
@@ -264,8 +265,8 @@ def test_a_killed_run_leaves_its_target_as_it_was_and_a_readable_partial_recordi
     frames = sum(c.to_record_batch().num_rows
                  for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
     # Everything up to the last flush (here after every frame the recorder's thread logged), which is
-    # at most the pipeline's depth behind the 25 frames handed over.
-    assert frames >= 25 - PIPELINE_DEPTH - 1
+    # at most the pipeline's depth (8) behind the 25 frames handed over.
+    assert frames >= 25 - 8 - 1
 
 
 def test_an_interrupted_run_still_closes_its_recording(tmp_path):
