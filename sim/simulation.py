@@ -111,6 +111,7 @@ class Frame:
     masses: np.ndarray
     species: np.ndarray
     pair_collisions: int  # since the start of the simulation
+    events_left_out: int = 0  # collisions of the frame beyond Simulation.frames' frame_events
 
     # Computed once: the recorder and the scenes' observables share them.
     @cached_property
@@ -434,8 +435,9 @@ class Simulation:
                      if energy_fraction is not None else -np.inf)
         return until_time, pair_target, ke_target, max_events
 
-    def _advance(self, until_time, pair_target, ke_target, max_events, log, logged, progress):
-        """Call the engine until a stop condition other than a full log or a chunk's end.
+    def _advance(self, until_time, pair_target, ke_target, max_events, log, logged, progress, keep=None):
+        """Call the engine until a stop condition other than a full log or a chunk's end,
+        logging events into `logged` (at most `keep` rows, if given; then no more).
         Returns the engine's stop code and the number of events processed."""
         st = self._st
         done = 0
@@ -449,6 +451,8 @@ class Simulation:
                 k = int(st.counts[C_LOGGED])
                 logged.append(Events.from_log(log[0][:k], log[1][:k]))
                 st.counts[C_LOGGED] = 0
+                if keep is not None and sum(len(e.t) for e in logged) >= keep:
+                    log = empty_log(0)
             if progress is not None:
                 progress(self)
             if code == engine.STOP_SORT:
@@ -477,15 +481,18 @@ class Simulation:
         return self.stop_reason
 
     def frames(self, dt, until_time=None, collisions_per_disc=None, energy_fraction=None,
-               max_events=None, events=True, buffer=1 << 16, progress=None):
+               max_events=None, events=True, buffer=1 << 16, frame_events=None, progress=None):
         """Yield a Frame now and every `dt` of simulated time until a stop
         condition (as in `run`), and a last Frame at the stop.
 
         With events=True each frame carries the collisions since the previous
         one. They are gathered through a buffer of `buffer` rows; a frame with
         more events than that is collected in several passes, so none is lost
-        (memory grows with the events in one frame). `stop_reason` says why
-        the frames ended.
+        (memory grows with the events in one frame), unless `frame_events`
+        is given: a frame then keeps at most about that many (beyond, in
+        `buffer` steps, the run goes on unlogged) and counts the rest in
+        `events_left_out`, so that an inelastic collapse within one frame
+        cannot fill the memory. `stop_reason` says why the frames ended.
         """
         dt = float(dt)
         if not (dt > 0 and math.isfinite(dt)):
@@ -503,17 +510,21 @@ class Simulation:
             target = until_time if last else t_frame
             logged = []
             remaining = None if max_events is None else max_events - done
-            code, n_done = self._advance(target, pair_target, ke_target, remaining, log, logged, progress)
+            before = self.pair_collisions + self.wall_collisions
+            code, n_done = self._advance(target, pair_target, ke_target, remaining, log, logged, progress,
+                                         frame_events)
             done += n_done
+            left_out = self.pair_collisions + self.wall_collisions - before - sum(len(e.t) for e in logged)
+            left_out = left_out if events else 0
             if code == engine.STOP_TIME and not last:
-                yield self._frame(k, logged)
+                yield self._frame(k, logged, left_out)
                 k += 1
                 continue
             self.stop_reason = _REASONS[code]
-            yield self._frame(k, logged)
+            yield self._frame(k, logged, left_out)
             return
 
-    def _frame(self, index, logged):
+    def _frame(self, index, logged, left_out=0):
         return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged), self.masses,
-                     self.species, self.pair_collisions)
+                     self.species, self.pair_collisions, left_out)
 

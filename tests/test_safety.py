@@ -120,7 +120,7 @@ def test_a_signal_closes_the_recording_keeps_the_run_so_far_and_says_where(tmp_p
     assert files(tmp_path) == ["r.rrd", "s.json"]
 
 
-@pytest.mark.parametrize("delay", [0.3, 0.5, 1.0])
+@pytest.mark.parametrize("delay", [0.15, 0.3, 0.5])
 def test_an_interrupt_while_python_or_the_kernels_load_is_one_line(tmp_path, delay):
     save = tmp_path / "r.rrd"
     save.write_bytes(EARLIER)
@@ -129,8 +129,8 @@ def test_an_interrupt_while_python_or_the_kernels_load_is_one_line(tmp_path, del
     time.sleep(delay)
     run.send_signal(signal.SIGINT)
     output = run.communicate(timeout=60)[0]
-    if run.returncode == 0:
-        pytest.skip("the run was over before the interrupt")
+    if run.returncode == 0 or "holds the run so far" in output:
+        pytest.skip("the run had started before the interrupt (tested above)")
     assert run.returncode == 130 and "Traceback" not in output and "Interrupted" in output, output
     assert len(output.strip().splitlines()) <= 2, output
     assert save.read_bytes() == EARLIER or save.read_bytes()[:4] == b"RRF2"

@@ -11,6 +11,11 @@ import gasviz
 import sim
 
 FAR = 1e300  # a frame interval no run reaches
+# The collisions a frame keeps for the picture (about 60 bytes each): an
+# inelastic collapse can make billions within one frame.
+FRAME_EVENTS = 1 << 22
+EVENT_BUDGET = 100_000
+MIN_EVENT_BUDGET = 10_000_000
 
 
 class Scene:
@@ -103,10 +108,20 @@ def species_summary(scene, simulation):
     return out
 
 
+def event_budget(simulation):
+    """Events a run may take before it is stopped as a runaway (stop reason
+    max_events): EVENT_BUDGET per disc, at least MIN_EVENT_BUDGET. The study's
+    runs take under 400 per disc; two discs losing all their speed at every
+    bounce (xi near 0) can go on bouncing for ever at ever larger times."""
+    return max(MIN_EVENT_BUDGET, EVENT_BUDGET * simulation.n)
+
+
 def frames_of(scene, simulation, events, progress):
     """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`)."""
+    budget = event_budget(simulation)
     if scene.frame_collisions is None:
-        yield from simulation.frames(1.0 / scene.fps, events=events, progress=progress, **scene.stop)
+        yield from simulation.frames(1.0 / scene.fps, events=events, frame_events=FRAME_EVENTS, progress=progress,
+                                     max_events=budget, **scene.stop)
         return
     target = scene.stop["collisions_per_disc"]
     goal, index = 0.0, 0
@@ -114,7 +129,8 @@ def frames_of(scene, simulation, events, progress):
         goal = min(goal + scene.frame_collisions, target)
         # One step: frames() yields the state it starts from (already yielded, but for the first), then the
         # step's end with the collisions since its start; its frame interval is beyond any run's length.
-        start, end = simulation.frames(FAR, events=events, progress=progress, collisions_per_disc=goal)
+        start, end = simulation.frames(FAR, events=events, frame_events=FRAME_EVENTS, progress=progress,
+                                       max_events=max(budget - simulation.events, 1), collisions_per_disc=goal)
         if index == 0:
             yield start
         index += 1
