@@ -104,12 +104,23 @@ def test_logged_events_match_the_counters_and_sit_where_the_contact_is():
 
 
 def test_clock_rebasing_keeps_absolute_time_and_sorting_keeps_caller_order():
-    s = gas(200, 0.01, seed=5, sort_interval=500)
-    ids_radius = s.radii.copy()
+    n = 200
+    # Masses tell every disc apart. (s.masses and s.radii are kept in the
+    # caller's order and never read back from the engine: comparing those
+    # could not fail.)
+    masses = 1.0 + np.arange(n)
+    s = gas(n, 0.01, seed=5, masses=masses, sort_interval=500)
     s.run(until_time=3.0)
     assert s.sorts > 5
     assert s.time == pytest.approx(3.0, rel=1e-15, abs=0)
-    assert np.array_equal(s.radii, ids_radius)
+    st = s._st
+    # Sorting did renumber the discs (else the mapping is not exercised)...
+    assert not np.array_equal(st.ident, np.arange(n))
+    # ...each record still carries the mass of the caller's disc it is mapped to...
+    assert np.array_equal(st.event["m"], masses[st.ident])
+    # ...and the velocities handed back pair with the right masses: an elastic
+    # run keeps its energy, which a shuffled mapping would not.
+    assert s.kinetic_energy() == pytest.approx(s.initial_kinetic_energy, rel=1e-12)
     s.run(until_time=1e6 + 0.5, max_events=2000)
     assert s.time <= 1e6 + 0.5
 
@@ -185,6 +196,19 @@ def test_prefetching_the_next_event_leaves_the_trajectory_unchanged():
     assert runs[0].events == runs[1].events
     assert np.array_equal(runs[0].positions, runs[1].positions)
     assert np.array_equal(runs[0].velocities, runs[1].velocities)
+
+
+@pytest.mark.parametrize("setting", [dict(cell_size=0.008), dict(cell_size=0.03), dict(sort_interval=0),
+                                     dict(sort_interval=300)])
+def test_cell_size_and_re_basing_change_the_speed_only(setting):
+    """The engine's settings choose how events are found, not which: the same
+    gas reaches the same state, to the round-off chaos has grown by then."""
+    runs = [gas(3000, 0.004, seed=9, **engine) for engine in ({}, setting)]
+    for s in runs:
+        s.run(collisions_per_disc=2)
+        assert abs(s.kinetic_energy() / s.initial_kinetic_energy - 1) < 1e-13 and s.max_overlap < 1e-12
+    assert runs[0].pair_collisions == runs[1].pair_collisions
+    assert np.abs(runs[0].positions - runs[1].positions).max() < 1e-9
 
 
 @pytest.mark.slow
