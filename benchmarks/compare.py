@@ -22,14 +22,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 # A worker, run inside a checkout (its `sim` comes first on the path, and
-# gasviz.experiments builds the same gas on it as benchmarks/engine.py does):
+# benchmarks/gases.py builds the same gas on it as benchmarks/engine.py does):
 # it builds and warms up the gas once, then for every line read from stdin
 # runs one more stretch and prints its pair collisions per second of wall time.
 WORKER = """
 import sys, time
-sys.path.insert(0, ".")
+sys.path[:0] = [".", sys.argv[5]]
 import sim
-from gasviz.experiments import packed_gas
+from gases import packed_gas
 assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 if hasattr(sim, "load_kernels"):  # compiled in the fresh checkout, untimed (older revisions: in the warm-up)
@@ -61,7 +61,8 @@ class Worker:
     """One revision's gas, built once, timed one stretch at a time on request."""
 
     def __init__(self, directory, n, eta, per):
-        self.process = subprocess.Popen([sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per)],
+        self.process = subprocess.Popen([sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per),
+                                         str(ROOT / "benchmarks")],
                                         cwd=directory, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         assert self.process.stdout.readline().strip() == "ready"
 

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 import sim
-from gasviz.experiments import packed_gas
+from gases import packed_gas
 
 ANCHOR = {  # best C code on this machine (measured on this kind of machine), M pair collisions/s
     4096: (0.21, 0.38, 0.98, 1.74, 2.93),

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 import sim
-from gasviz.experiments import packed_gas
+from gases import packed_gas
 
 
 def outside_box(s):

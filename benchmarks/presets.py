@@ -1,5 +1,5 @@
 """What each `--quality` preset costs and how accurate it is: the figures quoted
-in the presets' help text (gasviz/presets.py) and in docs/tradeoffs.md.
+in the presets' help text (each scene's MEASURED) and in docs/tradeoffs.md.
 
 Each point runs the real command (`gasviz <scene> --quality Q --seed S`, with
 its recording, Numba's kernel loading included) for several seeds, one at a
@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gasviz.presets import PRESETS, QUALITIES
+from gasviz.scenes import SCENES
+from gasviz.scenes.base import QUALITIES
 
 
 def run(scene, quality, seed, directory):
@@ -49,7 +50,7 @@ def error(scene, summaries):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scene", nargs="*", default=list(PRESETS), choices=list(PRESETS))
+    parser.add_argument("--scene", nargs="*", default=list(SCENES), choices=list(SCENES))
     parser.add_argument("--seeds", type=int, default=3, help="runs per point (the spreads need at least 2)")
     args = parser.parse_args()
     print(f"{'scene':12} {'quality':9} {'wall s':>7} {'MB':>7}  error")

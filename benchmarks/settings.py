@@ -9,7 +9,8 @@ the code; two versions of the code: benchmarks/compare.py.
     python benchmarks/settings.py --n 50000 --eta 0.3 '{}' '{"cell_factor": 1.5}'
 
 A setting is a JSON object of Simulation keywords; cell_factor gives the cell
-size as a multiple of the disc diameter.
+size as a multiple of the disc diameter. Beside each rate: what a setting must
+not change, the energy drift and the deepest overlap of the whole run.
 """
 
 import argparse
@@ -20,7 +21,7 @@ import time
 import numpy as np
 
 import sim
-from gasviz.experiments import packed_gas
+from gases import packed_gas
 
 
 def main():
@@ -43,9 +44,13 @@ def main():
             pairs, t = gas.pair_collisions, time.perf_counter()
             gas.run(collisions_per_disc=gas.collisions_per_disc + args.per_disc)
             rates[g, k] = (gas.pair_collisions - pairs) / (time.perf_counter() - t)
-    for setting, rate in zip(args.settings, rates):
+    print(f"N = {args.n}, packing {args.eta}, {args.rounds} stretches of {args.per_disc:g} collisions per disc, "
+          f"nothing recorded")
+    for setting, rate, gas in zip(args.settings, rates, gases):
+        drift = gas.kinetic_energy() / gas.initial_kinetic_energy - 1.0
         print(f"{json.dumps(setting):40s} {statistics.median(rate) / 1e6:.3f} M pair collisions/s, "
-              f"median ratio to the first {statistics.median(rate / rates[0]):.3f}")
+              f"median ratio to the first {statistics.median(rate / rates[0]):.3f}; energy drift {drift:+.1e}, "
+              f"deepest overlap {gas.max_overlap:.1e}")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Analysis kept apart from the dynamics: laws to compare with, crater measures."""
+"""Analysis kept apart from the dynamics: laws to compare with, crater measures.
+Pure functions of arrays."""
 
 import math
 
@@ -54,20 +55,33 @@ def kde_deviation(speeds, mass, kT, points=400):
     return grid, density, law, float(np.sqrt(trapezoid((density - law) ** 2, grid)))
 
 
-def summarize(rows, keys, values):
-    """Rows (dicts) grouped by the values of `keys`, in order of first appearance:
-    for each group its number of runs and, for each of `values`, the mean, the
-    standard deviation over the runs (ddof 1; nan for a single run: no spread
-    can be told from one) and the standard error of the mean."""
-    groups = {}
-    for row in rows:
-        groups.setdefault(tuple(row[k] for k in keys), []).append(row)
-    table = []
-    for key, group in groups.items():
-        entry = dict(zip(keys, key), runs=len(group))
-        for v in values:
-            x = np.array([g[v] for g in group], float)
-            std = float(x.std(ddof=1)) if len(x) > 1 else math.nan
-            entry.update({v: float(x.mean()), f"{v}_std": std, f"{v}_sem": std / math.sqrt(len(x))})
-        table.append(entry)
-    return table
+def displacements(start, positions):
+    """How far each disc has moved from where it started."""
+    return np.linalg.norm(np.asarray(positions) - start, axis=1)
+
+
+def displaced(start, positions, distance):
+    """How many discs have moved farther than `distance` from where they started."""
+    return int((displacements(start, positions) > distance).sum())
+
+
+def excavated_area(start, positions, radius, surface=0.5):
+    """Area of the grid cells (side 4 `radius`) of the bed below `surface`
+    (the unit box's width across) that held discs at the start and hold none
+    at the end."""
+    side = 4 * radius
+    shape = (math.ceil(1.0 / side), math.ceil(surface / side))
+
+    def occupied(points):
+        inside = points[:, 1] < surface
+        counts, _, _ = np.histogram2d(points[inside, 0], points[inside, 1], bins=shape,
+                                      range=((0, shape[0] * side), (0, shape[1] * side)))
+        return counts > 0
+
+    return float((occupied(start) & ~occupied(np.asarray(positions))).sum() * side * side)
+
+
+def crater_depth(start, radius, lowest):
+    """How far below the bed's surface (the top of its highest disc at the
+    start) the lowest point `lowest` reached; 0 if it stayed above."""
+    return float(max(0.0, start[:, 1].max() + radius - lowest))

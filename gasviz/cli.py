@@ -3,6 +3,7 @@
 The engine (numpy, Numba) and rerun are imported by the commands that use
 them, not here: `gasviz --help` and a bad option answer at once."""
 
+import inspect
 import json
 import os
 import shlex
@@ -19,8 +20,11 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from .picture import COLORINGS
-from .presets import PRESETS, QUALITIES, preset_help
+from . import options
+from .options import given, keyword
+from .scenes import SCENES
+from .scenes.base import QUALITIES
+from .scenes.parameters import RECORDING, RUN
 
 app = typer.Typer(no_args_is_help=True, add_completion=False)
 console = Console(stderr=True)
@@ -40,24 +44,8 @@ def gasviz(version: Annotated[bool, typer.Option("--version", callback=show_vers
     """Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer."""
 
 RECORDINGS = Path("recordings")
+OUTPUT = "Output"
 Quality = Enum("Quality", {q: q for q in QUALITIES}, type=str)
-Coloring = Enum("Coloring", {c: c for c in COLORINGS}, type=str)
-
-# Options every scene takes.
-N_HELP = "number of discs (for the crater: of the bed)"
-SEED_HELP = "random seed: the same seed and options give the same run and recording"
-SAVE_HELP = "where to write the recording (.rrd); default recordings/<scene>-seed<seed>.rrd"
-NO_SAVE_HELP = "do not write a recording (the run is faster)"
-SUMMARY_HELP = "write the run's summary as JSON to this file"
-SPAWN_HELP = "also show the run live in the rerun viewer (needs a display; without one, see gasviz view --web)"
-FPS_HELP = "frames recorded per unit of simulated time (default: about 100 frames for the run)"
-BOX_EVERY_HELP = ("record the discs, fields and speed histograms every K-th frame, the energies and other scalars "
-                  "every frame (default: 1; dissipation 5)")
-COLOR_HELP = ("what the discs' colours show: their species, their speed (viridis over a range fixed for the run) or "
-              "how far each has moved (0 to 10 radii). Default: speed for the gases, displacement for the crater")
-FIELDS_HELP = ("record coarse-grained fields as images: density, kinetic energy per disc and collision rate, each "
-               "over the box's mean. Default: on for the gases, off for the crater")
-COLLISIONS_HELP = "record the pair collisions of each frame as points (and a collision-rate field). Default: on"
 
 
 def at_least(low):
@@ -99,47 +87,49 @@ def progress_of(scene):
             f"{left:.0%} of the energy left")
 
 
-def option_name(parameter):
-    """The command-line option of a scene parameter."""
-    return {"xis": "--xi"}.get(parameter, "--" + parameter.replace("_", "-"))
+def scene_command(scene):
+    """The command that runs `scene`: an option for each of its parameters, and the output's."""
+    def command(ctx, save, no_save, summary, spawn, quality, **values):
+        run(scene, quality.value, given(ctx, values), save, no_save, summary, spawn)
+
+    output = [
+        keyword("save", Optional[Path], None, "where to write the recording (.rrd); default "
+                "recordings/<scene>-seed<seed>.rrd", OUTPUT),
+        keyword("no_save", bool, False, "do not write a recording (the run is faster)", OUTPUT, "--no-save"),
+        keyword("summary", Optional[Path], None, "write the run's summary as JSON to this file", OUTPUT),
+        keyword("spawn", bool, False, "also show the run live in the rerun viewer (needs a display; without one, "
+                "see gasviz view --web)", OUTPUT, "--spawn"),
+        keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN)]
+    return options.command(command, [options.option(p) for p in scene.PARAMETERS] + output,
+                           inspect.getdoc(scene).split("\n")[0])
 
 
-def run(ctx, scene_name, quality, options, save: Optional[Path], no_save: bool, summary: Optional[Path],
-        spawn: bool, box_every: Optional[int], color: Optional[Coloring], fields: Optional[bool],
-        collisions: Optional[bool]):
-    """Build the scene from `options` with the quality preset filling every option
-    left at its default, check that it can run and that its files can be
-    written, run it, record it, report it. Nothing is written before the run
+def run(scene, quality, given, save, no_save, summary, spawn):
+    """Build `scene` from the options `given` on the command line, the quality
+    preset filling in the others, check that it can run and that its files can
+    be written, run it, record it, report it. Nothing is written before the run
     starts; a run that fails leaves every file as it was."""
     from .stopping import exit_now, signals_interrupt
 
     with signals_interrupt() as received:
         try:
-            prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, spawn, box_every, color,
-                            fields, collisions, received)
+            prepare_and_run(scene, quality, given, save, no_save, summary, spawn, received)
         except KeyboardInterrupt:  # an interrupt the run itself did not catch: it had not begun
             console.print(f"Interrupted ({received.name}) before the run started; nothing was written.")
             exit_now(received.exit_code)
 
 
-def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, spawn, box_every, color, fields,
-                    collisions, received):
+def prepare_and_run(scene_class, quality, given, save, no_save, summary, spawn, received):
     os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
     from .files import OutputError, check_target, free_bytes, write_text
     from .resources import memory_available, memory_needed, recording_size
-    from .scenes import SCENES, RunInterrupted, run_scene
+    from .scenes import RunInterrupted, run_scene
     from .scenes.checks import ParameterError
 
-    options = {**options, "box_every": box_every}
-    for key, value in PRESETS[scene_name][quality.value].items():
-        # By name: typer 0.29 carries its own copy of click's ParameterSource.
-        if ctx.get_parameter_source(key).name == "DEFAULT":
-            options[key] = value
-    box_every = options.pop("box_every")
     try:
-        scene = SCENES[scene_name](**options)
+        scene = scene_class(quality=quality, **given)
     except ParameterError as error:
-        fail(error.spelled(option_name))
+        fail(error.spelled(options.spelling(scene_class.PARAMETERS)))
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
@@ -151,7 +141,7 @@ def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, s
     if available is not None and needed > available:
         fail(f"--n {scene.n}: the run needs about {needed / 1e9:.3g} GB of memory and this machine has "
              f"{available / 1e9:.3g} GB available")
-    about = {"quality": quality.value, "command": shlex.join(["gasviz", *sys.argv[1:]])}
+    about = {"command": shlex.join(["gasviz", *sys.argv[1:]])}
     recorder = None
     try:
         if summary is not None:
@@ -159,8 +149,7 @@ def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, s
         if recording:
             from .record import Recorder  # rerun (a quarter of a second) loads only when something is recorded
 
-            recorder = Recorder(path, spawn=spawn, box_every=box_every, color=color and color.value, fields=fields,
-                                collisions=collisions, about=about)
+            recorder = Recorder(path, spawn=spawn, about=about)
     except OutputError as error:
         fail(str(error).replace("the recording", "--save", 1))
     if recording:
@@ -171,10 +160,7 @@ def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, s
             fail(f"the run would last about {longest:.3g} units of simulated time, and a recording's timeline ends "
                  f"at {LATEST_TIME:.3g}: choose faster or denser discs, or --no-save")
     if path is not None:
-        drawing = {key: getattr(scene, key) if value is None else value
-                   for key, value in (("color", color and color.value), ("fields", fields),
-                                      ("collisions", collisions))}
-        size, free = recording_size(scene, box_every or scene.box_every, **drawing), free_bytes(path)
+        size, free = recording_size(scene), free_bytes(path)
         if free < 0.5 * size:
             fail(f"--save {path}: the recording will take about {size / 1e6:.3g} MB and the disk has "
                  f"{free / 1e6:.3g} MB free")
@@ -192,7 +178,7 @@ def prepare_and_run(ctx, scene_name, quality, options, save, no_save, summary, s
             raise typer.Exit(1) from None
         except ValueError as error:
             fail(str(error))
-    result.update(command=about["command"], quality=quality.value, engine_load_time=load)
+    result.update(command=about["command"], engine_load_time=load)
     if path is not None and path.exists() and (stopped is None or result["frames"]):
         result["recording"] = {"path": str(path), "bytes": path.stat().st_size, "frames": recorder.frames,
                                "box_every": recorder.every, "frames_beyond_timeline": recorder.beyond,
@@ -321,129 +307,16 @@ def report_run(result, prefix):
                       f"{result['tc_elastic']:,} collisions made elastic by the TC model")
 
 
-# Options several scenes take, defined once (defaults stay with each command).
-Seed = Annotated[int, typer.Option(callback=at_least(0), help=SEED_HELP)]
-Fps = Annotated[Optional[float], typer.Option(help=FPS_HELP)]
-Save = Annotated[Optional[Path], typer.Option(help=SAVE_HELP)]
-NoSave = Annotated[bool, typer.Option("--no-save", help=NO_SAVE_HELP)]
-Summary = Annotated[Optional[Path], typer.Option(help=SUMMARY_HELP)]
-Spawn = Annotated[bool, typer.Option("--spawn", help=SPAWN_HELP)]
-BoxEvery = Annotated[Optional[int], typer.Option(callback=at_least(1), metavar="K", help=BOX_EVERY_HELP)]
-Color = Annotated[Optional[Coloring], typer.Option(help=COLOR_HELP, show_default=False)]
-Fields = Annotated[Optional[bool], typer.Option("--fields/--no-fields", help=FIELDS_HELP, show_default=False)]
-Collisions = Annotated[Optional[bool], typer.Option("--collisions/--no-collisions", help=COLLISIONS_HELP,
-                                                    show_default=False)]
-Radius = Annotated[float, typer.Option(help="disc radius (unit box)")]
-V0 = Annotated[float, typer.Option(help="initial speed of every disc")]
-PerDisc = Annotated[float, typer.Option(help="stop at this many pair collisions per disc")]
-LightMass = Annotated[float, typer.Option(help="mass m0 of the light discs")]
-MassRatio = Annotated[float, typer.Option(help="mass of the heavy discs over m0")]
-
-
-@app.command()
-def equilibrium(
-    ctx: typer.Context,
-    n: Annotated[int, typer.Option(help=N_HELP)] = 50_000,
-    seed: Seed = 0,
-    radius: Radius = 0.0005,
-    mass: Annotated[float, typer.Option(help="disc mass")] = 10.0,
-    v0: V0 = 1.0,
-    collisions_per_disc: PerDisc = 50.0,
-    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
-    quality: Annotated[Quality, typer.Option(help=preset_help("equilibrium"))] = Quality.standard,
-):
-    """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
-    run(ctx, "equilibrium", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                             collisions_per_disc=collisions_per_disc), save, no_save, summary, spawn,
-        box_every, color, fields, collisions)
-
-
-@app.command()
-def mixture(
-    ctx: typer.Context,
-    n: Annotated[int, typer.Option(help=N_HELP)] = 50_000,
-    seed: Seed = 0,
-    radius: Radius = 0.0005,
-    mass: LightMass = 10.0,
-    mass_ratio: MassRatio = 4.0,
-    v0: V0 = 5.0,
-    collisions_per_disc: PerDisc = 50.0,
-    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
-    quality: Annotated[Quality, typer.Option(help=preset_help("mixture"))] = Quality.standard,
-):
-    """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
-    run(ctx, "mixture", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                         collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio),
-        save, no_save, summary, spawn, box_every, color, fields, collisions)
-
-
-@app.command()
-def dissipation(
-    ctx: typer.Context,
-    n: Annotated[int, typer.Option(help=N_HELP)] = 4000,
-    seed: Seed = 0,
-    radius: Radius = 0.001,
-    mass: LightMass = 1.0,
-    mass_ratio: MassRatio = 4.0,
-    v0: V0 = 2.0,
-    collisions_per_disc: PerDisc = 15.0,
-    xi: Annotated[list[float], typer.Option(help="restitution coefficient, walls "
-                                            "included; repeat for several runs side by side")] = [1.0, 0.9, 0.8],
-    tc: Annotated[float, typer.Option(help="TC-model contact duration (0: off). Strongly inelastic gases "
-                                      "(xi = 0.3 and below) collapse without it; 1e-5 carries them through")] = 0.0,
-    fps: Fps = None, save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
-    quality: Annotated[Quality, typer.Option(help=preset_help("dissipation"))] = Quality.standard,
-):
-    """Problem 3: the mixture losing energy in every collision, for several xi side by side."""
-    run(ctx, "dissipation", quality, dict(n=n, seed=seed, fps=fps, radius=radius, mass=mass, v0=v0,
-                                             collisions_per_disc=collisions_per_disc, mass_ratio=mass_ratio,
-                                             xis=tuple(xi), tc=tc),
-        save, no_save, summary, spawn, box_every, color, fields, collisions)
-
-
-# The crater scene's options, shared by `crater` and `scan crater`.
-Packing = Annotated[float, typer.Option(help="packing fraction of the bed (at most 0.54: random placement jams "
-                                        "near 0.547)")]
-ProjectileMass = Annotated[float, typer.Option(help="projectile mass over a bed disc's")]
-ProjectileRadius = Annotated[float, typer.Option(help="projectile radius over a bed disc's")]
-ProjectileSpeed = Annotated[float, typer.Option(help="projectile speed (straight down)")]
-CraterXi = Annotated[float, typer.Option(help="restitution coefficient, walls included (0 to 1)")]
-Tc = Annotated[float, typer.Option(help="TC-model contact duration (0: off; the bed collapses)")]
-EnergyLeft = Annotated[float, typer.Option(help="stop when this fraction of the initial energy is left")]
-Until = Annotated[Optional[float], typer.Option(help="stop at this simulated time instead of "
-                                                "at energy_left (needed with xi = 1; a scan in xi: default 0.3)")]
-Threshold = Annotated[float, typer.Option(help="a bed disc counts as displaced beyond this many radii")]
-CraterFps = Annotated[float, typer.Option(help="frames per unit of simulated time (recorded, "
-                                          "and where the projectile's depth is sampled)")]
-
-
-@app.command()
-def crater(
-    ctx: typer.Context,
-    n: Annotated[int, typer.Option(help=N_HELP)] = 2000,
-    seed: Seed = 0,
-    packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
-    speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
-    until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
-    save: Save = None, no_save: NoSave = False, summary: Summary = None, spawn: Spawn = False,
-    box_every: BoxEvery = None, color: Color = None, fields: Fields = None, collisions: Collisions = None,
-    quality: Annotated[Quality, typer.Option(help=preset_help("crater"))] = Quality.standard,
-):
-    """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
-    run(ctx, "crater", quality, dict(n=n, seed=seed, fps=fps, packing=packing, mass_ratio=mass_ratio,
-                                        radius_ratio=radius_ratio, speed=speed, xi=xi, tc=tc,
-                                        energy_left=energy_left, threshold=threshold, until=until),
-        save, no_save, summary, spawn, box_every, color, fields, collisions)
+for scene_class in SCENES.values():
+    app.command(scene_class.name)(scene_command(scene_class))
 
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.
-Scheduler = Annotated[Optional[str], typer.Option(help="address of a Dask scheduler (tcp://host:8786) to run on; "
-                                                  "needs pip install -e .\\[cluster]. Default: local processes")]
-Workers = Annotated[Optional[int], typer.Option(callback=at_least(1), help="local processes (default: one per "
-                                                "core; not used with --scheduler)")]
+SCHEDULER_HELP = ("address of a Dask scheduler (tcp://host:8786) to run on; needs pip install -e .\\[cluster]. "
+                  "Default: local processes")
+WORKERS_HELP = "local processes (default: one per core; not used with --scheduler)"
+Scheduler = Annotated[Optional[str], typer.Option(help=SCHEDULER_HELP)]
+Workers = Annotated[Optional[int], typer.Option(callback=at_least(1), help=WORKERS_HELP)]
 
 
 def run_ensemble(label, out, job):
@@ -463,7 +336,7 @@ def run_ensemble(label, out, job):
         with bar:
             return job(lambda done, total: bar.update(task, completed=done, total=total))
     except ParameterError as error:
-        fail(error.spelled(option_name))
+        fail(error.spelled(options.spelling(SCENES["crater"].PARAMETERS)))
     except (ValueError, OSError, RuntimeError) as error:  # RuntimeError: Dask asked for but not installed
         fail(str(error))
 
@@ -477,7 +350,7 @@ def figures(
     scheduler: Scheduler = None, workers: Workers = None,
 ):
     """The study's figures and tables: Maxwell, the mixture's Table 1, dissipation, the crater."""
-    from .figures import make_figures
+    from .study.figures import make_figures
 
     run_ensemble("figures", out, lambda progress: make_figures(out, quick=quick, scheduler=scheduler, workers=workers,
                                                                progress=progress))
@@ -490,12 +363,12 @@ def tradeoff(
                                       "plot (PNG, PDF) and side-car JSON")] = Path("tradeoffs"),
     quick: Annotated[bool, typer.Option("--quick", help="small sizes and two seeds (about 15 s)")] = False,
     knob: Annotated[Optional[list[str]], typer.Option(help="measure only this knob (repeatable): gas-size, stop, "
-                                                      "tc, crater-n, recording, engine")] = None,
+                                                      "tc, crater-n, recording")] = None,
     workers: Annotated[int, typer.Option(callback=at_least(1), help="local processes; the default 1 keeps the timings "
                                          "undisturbed (no cluster: its timings would measure the cluster)")] = 1,
 ):
     """Wall time (and file size) against accuracy for every knob a user can turn."""
-    from .tradeoff import KNOBS, make_tradeoffs
+    from .study.tradeoff import KNOBS, make_tradeoffs
 
     unknown = [k for k in knob or () if k not in KNOBS]
     if unknown:
@@ -519,34 +392,26 @@ def values_list(text):
     return values
 
 
-@scan.command("crater")
-def scan_crater_command(
-    ctx: typer.Context,
-    vary: Annotated[str, typer.Option(help="the projectile parameter to scan: mass, speed, radius (ratios to a "
-                                      "bed disc's) or xi")],
-    values: Annotated[str, typer.Option(callback=values_list, help="comma-separated values, e.g. 5,10,20")],
-    seeds: Annotated[int, typer.Option(callback=at_least(1), help="runs per value, seeds 0 to K-1 (the same beds "
-                                       "for every value)")] = 3,
-    out: Annotated[Path, typer.Option(help="directory for crater-<vary>.csv, .json, .png and .pdf")] = Path("scan"),
-    n: Annotated[int, typer.Option(help=N_HELP)] = 2000,
-    packing: Packing = 0.5, mass_ratio: ProjectileMass = 25.0, radius_ratio: ProjectileRadius = 5.0,
-    speed: ProjectileSpeed = 5.0, xi: CraterXi = 0.5, tc: Tc = 1e-6, energy_left: EnergyLeft = 0.1,
-    until: Until = None, threshold: Threshold = 1.0, fps: CraterFps = 200.0,
-    scheduler: Scheduler = None, workers: Workers = None,
-):
+def scan_options():
+    """The crater's parameters a scan can hold fixed: all but the seed (the scan's own) and the picture."""
+    crater = SCENES["crater"]
+    return [options.option(p.but(help=p.help + "; a scan in xi: 0.3 where not given") if p.name == "until" else p)
+            for p in crater.PARAMETERS if p.name != "seed" and p.group != RECORDING]
+
+
+def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **crater):
     """Crater size, depth and area against one projectile parameter, mean and spread over seeds."""
-    from .scan import PARAMETERS, scan_crater, write_scan
+    from .study.scan import PARAMETERS, scan_crater, write_scan
 
     if vary not in PARAMETERS:
         fail(f"--vary must be one of {', '.join(PARAMETERS)}, got {vary!r}")
-    crater_options = dict(n=n, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio, speed=speed,
-                          xi=xi, tc=tc, energy_left=energy_left, until=until, threshold=threshold, fps=fps)
-    if ctx.get_parameter_source(PARAMETERS[vary]).name != "DEFAULT":
+    crater = given(ctx, crater)
+    if PARAMETERS[vary] in crater:
         fail(f"--{PARAMETERS[vary].replace('_', '-')} cannot be given with --vary {vary}: --values sets it")
 
     def job(progress):
         rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress,
-                                  **crater_options)
+                                  **crater)
         return write_scan(rows, fixed, out, vary)
 
     result = run_ensemble(f"crater scan in {vary}", out, job)
@@ -565,6 +430,20 @@ def scan_crater_command(
         change = f"change over the scan {fit['relative_change']:.0%}" if fit["relative_change"] is not None else ""
         console.print(f"size against {vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g}, {r2}{change}")
     console.print(f"written: {out}/crater-{vary}.csv, .json, .png, .pdf")
+
+
+SCAN = "Scan"
+scan.command("crater")(options.command(scan_crater_command, [
+    keyword("vary", str, ..., "the projectile parameter to scan: mass, speed, radius (ratios to a bed disc's) or xi",
+            SCAN),
+    keyword("values", str, ..., "comma-separated values, e.g. 5,10,20", SCAN, callback=values_list),
+    keyword("seeds", int, 3, "runs per value, seeds 0 to K-1 (the same beds for every value)", SCAN,
+            callback=at_least(1)),
+    keyword("out", Path, Path("scan"), "directory for crater-<vary>.csv, .json, .png and .pdf", OUTPUT),
+    *scan_options(),
+    keyword("scheduler", Optional[str], None, SCHEDULER_HELP, RUN),
+    keyword("workers", Optional[int], None, WORKERS_HELP, RUN, callback=at_least(1)),
+], scan_crater_command.__doc__))
 
 
 @app.command()

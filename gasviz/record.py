@@ -114,8 +114,9 @@ def recording_id(scene, drawing):
 class Part:
     """What the recorder keeps of one simulation of a scene while it runs."""
 
-    def __init__(self, prefix, scene, simulation, color, fields, collisions):
-        self.prefix, self.scene, self.simulation = prefix, scene, simulation
+    def __init__(self, prefix, scene, run, color, fields, collisions):
+        simulation = run.simulation
+        self.prefix, self.scene, self.run, self.simulation = prefix, scene, run, simulation
         self.title = scene.title
         self.box = simulation.box
         self.labels = simulation.species
@@ -148,28 +149,20 @@ class Part:
 
 class Recorder:
     """Logs a scene to `path` (and to a live viewer with `spawn`): the scalars at
-    every frame, the discs, fields and histograms at every `box_every`-th frame
-    (default: the scene's own). color, fields and collisions choose what the box
-    shows (default: the scene's choice); `about` adds recording properties
-    (quality, command line).
+    every frame, the discs, fields and histograms at every `box_every`-th frame,
+    drawn as the scene's picture parameters say (`Scene.drawing`); `about` adds
+    recording properties (the command line).
 
     The file is written beside `path` and moved there by `end()`: a run that
     fails, or whose recording cannot be written, leaves `path` as it was."""
 
-    def __init__(self, path=None, spawn=False, box_every=None, color=None, fields=None, collisions=None,
-                 about=None, flush_seconds=FLUSH_SECONDS):
-        if box_every is not None and box_every < 1:
-            raise ValueError(f"box_every must be a positive number of frames, got {box_every}")
-        if color is not None and color not in picture.COLORINGS:
-            raise ValueError(f"color must be one of {', '.join(picture.COLORINGS)}, got {color!r}")
+    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS):
         self.path = None if path is None else Path(path)
         if self.path is not None:
             check_target(self.path, "the recording")  # before the run, so that a bad path costs nothing
         self.partial = None
         self.started = False
         self.spawn = spawn
-        self.box_every = box_every
-        self.choices = {"color": color, "fields": fields, "collisions": collisions}
         self.about = dict(about or {})
         self.flush_seconds = flush_seconds
         self.frames = 0
@@ -178,12 +171,13 @@ class Recorder:
     # ---- on the caller's thread ----
     def begin(self, scene, parts):
         """Open the recording for `scene`, whose parts are (entity prefix, scene
-        of the part, Simulation). rerun's stream, its file and the recording's
+        of the part, its Run). rerun's stream, its file and the recording's
         fixed content are made on the recorder's thread, while the run starts."""
         self.scene = scene
-        self.every = self.box_every or scene.box_every
-        self.drawing = {key: getattr(scene, key) if value is None else value for key, value in self.choices.items()}
-        self.parts = {prefix: Part(prefix, part, simulation, **self.drawing) for prefix, part, simulation in parts}
+        drawing = scene.drawing()
+        self.every = drawing.pop("box_every")
+        self.drawing = drawing
+        self.parts = {prefix: Part(prefix, part, run, **drawing) for prefix, part, run in parts}
         if self.path is not None:
             self.partial = Partial(self.path, "the recording")
         self.rec = None
@@ -257,8 +251,10 @@ class Recorder:
             except RuntimeError as raised:
                 dead = raised
             if dead is not None:
-                # Disconnecting the stream, or collecting it, would wait for the dead writer for ever.
+                # Disconnecting the stream, collecting it, or rerun's own shutdown when Python exits
+                # would wait for the dead writer for ever (every other stream is flushed as it ends).
                 ABANDONED.append(self.rec)
+                rr.unregister_shutdown()
             self.rec = None
         if self.partial is None:
             if dead is not None or error is not None:
@@ -287,10 +283,10 @@ class Recorder:
         """The recording's name and properties: what was run, and how it is drawn."""
         scene, rec = self.scene, self.rec
         parameters = scene.parameters()
-        quality = self.about.get("quality")
-        rec.send_recording_name(" · ".join([scene.name, f"seed {parameters['seed']}"] + ([quality] if quality else [])))
+        rec.send_recording_name(" · ".join([scene.name, f"seed {parameters['seed']}", scene.quality]))
         rec.send_property("scene", rr.AnyValues(name=scene.name, **{k: counted(k, v) for k, v in parameters.items()}))
-        run = {"command": " ".join(sys.argv), **self.about, "disc_colors": self.drawing["color"],
+        run = {"command": " ".join(sys.argv), "quality": scene.quality, **self.about,
+               "disc_colors": self.drawing["color"],
                "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
                "collision_points": "drawn" if self.drawing["collisions"] else "not drawn", "box_every": self.every,
                "gasviz": gasviz.__version__,
@@ -383,7 +379,7 @@ class Recorder:
     def frame_scalars(self, part, frame):
         energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(part.species) + 1)
         scalars = {"energy/total": energy.sum(), "collisions_per_disc": 2.0 * frame.pair_collisions / part.n,
-                   **part.scene.observe(frame, part.simulation)}
+                   **part.scene.observe(frame, part.run)}
         for s, (name, _) in part.species.items():
             scalars[f"energy/{name}"] = energy[s]
         return scalars

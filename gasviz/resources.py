@@ -38,14 +38,14 @@ def memory_needed(scene, recording):
     return discs * ENGINE_BYTES + (discs * RECORDING_BYTES + QUEUED_BYTES if recording else 0)
 
 
-def recording_size(scene, box_every, color, fields, collisions):
+def recording_size(scene):
     """Bytes a recording of `scene` will take: its snapshots' positions (8
     bytes a disc), colours (4) and collisions (8 a point, about 0.3 a disc a
     frame in the gases), and its fields; the scalars are small beside them."""
     total = 0.0
     for _, part in scene.parts():
-        snapshots = part.fps * part.expected_duration() / box_every + 2
-        per_disc = 8 + (4 if color != "species" else 0) + (2.4 if collisions else 0)
-        cells = math.prod(FieldGrid((1.0, 1.0), part.n).shape) if fields else 0
+        snapshots = part.fps * part.expected_duration() / scene.box_every + 2
+        per_disc = 8 + (4 if scene.color != "species" else 0) + (2.4 if scene.collisions else 0)
+        cells = math.prod(FieldGrid((1.0, 1.0), part.n).shape) if scene.fields else 0
         total += snapshots * (part.n * per_disc + len(FIELDS) * cells * 4)
     return total

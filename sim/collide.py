@@ -76,7 +76,7 @@ def collide_pair(disc, event, body, fpar, counts, clock, i, j, now):
 
 @inline_kernel
 def collide_wall(disc, event, body, fpar, counts, clock, i, wall, now):
-    """Apply the exercise's wall law to disc i, at `now` and touching `wall`:
+    """Apply the study's wall law to disc i, at `now` and touching `wall`:
     the normal component is reversed and both are scaled by xi.
     Returns the contact point and the normal impulse given to the wall."""
     xi = restitution(body, fpar, counts, fpar[P_XI_WALL], now, i, -1)

@@ -46,7 +46,7 @@ def pair_time(disc, i, j, now):
 def wall_time(disc, fpar, i):
     """Time at which disc i next reaches a wall, and which wall (-1 for none).
 
-    The exercise's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
+    The study's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
     never for vx = 0, and likewise in y.
     """
     d = disc[i]

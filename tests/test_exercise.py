@@ -1,4 +1,4 @@
-"""The test cases of the study (docs/results.md lists its four problems), one by one."""
+"""The test cases of the study (docs/study.md states them), one by one."""
 
 import numpy as np
 import pytest

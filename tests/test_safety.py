@@ -165,10 +165,12 @@ def test_a_full_disk_is_one_line_and_leaves_the_earlier_file(disk):
     mount = disk(2)
     save = mount / "r.rrd"
     save.write_bytes(EARLIER)
-    # About 2.5 MB of recording, estimated at 3: allowed to start on 2 MB, it fills the disk midway.
-    result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--save", str(save)])
-    assert result.exit_code == 1 and "Traceback" not in result.output, result.output
-    assert "full" in result.output and str(mount) in result.output
+    # About 2.5 MB of recording, estimated at 3: allowed to start on 2 MB, it fills the disk midway. In a
+    # process of its own, which must end: rerun's exit hook would wait for the dead file writer for ever.
+    result = subprocess.run([sys.executable, "-m", "gasviz", "equilibrium", "--n", "2000", "--radius", "0.004",
+                             "--save", str(save)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1 and "Traceback" not in result.stderr, result.stderr
+    assert "full" in result.stderr and str(mount) in result.stderr
     assert save.read_bytes() == EARLIER and files(mount) == ["r.rrd"]
 
 

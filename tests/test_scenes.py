@@ -149,31 +149,23 @@ def test_box_every_thins_the_snapshots_but_not_the_scalars_and_keeps_the_end(tmp
     assert len(column(save, "/box/discs", "Points2D:positions")) == -(-frames // 3) + ((frames - 1) % 3 > 0)
     assert len(column(save, "/energy/total", "Scalars:scalars")) == frames
     # The final crater is in the recording whatever the frame count.
-    class Keep(CraterScene):
-        def track(self, frame, simulation):
-            super().track(frame, simulation)
-            self.last = frame.positions
-
-    scene = Keep(n=400)
-    run_scene(scene, Recorder(tmp_path / "again.rrd", box_every=7))
+    seen = []
+    run_scene(CraterScene(n=400, box_every=7), Recorder(tmp_path / "again.rrd"),
+              observer=lambda frame, run, prefix: seen.append(frame.positions))
     last = np.array(column(tmp_path / "again.rrd", "/box/discs", "Points2D:positions")[-1])
-    assert np.allclose(last, scene.last, rtol=0, atol=1e-6)
+    assert np.allclose(last, seen[-1], rtol=0, atol=1e-6)
 
 
 def test_recorded_positions_are_the_engines(tmp_path):
     from gasviz.record import Recorder
     from gasviz.scenes import CraterScene, run_scene
 
-    class Keep(CraterScene):
-        def track(self, frame, simulation):
-            super().track(frame, simulation)
-            self.last = frame.positions
-
-    scene = Keep(n=300)
-    summary = run_scene(scene, Recorder(tmp_path / "c.rrd"))
+    seen = []
+    summary = run_scene(CraterScene(n=300), Recorder(tmp_path / "c.rrd"),
+                        observer=lambda frame, run, prefix: seen.append(frame.positions))
     recorded = column(tmp_path / "c.rrd", "/box/discs", "Points2D:positions")
-    assert len(recorded) == summary["frames"]
-    assert np.allclose(np.array(recorded[-1]), scene.last, rtol=0, atol=1e-6)  # stored as float32
+    assert len(recorded) == summary["frames"] == len(seen)
+    assert np.allclose(np.array(recorded[-1]), seen[-1], rtol=0, atol=1e-6)  # stored as float32
 
 
 def test_spawn_without_a_display_says_so_and_keeps_saving(tmp_path, monkeypatch):
@@ -273,15 +265,13 @@ def test_an_interrupted_run_still_closes_its_recording(tmp_path):
     from gasviz.record import Recorder
     from gasviz.scenes import CraterScene, run_scene
 
-    class Interrupted(CraterScene):
-        def track(self, frame, simulation):
-            super().track(frame, simulation)
-            if frame.index == 30:
-                raise KeyboardInterrupt
+    def interrupt_at_30(frame, run, prefix):
+        if frame.index == 30:
+            raise KeyboardInterrupt
 
     save = tmp_path / "c.rrd"
     with pytest.raises(KeyboardInterrupt):
-        run_scene(Interrupted(n=300), Recorder(save))
+        run_scene(CraterScene(n=300), Recorder(save), observer=interrupt_at_30)
     if shutil.which("rerun"):
         assert subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True).returncode == 0
     assert len(column(save, "/box/discs", "Points2D:positions")) == 30  # frames 0-29 were logged

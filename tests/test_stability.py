@@ -175,7 +175,7 @@ def test_disc_onto_a_wall_at_low_restitution_is_scaled_by_xi_and_the_run_ends_by
     reason = s.run(until_time=0.5)  # the wall x = 0.9 is reached at t = 0.4
     assert s.wall_collisions == 1
     assert reason is (StopReason.NO_EVENTS if xi == 0 else StopReason.TIME)
-    assert s.velocities[0].tolist() == [-xi * 1.0, xi * 0.4]  # the exercise's law, tangential part too
+    assert s.velocities[0].tolist() == [-xi * 1.0, xi * 0.4]  # the study's law, tangential part too
     assert_sound(s)
     # xi = 0.01: the disc slows by 100 at every wall until its next wall is beyond
     # the largest float time; nothing is left to happen and the run says so.
@@ -197,8 +197,8 @@ def test_head_on_pair_at_low_restitution_leaves_at_xi_times_the_speed_and_the_ru
 
 
 def dense_bed(eta, xi, tc, n=1000):
-    """The exercise's crater scene with a triangular-lattice bed at packing eta of
-    the lower half (the exercise's bed is random at 0.5)."""
+    """The study's crater scene with a triangular-lattice bed at packing eta of
+    the lower half (the study's bed is random at 0.5)."""
     r = math.sqrt(eta * 0.5 / (n * math.pi))
     pos = np.vstack([sim.lattice_positions(n, r, region=(0, 0, 1, 0.5), seed=1), [[0.5, 0.75]]])
     vel = np.zeros((n + 1, 2))

@@ -9,8 +9,8 @@ import pytest
 from typer.testing import CliRunner
 
 from gasviz.cli import app
-from gasviz.ensemble import run_all
-from gasviz.scan import COLUMNS, scan_crater
+from gasviz.study.ensemble import run_all
+from gasviz.study.scan import COLUMNS, scan_crater
 
 from .helpers import command_output
 
@@ -76,14 +76,14 @@ def test_crater_scan_in_xi_stops_at_one_time_and_writes_its_files(tmp_path):
                                  "--n", "300", "--out", str(tmp_path), "--workers", "1"])
     assert result.exit_code == 0, result.output
     rows = read_csv(tmp_path / "crater-xi.csv")
-    assert list(rows[0]) == list(COLUMNS) and len(rows) == 4
-    assert [(float(r["value"]), int(r["seed"])) for r in rows] == [(0.3, 0), (0.3, 1), (0.9, 0), (0.9, 1)]
+    assert list(rows[0]) == ["xi", *COLUMNS] and len(rows) == 4  # the scanned quantity names its column
+    assert [(float(r["xi"]), int(r["seed"])) for r in rows] == [(0.3, 0), (0.3, 1), (0.9, 0), (0.9, 1)]
     assert {r["stop_reason"] for r in rows} == {"time"}
     assert {float(r["simulated_time"]) for r in rows} == {0.3}
     data = json.loads((tmp_path / "crater-xi.json").read_text())
     assert data["fixed"]["until"] == 0.3 and data["rows"][0]["size"] == int(rows[0]["size"])
     # The same seed is the same bed for both values; a livelier bed (xi = 0.9) moves more of it.
-    sizes = {(float(r["value"]), int(r["seed"])): int(r["size"]) for r in rows}
+    sizes = {(float(r["xi"]), int(r["seed"])): int(r["size"]) for r in rows}
     assert all(sizes[0.9, s] > sizes[0.3, s] for s in (0, 1))
     assert (tmp_path / "crater-xi.png").exists() and (tmp_path / "crater-xi.pdf").exists()
 
@@ -127,7 +127,7 @@ def test_run_all_keeps_task_order_and_rejects_no_workers():
 
 def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
     pytest.importorskip("distributed")
-    from gasviz import ensemble
+    from gasviz.study import ensemble
 
     monkeypatch.setattr(ensemble, "CONNECT_SECONDS", 0.5)
     result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
@@ -136,15 +136,15 @@ def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
 
 
 def scan_rows(values, sizes, finished=None):
-    return [dict(value=v, seed=k, finished=True if finished is None else finished[i], size=s, depth=0.1 * s,
+    return [dict(mass=v, seed=k, finished=True if finished is None else finished[i], size=s, depth=0.1 * s,
                  area=0.01 * s) for i, (v, k, s) in enumerate(zip(values, range(len(values)), sizes))]
 
 
 def test_scan_statistics_leave_out_stalled_runs_and_fits_find_a_line():
-    from gasviz.scan import fits, statistics
+    from gasviz.study.scan import fits, statistics
 
     rows = scan_rows([1, 1, 2, 2, 3, 3, 3], [10, 12, 20, 22, 30, 32, 999], finished=[True] * 6 + [False])
-    stats = statistics(rows)
+    stats = statistics(rows, "mass")
     assert [(s["value"], s["runs"], s["stalled"]) for s in stats] == [(1, 2, 0), (2, 2, 0), (3, 2, 1)]
     assert stats[2]["size"]["mean"] == 31.0  # the stalled 999 is not in it
     fit = fits(stats)["size"]
@@ -153,9 +153,9 @@ def test_scan_statistics_leave_out_stalled_runs_and_fits_find_a_line():
 
 
 def test_a_measure_that_does_not_vary_has_no_r2():
-    from gasviz.scan import fits, statistics
+    from gasviz.study.scan import fits, statistics
 
-    fit = fits(statistics(scan_rows([1, 2, 3], [50, 50, 50])))["size"]
+    fit = fits(statistics(scan_rows([1, 2, 3], [50, 50, 50]), "mass"))["size"]
     assert fit["r2"] is None and fit["slope"] == pytest.approx(0.0, abs=1e-12) and fit["relative_change"] == 0.0
 
 

@@ -1,4 +1,4 @@
-"""`gasviz tradeoff --quick` and the quality presets."""
+"""`gasviz tradeoff --quick`."""
 
 import csv
 import json
@@ -8,7 +8,6 @@ from typer.testing import CliRunner
 
 from gasviz.analysis import KS_NOISE
 from gasviz.cli import app
-from gasviz.presets import PRESETS
 
 from .helpers import command_output
 
@@ -28,7 +27,7 @@ def quick(tmp_path_factory):
 
 def test_every_knob_writes_runs_table_plot_and_caption(quick):
     captions = (quick / "README.md").read_text()
-    for knob in ("gas-size", "stop", "tc", "crater-n", "recording", "engine"):
+    for knob in ("gas-size", "stop", "tc", "crater-n", "recording"):
         for suffix in ("-runs.csv", ".csv", ".md", ".png", ".pdf", ".json"):
             assert (quick / f"{knob}{suffix}").stat().st_size > 100, (knob, suffix)
         assert json.loads((quick / f"{knob}.json").read_text())["caption"] in captions
@@ -48,14 +47,6 @@ def test_more_discs_and_snapshots_bring_the_speeds_closer_to_maxwell(quick):
     assert rows[4000, 5]["pooled_kde_l2"] < rows[1000, 1]["pooled_kde_l2"]
     for row in rows.values():  # at equilibrium: within the noise of the samples
         assert row["pooled_ks"] < 3 * row["ks_noise_floor"]
-
-
-def test_engine_settings_change_the_speed_only(quick):
-    rows = table(quick, "engine")
-    assert len(rows) == 9 and all(row["energy_drift"] < 1e-12 and row["max_overlap"] < 1e-9 for row in rows)
-    ks = [row["maxwell_ks"] for row in rows]
-    assert max(ks) - min(ks) < 0.005  # the same equilibrium, whatever the cells and re-basing
-    assert min(row["pair_collisions_per_second"] for row in rows) > 1e5
 
 
 def test_tc_small_enough_leaves_the_crater_alone(quick):
@@ -79,36 +70,8 @@ def test_unknown_knob_is_refused_before_anything_is_written(tmp_path):
     assert result.exit_code == 2 and "colour" in result.output and not (tmp_path / "t").exists()
 
 
-def test_a_preset_fills_the_options_left_at_their_defaults(tmp_path):
-    summary = tmp_path / "s.json"
-    result = runner.invoke(app, ["crater", "--quality", "draft", "--no-save", "--summary", str(summary)])
-    assert result.exit_code == 0, result.output
-    data = json.loads(summary.read_text())
-    assert data["quality"] == "draft"
-    assert data["parameters"]["fps"] == PRESETS["crater"]["draft"]["fps"] != 200.0
-    result = runner.invoke(app, ["crater", "--quality", "draft", "--fps", "80", "--save", str(tmp_path / "c.rrd"),
-                                 "--summary", str(summary)])
-    data = json.loads(summary.read_text())
-    assert data["parameters"]["fps"] == 80.0  # given on the command line: wins over the preset
-    assert data["recording"]["box_every"] == PRESETS["crater"]["draft"]["box_every"]
-    data = json.loads((runner.invoke(app, ["equilibrium", "--quality", "draft", "--no-save", "--summary",
-                                           str(summary)]), summary.read_text())[1])
-    assert data["parameters"]["n"] == PRESETS["equilibrium"]["draft"]["n"] and data["maxwell_ks"] < 0.03
-
-
-def test_every_scene_offers_the_three_presets_with_measured_figures():
-    from gasviz.presets import MEASURED
-
-    for scene in ("equilibrium", "mixture", "dissipation", "crater"):
-        result = runner.invoke(app, [scene, "--help"], env={"COLUMNS": "400"})
-        text = " ".join(result.output.split())
-        for quality in ("draft", "standard", "precise"):
-            assert f"{quality}:" in text and MEASURED[scene][quality] in text
-            assert MEASURED[scene][quality].split(" s,")[0].replace(".", "").isdigit()  # starts with a wall time
-
-
 def test_summarize_groups_in_order_with_sample_statistics():
-    from gasviz.analysis import summarize
+    from gasviz.study.statistics import summarize
 
     rows = [dict(k="a", x=1.0), dict(k="b", x=5.0), dict(k="a", x=3.0)]
     a, b = summarize(rows, ("k",), ("x",))

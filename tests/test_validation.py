@@ -88,7 +88,7 @@ def test_nothing_to_simulate_ends_cleanly():
 
 
 def crater_bed(tc):
-    """The exercise's crater at 1 000 bed discs: collapses without the TC model."""
+    """The study's crater at 1 000 bed discs: collapses without the TC model."""
     n = 1000
     r = np.sqrt(0.5 * 0.5 / (n * np.pi))
     pos = np.vstack([sim.random_positions(n, r, region=(0, 0, 1, 0.5), seed=1), [[0.5, 0.75]]])
@@ -103,7 +103,7 @@ def test_inelastic_collapse_stops_as_stalled_and_the_tc_model_prevents_it():
     assert collapsing.kinetic_energy() > 0.1 * collapsing.initial_kinetic_energy
     held = crater_bed(tc=1e-5)
     assert held.run(energy_fraction=0.1, max_events=5_000_000) is StopReason.ENERGY
-    assert 10_000 < held.pair_collisions < 40_000  # the exercise saw 16 000 - 31 000
+    assert 10_000 < held.pair_collisions < 40_000  # the study saw 16 000 - 31 000
     assert held.tc_elastic > 0
 
 

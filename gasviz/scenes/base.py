@@ -8,7 +8,13 @@ import time
 import numpy as np
 
 import gasviz
-import sim
+
+from ..picture import COLORINGS
+from .checks import MOST_DISCS, ParameterError
+from .parameters import RECORDING, RUN, Parameter, resolve
+
+# The engine (Numba) is imported where it is used: the command line reads the
+# scenes' declarations to build its options, and --help should not wait for it.
 
 FAR = 1e300  # a frame interval no run reaches
 # The collisions a frame keeps for the picture (about 60 bytes each): an
@@ -17,23 +23,53 @@ FRAME_EVENTS = 1 << 22
 EVENT_BUDGET = 100_000
 MIN_EVENT_BUDGET = 10_000_000
 
+QUALITIES = ("draft", "standard", "precise")
+
+# Parameters every scene has; each scene gives its own defaults.
+N = Parameter("n", 2000, "number of discs", kind="count", low=2, high=MOST_DISCS)
+SEED = Parameter("seed", 0, "random seed: the same seed and parameters give the same run and recording",
+                 kind="count", high=2**63 - 1, group=RUN)
+FPS = Parameter("fps", None, "frames per unit of simulated time", unit="1 / time", group=RECORDING)
+BOX_EVERY = Parameter("box_every", 1, "record the discs, fields and speed histograms every K-th frame, the "
+                      "energies and other scalars every frame", unit="frames", kind="count", low=1, group=RECORDING)
+COLOR = Parameter("color", "species", "what the discs' colours show: their species, their speed (viridis over a "
+                  "range fixed for the run) or how far each has moved (0 to 10 radii)", kind="choice",
+                  choices=COLORINGS, group=RECORDING)
+FIELDS = Parameter("fields", False, "record coarse-grained fields as images: density, kinetic energy per disc and "
+                   "collision rate, each over the box's mean", kind="flag", group=RECORDING)
+COLLISIONS = Parameter("collisions", True, "record the pair collisions of each frame as points (and a "
+                       "collision-rate field)", kind="flag", group=RECORDING)
+PICTURE = (BOX_EVERY, COLOR, FIELDS, COLLISIONS)
+
+
+PICTURE_NAMES = tuple(p.name for p in PICTURE)
+
+
+def picture(**defaults):
+    """The picture's parameters, with a scene's own defaults."""
+    return tuple(p.but(default=defaults[p.name]) if p.name in defaults else p for p in PICTURE)
+
 
 class Scene:
     """A scene: `build()` makes the Simulation; `stop` holds its stop rule (keyword
     arguments of Simulation.frames); `fps` frames per unit of simulated time;
     `species` names each species label; `observe()` adds the scene's own scalars
     to each frame; `summary()` its headline numbers. The class attributes say
-    how a recording draws it (gasviz.record, gasviz.picture)."""
+    how a recording draws it (gasviz.record, gasviz.picture).
+
+    `PARAMETERS` declares the scene's parameters (see `parameters.Parameter`);
+    `Scene(quality="draft", n=3000)` takes each from the quality's preset
+    (`PRESETS`), where one is not given, and from its default where the preset
+    has none. `MEASURED` says what each preset costs and how close it comes."""
 
     name = "scene"
     title = ""  # what names this part of a scene made of several, in view titles
+    PARAMETERS = (N, SEED, FPS, *PICTURE)
+    PRESETS = {quality: {} for quality in QUALITIES}
+    MEASURED = {}
     species = {0: "discs"}
     plots = {}  # entity root of the scene's own time series -> the title of its view
     series = {}  # scalar entity -> its name in the plot's legend (default: the entity's last part)
-    box_every = 1  # frames between recorded snapshots of the discs and histograms (the scalars: every frame)
-    color = "species"  # the discs' colours by default: species, speed or displacement
-    fields = False  # whether recordings show coarse-grained fields by default
-    collisions = True  # whether recordings show the collisions by default
     maxwell = True  # whether the speed histograms are drawn beside the Maxwell-Boltzmann law
     temperature = "run"  # kT of that law: the run's ("run") or each species' own ("species")
     tracked = {}  # name -> index of a disc whose path and velocity are drawn
@@ -42,20 +78,50 @@ class Scene:
     # its frames spread over its run, not piled up at its end).
     frame_collisions = None
 
-    def __init__(self, n, seed, fps):
-        self.n = n
-        self.seed = seed
-        self.fps = fps
+    def __init__(self, quality="standard", **given):
+        if quality not in QUALITIES:
+            raise ParameterError(f"{{quality}} must be one of {', '.join(QUALITIES)}, got {quality!r}", "quality")
+        self.quality = quality
+        for name, value in resolve(self.PARAMETERS, self.PRESETS[quality], given, type(self).__name__).items():
+            setattr(self, name, value)
+        self.prepare()
+
+    def prepare(self):
+        """Check the parameters together, and derive what the scene needs from them."""
 
     def parameters(self):
-        return {"n": self.n, "seed": self.seed, "fps": self.fps}
+        """The run's parameters by name, the picture's apart (the summary's and the recording's)."""
+        return {p.name: getattr(self, p.name) for p in self.PARAMETERS if p.name not in PICTURE_NAMES}
+
+    def drawing(self):
+        """How a recording draws the run: the picture's parameters, by name."""
+        return {name: getattr(self, name) for name in PICTURE_NAMES}
+
+    @classmethod
+    def preset_help(cls):
+        """What each quality preset sets, and what it was measured to cost."""
+        def told(quality):
+            values = ", ".join(f"{name} {value:g}" for name, value in cls.PRESETS[quality].items()) or "the defaults"
+            return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
+
+        return "; ".join(told(quality) for quality in QUALITIES) + ". Parameters given win over it"
 
     def parts(self):
         """(entity prefix, scene) for each simulation the scene runs: itself, by default."""
         return [("", self)]
 
     def build(self):
+        """The scene's Simulation, at its start."""
         raise NotImplementedError
+
+    def start(self):
+        """A run of the scene: its Simulation built, and what the scene follows it by."""
+        simulation = self.build()
+        return Run(simulation, **self.initial_state(simulation))
+
+    def initial_state(self, simulation):
+        """What the scene follows a run by, at its start, as {name: value} (see Run)."""
+        return {}
 
     @property
     def stop(self):
@@ -69,31 +135,47 @@ class Scene:
         return sum((part.stop["collisions_per_disc"] / part.frame_collisions if part.frame_collisions
                     else part.fps * part.expected_duration()) + 1 for _, part in self.parts())
 
-    def track(self, frame, simulation):
-        """Follow what the summary needs from every frame (recorded or not)."""
+    def track(self, frame, run):
+        """Follow what the summary needs from every frame (recorded or not) in `run`'s state."""
 
-    def observe(self, frame, simulation):
+    def observe(self, frame, run):
         """The scene's scalars at a frame for the recording, as {name: value}.
         Called on the recorder's thread while the simulation goes on: read the
-        frame, and of the simulation only what never changes (n, box, radii,
-        masses, species, initial_kinetic_energy)."""
+        frame, and of the run's simulation only what never changes (n, box,
+        radii, masses, species, initial_kinetic_energy)."""
         return {}
 
-    def summary(self, simulation):
+    def summary(self, run):
+        """The scene's headline numbers at the end of `run`."""
         return {}
 
-    def collapse(self, simulation):
+    def collapse(self, run):
         """How the run collapsed, if it did (a cluster colliding ever faster at
         almost one instant: an inelastic collapse), as {simulated_time, sign};
         None if not. The engine's own sign: a window of events that left the
         clock where it was."""
+        import sim
+
+        simulation = run.simulation
         if simulation.stop_reason == sim.StopReason.STALLED:
             return {"simulated_time": simulation.time,
                     "sign": "2^20 events without the clock moving: the run stopped there"}
         return None
 
 
+class Run:
+    """One run of a scene: its `simulation`, and the state the scene follows it
+    by (attributes named by `Scene.initial_state`: the crater's bed at the
+    start, say). The scene itself only describes; a run's state is the run's."""
+
+    def __init__(self, simulation, **state):
+        self.simulation = simulation
+        self.__dict__.update(state)
+
+
 def species_summary(scene, simulation):
+    import sim
+
     speeds = sim.speeds(simulation.velocities)
     energy = sim.kinetic_energies(simulation.velocities, simulation.masses)
     labels = simulation.species
@@ -118,6 +200,8 @@ def event_budget(simulation):
 
 def frames_of(scene, simulation, events, progress):
     """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`)."""
+    import sim
+
     budget = event_budget(simulation)
     if scene.frame_collisions is None:
         yield from simulation.frames(1.0 / scene.fps, events=events, frame_events=FRAME_EVENTS, progress=progress,
@@ -139,13 +223,15 @@ def frames_of(scene, simulation, events, progress):
             return
 
 
-def run_part(scene, simulation, recorder, prefix, progress, tally):
+def run_part(scene, run, recorder, observer, prefix, progress, tally):
     """Run one simulation of `scene` to its stop rule, logging under `prefix`;
     `tally` counts its frames and the seconds spent waiting for the recorder
     as they pass (an interrupted run reports them too)."""
     events = recorder is not None and recorder.wants_events(prefix)
-    for frame in frames_of(scene, simulation, events, progress):
-        scene.track(frame, simulation)
+    for frame in frames_of(scene, run.simulation, events, progress):
+        scene.track(frame, run)
+        if observer is not None:
+            observer(frame, run, prefix)
         if recorder is not None:
             t = time.perf_counter()
             recorder.frame(frame, prefix)
@@ -162,7 +248,8 @@ UNITS = {"length": "the box's width ('box' gives its sides in it)",
          "energy": "mass x (length / time)^2"}
 
 
-def part_summary(scene, simulation, frames, wall, recording, interrupted=False):
+def part_summary(scene, run, frames, wall, recording, interrupted=False):
+    simulation = run.simulation
     e0, e1 = simulation.initial_kinetic_energy, simulation.kinetic_energy()
     summary = {
         "scene": scene.name,
@@ -183,8 +270,8 @@ def part_summary(scene, simulation, frames, wall, recording, interrupted=False):
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
         "species": species_summary(scene, simulation),
     }
-    summary.update(scene.summary(simulation))
-    collapse = scene.collapse(simulation)
+    summary.update(scene.summary(run))
+    collapse = scene.collapse(run)
     if collapse is not None:
         summary["collapse"] = collapse
     return summary
@@ -207,14 +294,17 @@ def interrupt(error):
         isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt))
 
 
-def run_scene(scene, recorder=None, progress=None):
-    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing)
-    and return the summary (a JSON-ready dict). A scene made of parts (one
+def run_scene(scene, recorder=None, progress=None, observer=None):
+    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing),
+    hand each to `observer(frame, run, prefix)` (on this thread, as the run
+    goes) and return the summary (a JSON-ready dict). A scene made of parts (one
     simulation each, see `Scene.parts`) runs them one after the other into
     one recording, each under its own entity subtree, and its summary holds
     each part's under "runs". On an interrupt the recording keeps the run so
     far and RunInterrupted carries its summary; on an error it is removed.
     The engine's kernels are loaded first, untimed."""
+    import sim
+
     sim.load_kernels()
     start = time.perf_counter()
     date = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
@@ -222,16 +312,16 @@ def run_scene(scene, recorder=None, progress=None):
     setup = recording = 0.0
     current = None  # (prefix, part, simulation, start time, tally) of the part running
     try:
-        built = [(prefix, part, part.build()) for prefix, part in scene.parts()]
+        built = [(prefix, part, part.start()) for prefix, part in scene.parts()]
         setup = time.perf_counter() - start
         if recorder is not None:
             t = time.perf_counter()
             recorder.begin(scene, built)
             recording += time.perf_counter() - t
-        for prefix, part, simulation in built:
-            current = (prefix, part, simulation, time.perf_counter(), {"frames": 0, "recording": 0.0})
-            run_part(part, simulation, recorder, prefix, progress, current[4])
-            summaries[prefix] = part_summary(part, simulation, current[4]["frames"],
+        for prefix, part, run in built:
+            current = (prefix, part, run, time.perf_counter(), {"frames": 0, "recording": 0.0})
+            run_part(part, run, recorder, observer, prefix, progress, current[4])
+            summaries[prefix] = part_summary(part, run, current[4]["frames"],
                                              time.perf_counter() - current[3], current[4]["recording"])
             recording += current[4]["recording"]
             current = None
@@ -244,11 +334,11 @@ def run_scene(scene, recorder=None, progress=None):
         if not built:  # before anything ran (while the kernels loaded, say)
             raise KeyboardInterrupt from None
         if current is not None:
-            prefix, part, simulation, began, tally = current
-            summaries[prefix] = part_summary(part, simulation, tally["frames"], time.perf_counter() - began,
+            prefix, part, run, began, tally = current
+            summaries[prefix] = part_summary(part, run, tally["frames"], time.perf_counter() - began,
                                              tally["recording"], interrupted=True)
             recording += tally["recording"]
-            where = {"part": prefix.rstrip("/") or None, "simulated_time": simulation.time,
+            where = {"part": prefix.rstrip("/") or None, "simulated_time": run.simulation.time,
                      "frames": tally["frames"]}
         else:
             where = {"part": None, "simulated_time": None, "frames": 0}
@@ -264,7 +354,7 @@ def run_scene(scene, recorder=None, progress=None):
 
 def assemble(scene, built, summaries, wall, setup, recording, date):
     """The scene's summary from its parts' (those that ran); `date` is when it started."""
-    about = {"gasviz": gasviz.__version__, "date": date, "units": UNITS}
+    about = {"gasviz": gasviz.__version__, "date": date, "units": UNITS, "quality": scene.quality}
     if len(built) == 1 and summaries:
         summary = summaries[built[0][0]]
         summary.update(wall_time=wall, setup_time=setup, recording_time=recording,

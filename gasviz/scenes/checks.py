@@ -1,6 +1,7 @@
-"""Scene parameters checked before anything is built. Each error names the
-parameters at fault and the value given, and says the range that works; the
-command line names the parameters as its options.
+"""Scene parameters checked before anything is built: each alone against its
+declaration (`parameters.Parameter`), and here the checks of several together.
+Each error names the parameters at fault and the value given, and says the
+range that works; the command line names the parameters as its options.
 
 The ranges keep the engine's float64 arithmetic exact enough and finite: a
 kinetic energy or a time that overflows turns into inf and NaN, and a run
@@ -8,7 +9,6 @@ with such values never ends.
 """
 
 import math
-import numbers
 
 SPEEDS = (1e-100, 1e100)
 MASSES = (1e-100, 1e100)
@@ -18,7 +18,9 @@ LARGEST_ENERGY = 1e300  # the total kinetic energy; float64 ends at 1.8e308
 MOST_FRAMES = 100_000  # frames of one run: more than a viewer can show, and files of many GB
 MOST_DISCS = 2**31 - 1  # the engine's disc indices
 MOST_COLLISIONS = 1e9  # pair collisions per disc in a stop rule: the engine counts pairs in int64
-RANDOM_PACKING = 0.54  # random placement jams near 0.547
+# Random placement jams near 0.547: the engine's limit, sim.placement.RSA_LIMIT (tested equal), repeated
+# here because importing the engine loads Numba, and the command line's --help reads this.
+RANDOM_PACKING = 0.54
 
 
 class ParameterError(ValueError):
@@ -35,36 +37,17 @@ class ParameterError(ValueError):
         return self.template.format(**{name: spell(name) for name in self.names})
 
 
-def number(name, value, low=0.0, high=math.inf, low_included=False):
-    """`value` finite and in (low, high] (or [low, high] with low_included)."""
-    real = isinstance(value, numbers.Real) and not isinstance(value, bool)
-    if not (real and math.isfinite(value) and (value >= low if low_included else value > low) and value <= high):
-        raise ParameterError(f"{{{name}}} must be {span(low, high, low_included)}, got {value!r}", name)
-    return float(value)
-
-
-def span(low, high, low_included):
+def span(low, high, low_included, high_included=True):
     """The range of a number, in words."""
     if high == math.inf:
         if low == 0:
             return "0 or more (and finite)" if low_included else "a positive finite number"
         return f"{low:g} or more (and finite)" if low_included else f"above {low:g} (and finite)"
-    return f"from {low:g} to {high:g}" if low_included else f"above {low:g} and at most {high:g}"
-
-
-def count(name, value, low=1, high=MOST_DISCS):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
-        raise ParameterError(f"{{{name}}} must be a whole number from {low} to {high}, got {value!r}", name)
-    return value
-
-
-def fraction(name, value, open_ends=False):
-    """In [0, 1], or (0, 1) with open_ends."""
-    if not open_ends:
-        return number(name, value, 0.0, 1.0, low_included=True)
-    if not (isinstance(value, numbers.Real) and not isinstance(value, bool) and 0 < value < 1):
-        raise ParameterError(f"{{{name}}} must be between 0 and 1, both excluded, got {value!r}", name)
-    return float(value)
+    if low_included and high_included:
+        return f"from {low:g} to {high:g}"
+    if not (low_included or high_included):
+        return f"between {low:g} and {high:g}, both excluded"
+    return f"above {low:g} and at most {high:g}" if high_included else f"from {low:g} to below {high:g}"
 
 
 def listed(names):

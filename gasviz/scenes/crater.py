@@ -20,34 +20,14 @@ import math
 
 import numpy as np
 
-import sim
-
+from ..analysis import crater_depth, displaced, excavated_area
 from . import checks
-from .base import Scene
+from .base import FPS, N, SEED, Scene, picture
 from .checks import ParameterError
+from .gas import TC, XI
+from .parameters import Parameter
 
 BED, PROJECTILE = 0, 1
-
-
-def check_parameters(n, fps, packing, mass_ratio, radius_ratio, speed, xi, tc, energy_left, threshold, until):
-    """ParameterError naming the first parameter out of its range."""
-    checks.count("n", n)
-    checks.number("fps", fps)
-    checks.number("packing", packing, high=checks.RANDOM_PACKING)
-    checks.number("mass_ratio", mass_ratio, *checks.MASS_RATIOS)
-    checks.number("radius_ratio", radius_ratio, 0.01, math.inf, low_included=True)
-    checks.number("speed", speed, *checks.SPEEDS, low_included=True)
-    checks.fraction("xi", xi)
-    checks.number("tc", tc, low_included=True)
-    checks.fraction("energy_left", energy_left, open_ends=True)
-    checks.number("threshold", threshold, low_included=True)
-    if until is not None:
-        checks.number("until", until)
-    if xi == 1 and until is None:
-        raise ParameterError("with {xi} = 1 the bed never loses energy, so the {energy_left} stop never comes: "
-                             "give {until}", "xi", "energy_left", "until")
-    checks.energy(0.5 * mass_ratio * speed**2, ("speed", "mass_ratio"))
-    checks.frames(fps * impact_time(speed, until), ("fps",) + (("until",) if until else ()))
 
 
 def impact_time(speed, until):
@@ -57,54 +37,77 @@ def impact_time(speed, until):
 
 
 class CraterScene(Scene):
+    """Problem 4: a heavy projectile digs a crater in a bed of discs at rest."""
+
     name = "crater"
+    PARAMETERS = (
+        N.but(default=2000, low=1, help="number of bed discs"), SEED,
+        Parameter("packing", 0.5, "packing fraction of the bed (random placement jams near 0.547)",
+                  high=checks.RANDOM_PACKING),
+        Parameter("mass_ratio", 25.0, "projectile mass over a bed disc's", unit="bed disc masses",
+                  low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1]),
+        Parameter("radius_ratio", 5.0, "projectile radius over a bed disc's", unit="bed disc radii", low=0.01,
+                  low_included=True),
+        Parameter("speed", 5.0, "projectile speed, straight down", unit="box widths / time", low=checks.SPEEDS[0],
+                  high=checks.SPEEDS[1], low_included=True),
+        XI.but(default=0.5),
+        TC.but(default=1e-6, help=TC.help.replace("(0: off)", "(0: off, and the bed collapses)")),
+        Parameter("energy_left", 0.1, "stop when this fraction of the initial kinetic energy is left", high=1.0,
+                  high_included=False),
+        Parameter("until", None, "stop at this simulated time instead of at --energy-left (needed with --xi 1)",
+                  unit="time", optional=True),
+        Parameter("threshold", 1.0, "a bed disc counts as displaced beyond this many radii", unit="bed disc radii",
+                  low_included=True),
+        FPS.but(default=200.0, help="frames per unit of simulated time (recorded, and where the projectile's depth "
+                "is sampled)"),
+        *picture(color="displacement"))  # the crater's shape at a glance, as in the study's figure
+    # The crater's spread over seeds is 3-5 % at any bed size (bed randomness, docs/tradeoffs.md), and
+    # another bed size is another crater (the projectile scales with the bed's discs): the presets
+    # keep the bed and change what is measured.
+    PRESETS = {"draft": {"fps": 50.0, "box_every": 4}, "standard": {}, "precise": {"tc": 1e-7, "fps": 800.0}}
+    MEASURED = {"draft": "1.4 s, 0.3 MB, energy curve between frames off by 1.4 %",
+                "standard": "1.4 s, 1.2 MB, 0.6 %, t_c shifts the crater 0.8 %",
+                "precise": "1.7 s, 3.0 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-4 % in all three"}
     species = {BED: "bed", PROJECTILE: "projectile"}
     plots = {"crater": "bed discs displaced"}
     series = {"crater/displaced": "displaced by more than the threshold"}
-    color = "displacement"  # the crater's shape at a glance, as in the study's figure
     maxwell = False  # a bed struck from above is no gas in equilibrium
 
-    def __init__(self, n=2000, seed=0, fps=200.0, packing=0.5, mass_ratio=25.0, radius_ratio=5.0,
-                 speed=5.0, xi=0.5, tc=1e-6, energy_left=0.1, threshold=1.0, until=None):
-        super().__init__(n, seed, fps)
-        check_parameters(n=n, fps=fps, packing=packing, mass_ratio=mass_ratio, radius_ratio=radius_ratio,
-                         speed=speed, xi=xi, tc=tc, energy_left=energy_left, threshold=threshold, until=until)
-        self.packing = packing
-        self.mass_ratio = mass_ratio
-        self.radius_ratio = radius_ratio
-        self.speed = speed
-        self.xi = xi
-        self.tc = tc
-        self.energy_left = energy_left
-        self.threshold = threshold  # displacement counted, in bed-disc radii
-        self.until = until
-        self.radius = math.sqrt(packing * 0.5 / (n * math.pi))
-        if radius_ratio * self.radius >= 0.25:
-            raise ParameterError(f"the projectile (radius {radius_ratio * self.radius:.3g}, {{radius_ratio}} "
-                                 f"{radius_ratio:g} bed radii) does not fit above the bed: at most "
+    def prepare(self):
+        if self.xi == 1 and self.until is None:
+            raise ParameterError("with {xi} = 1 the bed never loses energy, so the {energy_left} stop never comes: "
+                                 "give {until}", "xi", "energy_left", "until")
+        checks.energy(0.5 * self.mass_ratio * self.speed**2, ("speed", "mass_ratio"))
+        checks.frames(self.fps * impact_time(self.speed, self.until), ("fps",) + (("until",) if self.until else ()))
+        self.radius = math.sqrt(self.packing * 0.5 / (self.n * math.pi))
+        if self.radius_ratio * self.radius >= 0.25:
+            raise ParameterError(f"the projectile (radius {self.radius_ratio * self.radius:.3g}, {{radius_ratio}} "
+                                 f"{self.radius_ratio:g} bed radii) does not fit above the bed: at most "
                                  f"{0.25 / self.radius:.3g}", "radius_ratio")
-        self.lowest = np.inf
 
     def parameters(self):
-        return {**super().parameters(), "packing": self.packing, "mass_ratio": self.mass_ratio,
-                "radius_ratio": self.radius_ratio, "speed": self.speed, "xi": self.xi, "tc": self.tc,
+        return {**super().parameters(),
                 "energy_left": self.energy_left if self.until is None else None,  # unused with a stop time
-                "threshold": self.threshold, "until": self.until,
                 "bed_radius": self.radius}
 
     def build(self):
+        import sim
+
         r = self.radius
         rp = self.radius_ratio * r
-        self.bed = sim.random_positions(self.n, r, region=(0.0, 0.0, 1.0, 0.5), seed=self.seed)
-        positions = np.vstack([self.bed, [[0.5, 0.75]]])
+        bed = sim.random_positions(self.n, r, region=(0.0, 0.0, 1.0, 0.5), seed=self.seed)
+        positions = np.vstack([bed, [[0.5, 0.75]]])
         velocities = np.zeros((self.n + 1, 2))
         velocities[-1] = (0.0, -self.speed)
         radii = np.r_[np.full(self.n, r), rp]
         masses = np.r_[np.ones(self.n), self.mass_ratio]
         species = np.r_[np.full(self.n, BED), PROJECTILE]
-        self.lowest = 0.75
         return sim.Simulation(positions, velocities, radii, masses, restitution=self.xi, tc=self.tc,
                               species=species)
+
+    def initial_state(self, simulation):
+        # bed: where the bed's discs start; lowest: the projectile's deepest point at a frame so far.
+        return {"bed": simulation.positions[: self.n], "lowest": simulation.positions[-1, 1]}
 
     @property
     def stop(self):
@@ -117,37 +120,21 @@ class CraterScene(Scene):
     def tracked(self):
         return {"projectile": self.n}
 
-    def displaced(self, positions):
-        moved = np.linalg.norm(positions[: self.n] - self.bed, axis=1)
-        return int((moved > self.threshold * self.radius).sum())
+    def displaced(self, run, positions):
+        """Bed discs moved farther than the threshold from where they started."""
+        return displaced(run.bed, positions[: self.n], self.threshold * self.radius)
 
-    def track(self, frame, simulation):
-        self.lowest = min(self.lowest, frame.positions[-1, 1])  # the projectile's deepest point at a frame
+    def track(self, frame, run):
+        run.lowest = min(run.lowest, frame.positions[-1, 1])
 
-    def observe(self, frame, simulation):
-        return {"crater/displaced": self.displaced(frame.positions)}
+    def observe(self, frame, run):
+        return {"crater/displaced": self.displaced(run, frame.positions)}
 
-    def excavated_area(self, positions):
-        """Area of the grid cells (side 4 bed radii) of the bed that held bed
-        discs at the start and hold none at the end."""
-        side = 4 * self.radius
-        shape = (math.ceil(1.0 / side), math.ceil(0.5 / side))
-
-        def occupied(points):
-            inside = points[:, 1] < 0.5
-            counts, _, _ = np.histogram2d(points[inside, 0], points[inside, 1], bins=shape,
-                                          range=((0, shape[0] * side), (0, shape[1] * side)))
-            return counts > 0
-
-        return float((occupied(self.bed) & ~occupied(positions[: self.n])).sum() * side * side)
-
-    def summary(self, simulation):
-        positions = simulation.positions
-        surface = self.bed[:, 1].max() + self.radius
-        rp = self.radius_ratio * self.radius
+    def summary(self, run):
+        positions = run.simulation.positions
         return {"crater": {
-            "size": self.displaced(positions),
+            "size": self.displaced(run, positions),
             "displaced_threshold": self.threshold * self.radius,
-            "depth": float(max(0.0, surface - (self.lowest - rp))),
-            "area": self.excavated_area(positions),
+            "depth": crater_depth(run.bed, self.radius, run.lowest - self.radius_ratio * self.radius),
+            "area": excavated_area(run.bed, positions[: self.n], self.radius),
         }}

@@ -10,12 +10,33 @@ import math
 
 import numpy as np
 
-import sim
-
 from ..analysis import maxwell_ks
 from . import checks
-from .base import Scene, random_directions
+from .base import FPS, N, SEED, Scene, picture, random_directions
 from .checks import ParameterError
+from .parameters import RECORDING, Parameter
+
+RADIUS = Parameter("radius", 0.0005, "disc radius", unit="box widths", low=checks.SMALLEST_RADIUS, high=0.5,
+                   low_included=True)
+MASS = Parameter("mass", 10.0, "disc mass", unit="mass units", low=checks.MASSES[0], high=checks.MASSES[1],
+                 low_included=True)
+LIGHT_MASS = MASS.but(help="mass m0 of the light discs")
+MASS_RATIO = Parameter("mass_ratio", 4.0, "mass of the heavy discs over m0", unit="m0",
+                       low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1])
+V0 = Parameter("v0", 1.0, "initial speed of every disc, in a random direction", unit="box widths / time",
+               low=checks.SPEEDS[0], high=checks.SPEEDS[1], low_included=True)
+PER_DISC = Parameter("collisions_per_disc", 50.0, "stop at this many pair collisions per disc (2 x pairs / N)",
+                     unit="collisions", high=checks.MOST_COLLISIONS)
+XI = Parameter("xi", 1.0, "restitution coefficient of every collision, walls included", low=0.0, high=1.0,
+               low_included=True)
+TC = Parameter("tc", 0.0, "TC-model contact duration: a disc's collision within tc of its last one is elastic "
+               "(0: off)", unit="time", low_included=True)
+GAS_FPS = FPS.but(optional=True, help="frames per unit of simulated time (default: --frames frames spread over the "
+                  "run by collisions)")
+FRAME_COUNT = Parameter("frames", 100, "frames over the run, where --fps is not given", kind="count", low=1,
+                        high=checks.MOST_FRAMES, group=RECORDING)
+# 50 000 discs are each under a pixel: their speeds and the fields show the relaxation.
+GAS_PICTURE = picture(color="speed", fields=True)
 
 
 # Pair collisions per disc and unit time over kinetic theory's rate, beyond
@@ -27,10 +48,15 @@ from .checks import ParameterError
 COLLAPSE_RATE = 20.0
 
 
+def dilute_rate(n, radius, speed):
+    """Kinetic theory's collisions per disc and unit time in a dilute 2D gas
+    (n discs per unit area of the unit box, mean speed `speed`)."""
+    return 2.0 * math.sqrt(2.0) * n * 2.0 * radius * speed
+
+
 def mean_free_time(n, radius, speed):
     """Kinetic-theory time between collisions of a disc (dilute 2D gas)."""
-    density = n  # discs per unit area of the unit box
-    return 1.0 / (2.0 * math.sqrt(2.0) * density * 2.0 * radius * speed)
+    return 1.0 / dilute_rate(n, radius, speed)
 
 
 def contact_value(packing):
@@ -41,39 +67,34 @@ def contact_value(packing):
 
 def collision_rate(n, radius, mean_speed):
     """Enskog's pair collisions per disc and unit time in the unit box."""
-    return contact_value(n * math.pi * radius**2) / mean_free_time(n, radius, mean_speed)
+    return contact_value(n * math.pi * radius**2) * dilute_rate(n, radius, mean_speed)
 
 
 class EquilibriumScene(Scene):
+    """Problem 1: equal speeds relax to the Maxwell-Boltzmann distribution."""
+
     name = "equilibrium"
+    PARAMETERS = (N.but(default=50_000), SEED, RADIUS, MASS, V0, PER_DISC, GAS_FPS, FRAME_COUNT, *GAS_PICTURE)
+    # Measured by benchmarks/presets.py: wall time of the whole command with its recording (1.2-1.5 s of it
+    # starting Python and loading the kernels), and the KS distance of the final speeds from Maxwell.
+    # precise: 4 x the discs halve the sampling noise; 200 000 discs a frame would make the file 10 x larger.
+    PRESETS = {"draft": {"n": 5000, "collisions_per_disc": 10.0}, "standard": {},
+               "precise": {"n": 200_000, "box_every": 5}}
+    MEASURED = {"draft": "1.8 s, 5 MB, KS distance from Maxwell 0.009", "standard": "4.1 s, 62 MB, KS 0.0034",
+                "precise": "9.7 s, 45 MB, KS 0.0015"}
     species = {0: "discs"}
     plots = {"quality": "distance from Maxwell-Boltzmann (KS), energy drift"}
     series = {"quality/energy_drift": "relative energy drift"}
-    # 50 000 discs are each under a pixel: their speeds and the fields show the relaxation.
-    color = "speed"
-    fields = True
 
-    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=1.0, collisions_per_disc=50.0,
-                 frames=100):
-        super().__init__(checks.count("n", n, low=2), seed, fps)
-        checks.number("radius", radius, checks.SMALLEST_RADIUS, 0.5, low_included=True)
-        checks.placement(n, radius, 1.0, ("n", "radius"))
-        checks.number("mass", mass, *checks.MASSES, low_included=True)
-        checks.number("v0", v0, *checks.SPEEDS, low_included=True)
-        checks.number("collisions_per_disc", collisions_per_disc, high=checks.MOST_COLLISIONS)
-        checks.count("frames", frames, high=checks.MOST_FRAMES)
-        self.radius = radius
-        self.mass = mass
-        self.v0 = v0
-        self.collisions_per_disc = collisions_per_disc
-        checks.energy(0.5 * n * self.mean_mass() * v0**2, ("n", "mass", "v0"))
+    def prepare(self):
+        checks.placement(self.n, self.radius, 1.0, ("n", "radius"))
+        checks.energy(0.5 * self.n * self.mean_mass() * self.v0**2, ("n", "mass", "v0"))
         # Frames spread over the run (by collisions: see Scene.frame_collisions) unless fps is given.
-        if fps is None:
-            self.fps = frames / self.expected_duration()  # what it comes to in an elastic gas
-            self.frame_collisions = collisions_per_disc / frames
+        if self.fps is None:
+            self.fps = self.frames / self.expected_duration()  # what it comes to in an elastic gas
+            self.frame_collisions = self.collisions_per_disc / self.frames
         else:
-            checks.number("fps", fps)
-            checks.frames(fps * self.expected_duration(), ("fps",))
+            checks.frames(self.fps * self.expected_duration(), ("fps",))
 
     def mean_mass(self):
         return self.mass
@@ -81,10 +102,6 @@ class EquilibriumScene(Scene):
     def expected_duration(self):
         """Simulated time to the stop, by kinetic theory (a dilute gas: within a few per cent)."""
         return self.collisions_per_disc * mean_free_time(self.n, self.radius, 0.886 * self.v0)
-
-    def parameters(self):
-        return {**super().parameters(), "radius": self.radius, "mass": self.mass, "v0": self.v0,
-                "collisions_per_disc": self.collisions_per_disc}
 
     def masses(self):
         return np.full(self.n, self.mass)
@@ -100,8 +117,8 @@ class EquilibriumScene(Scene):
         return np.zeros(self.n, np.int64)
 
     def build(self):
-        self.last = None  # (time, pair collisions) at the previous frame: the run's own, for track()
-        self.collapsed = None
+        import sim
+
         rng = np.random.default_rng(self.seed)
         positions = sim.random_positions(self.n, self.radius, seed=rng)
         velocities = random_directions(self.n, self.v0, rng)
@@ -112,26 +129,31 @@ class EquilibriumScene(Scene):
     def stop(self):
         return {"collisions_per_disc": self.collisions_per_disc}
 
-    def track(self, frame, simulation):
+    def initial_state(self, simulation):
+        # last: (time, pair collisions) at the previous frame; collapsed: how the run collapsed, if it did.
+        return {"last": None, "collapsed": None}
+
+    def track(self, frame, run):
         """Watch for a collapse: collisions far faster than kinetic theory's rate."""
-        if self.collapsed is None and self.contact_time() == 0.0 and self.last is not None:
-            pairs, elapsed = frame.pair_collisions - self.last[1], frame.time - self.last[0]
+        if run.collapsed is None and self.contact_time() == 0.0 and run.last is not None:
+            pairs, elapsed = frame.pair_collisions - run.last[1], frame.time - run.last[0]
             expected = collision_rate(self.n, self.radius, frame.speeds.mean()) * self.n / 2.0 * elapsed
             if pairs > COLLAPSE_RATE * expected and pairs > 0:
                 sign = (f"pair collisions at {pairs / expected:.0f} times kinetic theory's rate" if expected > 0
                         else f"{pairs} pair collisions without the clock moving")
-                self.collapsed = {"simulated_time": frame.time, "sign": sign}
-        self.last = (frame.time, frame.pair_collisions)
+                run.collapsed = {"simulated_time": frame.time, "sign": sign}
+        run.last = (frame.time, frame.pair_collisions)
 
-    def collapse(self, simulation):
-        return super().collapse(simulation) or self.collapsed
+    def collapse(self, run):
+        return super().collapse(run) or run.collapsed
 
-    def observe(self, frame, simulation):
+    def observe(self, frame, run):
         """Distance of each species' speeds from its Maxwell-Boltzmann law at
         the run's kT (mean kinetic energy per disc)."""
         speeds = frame.speeds
         masses = frame.masses
         energy = frame.kinetic_energies.sum()
+        simulation = run.simulation
         kT = energy / simulation.n
         labels = simulation.species
         quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
@@ -141,37 +163,35 @@ class EquilibriumScene(Scene):
             quality["quality/energy_drift"] = (energy - e0) / e0
         return quality
 
-    def summary(self, simulation):
+    def summary(self, run):
+        import sim
+
+        simulation = run.simulation
         speeds = sim.speeds(simulation.velocities)
         kT = simulation.kinetic_energy() / simulation.n
         return {"kT": kT, "maxwell_ks": maxwell_ks(speeds, self.mass, kT)}
 
 
 class MixtureScene(EquilibriumScene):
+    """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
+
     name = "mixture"
+    PARAMETERS = (N.but(default=50_000), SEED, RADIUS, LIGHT_MASS, MASS_RATIO, V0.but(default=5.0), PER_DISC, GAS_FPS,
+                  FRAME_COUNT, *GAS_PICTURE)
+    PRESETS = EquilibriumScene.PRESETS
+    MEASURED = {"draft": "1.6 s, 5 MB, |T heavy / T light - 1| 0.016", "standard": "4.0 s, 53 MB, 0.010",
+                "precise": "10 s, 38 MB, 0.008"}
     species = {0: "light", 1: "heavy"}
 
-    def __init__(self, n=50_000, seed=0, fps=None, radius=0.0005, mass=10.0, v0=5.0, collisions_per_disc=50.0,
-                 frames=100, mass_ratio=4.0, xi=1.0, tc=0.0):
-        self.mass_ratio = checks.number("mass_ratio", mass_ratio, *checks.MASS_RATIOS)
-        if not checks.MASSES[0] <= mass * mass_ratio <= checks.MASSES[1]:
-            raise ParameterError(f"{{mass}} x {{mass_ratio}} = {mass * mass_ratio:g}: the heavy discs' mass must be "
-                                 f"from {checks.MASSES[0]:g} to {checks.MASSES[1]:g}", "mass", "mass_ratio")
-        self.xi = checks.fraction("xi", xi)
-        self.tc = checks.number("tc", tc, low_included=True)
-        super().__init__(n, seed, fps, radius, mass, v0, collisions_per_disc, frames)
+    def prepare(self):
+        if not checks.MASSES[0] <= self.mass * self.mass_ratio <= checks.MASSES[1]:
+            raise ParameterError(f"{{mass}} x {{mass_ratio}} = {self.mass * self.mass_ratio:g}: the heavy discs' "
+                                 f"mass must be from {checks.MASSES[0]:g} to {checks.MASSES[1]:g}", "mass",
+                                 "mass_ratio")
+        super().prepare()
 
     def mean_mass(self):
         return 0.5 * self.mass * (1.0 + self.mass_ratio)
-
-    def parameters(self):
-        return {**super().parameters(), "mass_ratio": self.mass_ratio, "xi": self.xi, "tc": self.tc}
-
-    def restitution(self):
-        return self.xi
-
-    def contact_time(self):
-        return self.tc
 
     def labels(self):
         return np.arange(self.n) % 2
@@ -179,7 +199,10 @@ class MixtureScene(EquilibriumScene):
     def masses(self):
         return np.where(self.labels() == 0, self.mass, self.mass * self.mass_ratio)
 
-    def summary(self, simulation):
+    def summary(self, run):
+        import sim
+
+        simulation = run.simulation
         kT = simulation.kinetic_energy() / simulation.n
         return {"kT": kT,
                 "temperature_ratio": finite(temperature_ratio(
@@ -209,49 +232,55 @@ class CoolingMixture(MixtureScene):
     Maxwellian: its histograms are drawn beside the law at each species' own
     temperature, as a guide to how far it is from it)."""
 
+    PARAMETERS = MixtureScene.PARAMETERS + (XI, TC)
     plots = {"temperature": "temperature ratio, heavy over light"}
     series = {"temperature/heavy_over_light": "T heavy / T light"}
     temperature = "species"
+
+    def restitution(self):
+        return self.xi
+
+    def contact_time(self):
+        return self.tc
 
     @property
     def title(self):
         return f"ξ = {self.xi:g}: "
 
-    def observe(self, frame, simulation):
-        return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, simulation.species)}
+    def observe(self, frame, run):
+        return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, run.simulation.species)}
 
 
 class DissipationScene(Scene):
-    """Problem 3: the mixture with restitution xi < 1 for every collision, walls
-    included, for several xi side by side (one simulation each, same seed, each
-    under the entity subtree `xi_<value>/`). Output at short intervals: 100
-    frames over the run, well under one collision per disc between frames."""
+    """Problem 3: the mixture losing energy in every collision, for several xi side by side.
+
+    Restitution xi < 1 for every collision, walls included; one simulation for
+    each xi, from the same seed, each under the entity subtree `xi_<value>/`.
+    100 frames over the run, well under one collision per disc between frames."""
 
     name = "dissipation"
+    # The energies are the result: every frame. The boxes of 4 000 discs cost
+    # 10x the simulation per frame, so they are recorded every 5th.
+    PARAMETERS = (N.but(default=4000), SEED, RADIUS.but(default=0.001), LIGHT_MASS.but(default=1.0), MASS_RATIO,
+                  V0.but(default=2.0), PER_DISC.but(default=15.0),
+                  XI.but(name="xis", default=(1.0, 0.9, 0.8), kind="numbers", option="--xi",
+                         help="restitution coefficient of every collision, walls included; repeat --xi for runs "
+                         "side by side"),
+                  TC.but(help=TC.help + ". Strongly inelastic gases (xi = 0.3 and below) collapse without it; 1e-5 "
+                         "carries them through"),
+                  GAS_FPS, FRAME_COUNT, *picture(color="speed", fields=True, box_every=5))  # fields: it clusters
+    PRESETS = {"draft": {"n": 1000}, "standard": {}, "precise": {"n": 16_000}}
+    MEASURED = {"draft": "2.0 s, 2.0 MB, spread of the final T ratio over seeds 0.06",
+                "standard": "2.0 s, 4.3 MB, 0.040", "precise": "2.4 s, 14 MB, 0.016"}
     species = MixtureScene.species
     plots = CoolingMixture.plots
     series = CoolingMixture.series
     temperature = CoolingMixture.temperature
-    color = "speed"
-    fields = True  # a cooling gas clusters: the density field shows it
-    # The energies are the result: every frame. The boxes of 4 000 discs cost
-    # 10x the simulation per frame, so they are recorded every 5th.
-    box_every = 5
 
-    def __init__(self, n=4000, seed=0, fps=None, radius=0.001, mass=1.0, v0=2.0, collisions_per_disc=15.0,
-                 frames=100, mass_ratio=4.0, xis=(1.0, 0.9, 0.8), tc=0.0):
-        super().__init__(n, seed, fps)
-        if not xis:
-            raise ParameterError("give at least one restitution coefficient {xis}", "xis")
-        self.runs = [CoolingMixture(n, seed, fps, radius, mass, v0, collisions_per_disc, frames, mass_ratio, xi, tc)
-                     for xi in xis]
+    def prepare(self):
+        shared = {name: value for name, value in self.parameters().items() if name != "xis"}
+        self.runs = [CoolingMixture(**shared, xi=xi) for xi in self.xis]
         self.fps = self.runs[0].fps
-        self.xis = tuple(xis)
-
-    def parameters(self):
-        parameters = {**self.runs[0].parameters(), "xis": list(self.xis)}
-        del parameters["xi"]  # each part's own
-        return parameters
 
     def parts(self):
         return [(f"xi_{run.xi:g}/", run) for run in self.runs]

@@ -23,40 +23,44 @@ from matplotlib.colors import Normalize
 from matplotlib.collections import EllipseCollection
 from scipy import stats
 
-from . import experiments
-from .analysis import kde_deviation, maxwell_cdf, maxwell_ks, maxwell_pdf, trapezoid
+from ..analysis import kde_deviation, maxwell_cdf, maxwell_ks, maxwell_pdf, trapezoid
+from . import runs
 from .ensemble import run_all
-from .output import plt, save_figure, write_table
+from .plots import plt, save_figure
 from .scan import scan_crater, write_scan
+from .statistics import spread
+from .tables import write_table
 
 # The study's Table 1 (m0 = 10, v0 = 5): mean speed and mean kinetic energy per species.
 STUDY_TABLE1 = {"light": (7.004963, 311.848540), "heavy": (3.512830, 313.151460)}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FigureSizes:
     """How big each part of the study runs."""
 
     label: str
-    gas_n: int  # problems 1 and 2
-    mixture_seeds: int
-    snapshots_at: tuple  # collisions per disc of the pooled snapshots
-    dissipation_n: int
-    dissipation_seeds: int
-    crater_n: int
-    crater_masses: tuple
-    crater_seeds: int
+    gas_n: int  # problems 1 and 2: the discs
+    mixture_seeds: int  # problem 2: Table 1's errors are over these
+    snapshots_at: tuple  # problems 1 and 2: collisions per disc of the pooled snapshots
+    dissipation_n: int  # problem 3: the discs
+    dissipation_seeds: int  # problem 3: the spread of the curves is over these
+    crater_n: int  # problem 4: the bed's discs
+    crater_masses: tuple  # problem 4: the projectile masses scanned
+    crater_seeds: int  # problem 4: seeds per mass
 
 
 # The study's sizes: N = 50 000, 8 seeds for problem 3, 2 000 bed discs.
-FULL = FigureSizes("full", 50_000, 8, (30, 35, 40, 45, 50), 4000, 8, 2000,
-             (5, 10, 15, 20, 25, 30, 35, 40, 45, 50), 5)
-QUICK = FigureSizes("quick", 5000, 4, (30, 35, 40, 45, 50), 1000, 3, 500, (10, 25, 40), 2)
+FULL = FigureSizes(label="full", gas_n=50_000, mixture_seeds=8, snapshots_at=(30, 35, 40, 45, 50), dissipation_n=4000,
+                   dissipation_seeds=8, crater_n=2000, crater_masses=(5, 10, 15, 20, 25, 30, 35, 40, 45, 50),
+                   crater_seeds=5)
+QUICK = FigureSizes(label="quick", gas_n=5000, mixture_seeds=4, snapshots_at=(30, 35, 40, 45, 50), dissipation_n=1000,
+                    dissipation_seeds=3, crater_n=500, crater_masses=(10, 25, 40), crater_seeds=2)
 
 
 def equilibrium(out, sizes, seed=0, **run):
     """Figures 1 and 2 and their numbers (a small table)."""
-    r = run_all(experiments.gas_snapshots, [dict(scene="equilibrium", seed=seed, n=sizes.gas_n,
+    r = run_all(runs.gas_snapshots, [dict(scene="equilibrium", seed=seed, n=sizes.gas_n,
                                                  snapshots_at=sizes.snapshots_at)], **run)[0]
     p, mass, kT = r["parameters"], r["masses"][0], r["kT"]
     pooled = r["snapshots"].ravel()
@@ -104,7 +108,7 @@ def mixture(out, sizes, **run):
     """Figure 3 and Table 1."""
     tasks = [dict(scene="mixture", seed=seed, n=sizes.gas_n, snapshots_at=sizes.snapshots_at)
              for seed in range(sizes.mixture_seeds)]
-    results = run_all(experiments.gas_snapshots, tasks, **run)
+    results = run_all(runs.gas_snapshots, tasks, **run)
     first = results[0]
     p, kT = first["parameters"], first["kT"]
     masses = {"light": p["mass"], "heavy": p["mass"] * p["mass_ratio"]}
@@ -135,8 +139,7 @@ def mixture(out, sizes, **run):
         per_seed = np.array([[r["snapshots"][:, r["species"] == label].mean(),
                               0.5 * masses[name] * (r["snapshots"][:, r["species"] == label] ** 2).mean()]
                              for r in results])
-        mean = per_seed.mean(axis=0)
-        error = per_seed.std(axis=0, ddof=1) / math.sqrt(len(results)) if len(results) > 1 else np.full(2, np.nan)
+        mean, _, error = spread(per_seed)
         theory = (math.sqrt(math.pi * kT / (2 * masses[name])), kT)
         study = STUDY_TABLE1[name]
         table[name] = {"mean_speed": (mean[0], error[0], theory[0]), "mean_kinetic_energy": (mean[1], error[1],
@@ -157,7 +160,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     """Figure 5: energies against time per xi, and the temperature ratio."""
     seeds = list(range(sizes.dissipation_seeds))
     tasks = [dict(seed=seed, xi=xi, n=sizes.dissipation_n) for xi in xis for seed in seeds]
-    results = run_all(experiments.cooling_series, tasks, **run)
+    results = run_all(runs.cooling_series, tasks, **run)
     p = results[0]["parameters"]
     where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
              f"v0 = {p['v0']}, to {p['collisions_per_disc']:g} collisions per disc; mean ± std over seeds "
@@ -166,19 +169,19 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
                   "sizes": sizes.label}
     curves = {}
     for xi in xis:
-        runs = [r for r in results if r["xi"] == xi]
+        seeded = [r for r in results if r["xi"] == xi]
         # The seeds share the frame times but stop at their own; keep the frames on the common grid
         # (each run's last frame is its stop time, off the grid).
-        frames = min(len(r["time"]) for r in runs) - 1
-        energy = np.array([r["energy"][:frames] for r in runs])
+        frames = min(len(r["time"]) for r in seeded) - 1
+        energy = np.array([r["energy"][:frames] for r in seeded])
         ratio = energy[:, :, 2] / energy[:, :, 1]
-        curves[xi] = (runs[0]["time"][:frames], energy, ratio)
+        curves[xi] = (seeded[0]["time"][:frames], energy, ratio)
 
     fig, axes = plt.subplots(1, len(xis), figsize=(4 * len(xis), 3.6), sharey=True, constrained_layout=True)
     for ax, xi in zip(np.atleast_1d(axes), xis):
         t, energy, _ = curves[xi]
         for column, (name, colour) in enumerate((("all", "k"), ("m0", "C0"), (f"{p['mass_ratio']:g} m0", "C1"))):
-            mean, std = energy[:, :, column].mean(axis=0), energy[:, :, column].std(axis=0, ddof=1)
+            mean, std, _ = spread(energy[:, :, column])
             ax.plot(t, mean, color=colour, label=name)
             ax.fill_between(t, mean - std, mean + std, color=colour, alpha=0.25, lw=0)
         ax.set_title(f"ξ = {xi:g}")
@@ -193,7 +196,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     final = {}
     for xi in xis:
         t, _, ratio = curves[xi]
-        mean, std = ratio.mean(axis=0), ratio.std(axis=0, ddof=1)
+        mean, std, _ = spread(ratio)
         ax.plot(t, mean, label=f"ξ = {xi:g}")
         ax.fill_between(t, mean - std, mean + std, alpha=0.25, lw=0)
         final[xi] = (float(mean[-1]), float(std[-1]))
@@ -208,7 +211,8 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     for xi in xis:
         t, energy, _ = curves[xi]
         left = energy[:, -1, 0] / energy[:, 0, 0]
-        rows.append([xi, float(t[-1]), *final[xi], float(left.mean()), float(left.std(ddof=1))])
+        mean, std, _ = spread(left)
+        rows.append([xi, float(t[-1]), *final[xi], float(mean), float(std)])
     write_table(out / "dissipation", ["xi", "time (last frame all seeds reach)", "T(heavy)/T(light)", "T ratio std",
                                       "energy / initial", "energy std"], rows)
     return captions, final
@@ -217,7 +221,7 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
 def crater(out, sizes, **run):
     """Figure 6: snapshots of one impact, and the crater against the projectile's mass."""
     times = (0.0, 0.08)  # at rest; the projectile (released at t = 0) half way in
-    r = run_all(experiments.crater, [dict(seed=0, n=sizes.crater_n, snapshot_times=times)], **run)[0]
+    r = run_all(runs.crater, [dict(seed=0, n=sizes.crater_n, snapshot_times=times)], **run)[0]
     p = r["parameters"]
     radii = r["radii"]
     fig, axes = plt.subplots(1, 3, figsize=(12, 2.9), constrained_layout=True)

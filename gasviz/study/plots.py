@@ -1,7 +1,6 @@
-"""Writing results: figures as PNG, PDF and a side-car JSON (caption and
-parameters), tables as CSV and Markdown. Files only: matplotlib needs no display."""
+"""Figures as files: PNG, PDF and a side-car JSON (caption and parameters).
+matplotlib draws without a display (its Agg backend)."""
 
-import csv
 import json
 from pathlib import Path
 
@@ -10,11 +9,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
-__all__ = ["plt", "save_figure", "write_table"]
+__all__ = ["log_log", "plt", "save_figure"]
 
 
 def save_figure(fig, stem, caption, parameters, dpi=110):
-    """stem.png, stem.pdf and stem.json (caption and parameters)."""
+    """stem.png, stem.pdf and stem.json (caption and parameters); returns the caption."""
     stem = Path(stem)
     fig.savefig(stem.with_suffix(".png"), dpi=dpi)
     fig.savefig(stem.with_suffix(".pdf"))
@@ -24,17 +23,10 @@ def save_figure(fig, stem, caption, parameters, dpi=110):
     return caption
 
 
-def write_table(stem, columns, rows):
-    """stem.csv and stem.md with the same rows (lists of values)."""
-    stem = Path(stem)
-    with open(stem.with_suffix(".csv"), "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(columns)
-        writer.writerows(rows)
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(_cell(v) for v in row) + " |" for row in rows]
-    stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
-
-
-def _cell(value):
-    return f"{value:.6g}" if isinstance(value, float) else str(value)
+def log_log(ax, xlabel, ylabel):
+    """Both axes logarithmic, labelled, with the legend."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)

@@ -3,7 +3,6 @@ are made of. Each is a module-level function of plain arguments that returns
 plain numbers and arrays, so `ensemble.run_all` can ship it to another process
 or a Dask worker, and the same arguments always give the same result."""
 
-import math
 import time
 from pathlib import Path
 
@@ -11,11 +10,10 @@ import numpy as np
 
 import sim
 
-from .analysis import kde_deviation, maxwell_ks
-from .scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
+from ..analysis import displacements, kde_deviation, maxwell_ks
+from ..scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
 GASES = {"equilibrium": EquilibriumScene, "mixture": MixtureScene}
-WARMUP = 2.0  # collisions per disc run before a throughput is timed
 
 
 def gas_snapshots(scene, seed, snapshots_at, **parameters):
@@ -77,20 +75,44 @@ def cooling_series(seed, xi, **parameters):
             "energy": np.array(energies), "collisions_per_disc": simulation.collisions_per_disc}
 
 
+class CraterFrames:
+    """An observer of a crater run (see `run_scene`): the kinetic energy at
+    every frame, and pictures (time, positions, each bed disc's displacement)
+    of the first frame at or after each of `times` and of the last frame."""
+
+    def __init__(self, times=()):
+        self.times = sorted(times)
+        self.snapshots = []
+        self.energy_curve = []
+        self.last = None
+
+    def __call__(self, frame, run, prefix):
+        self.last = (frame, run)
+        self.energy_curve.append((frame.time, frame.kinetic_energies.sum()))
+        if len(self.snapshots) < len(self.times) and frame.time >= self.times[len(self.snapshots)]:
+            self.snapshots.append(self.picture(frame, run))
+
+    @staticmethod
+    def picture(frame, run):
+        return {"time": frame.time, "positions": frame.positions,
+                "displacement": displacements(run.bed, frame.positions[: len(run.bed)])}
+
+
 def crater(seed, snapshot_times=(), **parameters):
     """The crater scene to its stop rule: its crater measures and run figures,
     and, if `snapshot_times` are given, the positions and displacements at
     those times and at the end."""
-    scene = SnapshotCrater(snapshot_times, seed=seed, **parameters)
-    summary = run_scene(scene)
+    scene = CraterScene(seed=seed, **parameters)
+    frames = CraterFrames(snapshot_times)
+    summary = run_scene(scene, observer=frames)
     if snapshot_times:
-        scene.snapshots.append(scene.picture(scene.last))
+        frames.snapshots.append(frames.picture(*frames.last))
     return {"seed": seed, "parameters": scene.parameters(), **summary["crater"],
             "pair_collisions": summary["pair_collisions"], "tc_elastic": summary["tc_elastic"],
             "events": summary["events"], "simulated_time": summary["simulated_time"],
             "energy_fraction": summary["energy"]["fraction"], "stop_reason": summary["stop_reason"],
-            "wall_time": summary["wall_time"], "snapshots": scene.snapshots,
-            "radii": scene.radii, "energy_curve": np.array(scene.energy_curve)}
+            "wall_time": summary["wall_time"], "snapshots": frames.snapshots,
+            "radii": frames.last[1].simulation.radii, "energy_curve": np.array(frames.energy_curve)}
 
 
 def crater_recorded(seed, fps, box_every=None, **parameters):
@@ -99,79 +121,15 @@ def crater_recorded(seed, fps, box_every=None, **parameters):
     crater, and the recorded energy curve (time, kinetic energy) per frame."""
     import tempfile
 
-    from .record import Recorder  # rerun loads only here
+    from ..record import Recorder  # rerun loads only here
 
-    scene = SnapshotCrater((), seed=seed, fps=fps, **parameters)
+    scene = CraterScene(seed=seed, fps=fps, **({"box_every": box_every} if box_every else {}), **parameters)
+    frames = CraterFrames()
     with tempfile.TemporaryDirectory() as directory:
         path = Path(directory) / "crater.rrd"
-        summary = run_scene(scene, Recorder(path, box_every=box_every))
+        summary = run_scene(scene, Recorder(path), observer=frames)
         size = path.stat().st_size
-    return {"seed": seed, "fps": fps, "box_every": box_every or scene.box_every, "frames": summary["frames"],
+    return {"seed": seed, "fps": fps, "box_every": scene.box_every, "frames": summary["frames"],
             "wall_time": summary["wall_time"], "recording_time": summary["recording_time"], "bytes": size,
             "depth": summary["crater"]["depth"], "size": summary["crater"]["size"],
-            "energy_curve": np.array(scene.energy_curve)}
-
-
-class SnapshotCrater(CraterScene):
-    """The crater scene, keeping the first frame at or after each of `times`
-    (and the last frame) for pictures, and the kinetic energy at every frame."""
-
-    def __init__(self, times, **parameters):
-        super().__init__(**parameters)
-        self.times = sorted(times)
-        self.snapshots = []
-        self.radii = None
-        self.last = None
-        self.energy_curve = []
-
-    def track(self, frame, simulation):
-        super().track(frame, simulation)
-        if self.radii is None:
-            self.radii = simulation.radii
-        self.last = frame
-        self.energy_curve.append((frame.time, frame.kinetic_energies.sum()))
-        if len(self.snapshots) < len(self.times) and frame.time >= self.times[len(self.snapshots)]:
-            self.snapshots.append(self.picture(frame))
-
-    def picture(self, frame):
-        moved = np.linalg.norm(frame.positions[: self.n] - self.bed, axis=1)
-        return {"time": frame.time, "positions": frame.positions, "displacement": moved}
-
-
-def packed_radius(n, packing):
-    """Radius of n equal discs filling `packing` of the unit box."""
-    return math.sqrt(packing / (n * math.pi))
-
-
-def packed_gas(n, packing, seed=0, cell_factor=None, **engine):
-    """n equal discs (mass 1) at packing fraction `packing` in the unit box: at
-    random up to 0.5, on a triangular lattice above; Gaussian velocities.
-    `engine`: Simulation's engine settings (cell_size, sort_interval, lookahead);
-    cell_factor sets cell_size as a multiple of the disc diameter."""
-    radius = packed_radius(n, packing)
-    if cell_factor is not None:
-        engine["cell_size"] = cell_factor * 2 * radius
-    place = sim.random_positions if packing <= 0.5 else sim.lattice_positions
-    positions = place(n, radius, seed=seed)
-    velocities = np.random.default_rng(seed + 1).normal(size=(n, 2))
-    return sim.Simulation(positions, velocities, radius, 1.0, **engine)
-
-
-def engine_settings(seed, n, packing, collisions, cell_factor=None, sort_interval=None):
-    """A packed gas timed over `collisions` per disc (after WARMUP) with the given
-    engine settings (cell size as a multiple of the disc diameter; events
-    between re-basings): throughput, and what must not change: energy, overlaps,
-    the Maxwell distance."""
-    sim.load_kernels()
-    simulation = packed_gas(n, packing, seed, cell_factor=cell_factor, sort_interval=sort_interval)
-    simulation.run(collisions_per_disc=WARMUP)  # loses the start, as the benchmark does
-    before = simulation.pair_collisions
-    start = time.perf_counter()
-    simulation.run(collisions_per_disc=WARMUP + collisions)
-    wall = time.perf_counter() - start
-    kT = simulation.kinetic_energy() / n
-    return {"seed": seed, "wall_time": wall,
-            "pair_collisions_per_second": (simulation.pair_collisions - before) / wall,
-            "energy_drift": simulation.kinetic_energy() / simulation.initial_kinetic_energy - 1.0,
-            "max_overlap": simulation.max_overlap, "sorts": simulation.sorts,
-            "maxwell_ks": maxwell_ks(sim.speeds(simulation.velocities), 1.0, kT)}
+            "energy_curve": np.array(frames.energy_curve)}

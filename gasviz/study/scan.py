@@ -6,25 +6,24 @@ simulated time instead of at a fraction of the energy: near xi = 1 the energy
 hardly falls and the bed boils before it does.
 """
 
-import csv
 import json
 import math
 from pathlib import Path
 
-import numpy as np
-
-from . import experiments
-from .analysis import summarize
+from ..scenes import CraterScene
+from ..scenes.checks import ParameterError
+from . import runs
 from .ensemble import run_all
-from .output import plt, save_figure
-from .scenes import CraterScene
-from .scenes.checks import ParameterError
+from .plots import plt, save_figure
+from .statistics import fit_line, summarize
+from .tables import write_rows
 
 # Scanned name -> CraterScene parameter.
 PARAMETERS = {"mass": "mass_ratio", "speed": "speed", "radius": "radius_ratio", "xi": "xi"}
 XI_SCAN_UNTIL = 0.3  # the default bed (xi = 0.5) is at 10 % of its energy at t = 0.31
 MEASURES = ("size", "depth", "area")
-COLUMNS = ("value", "seed", "finished", *MEASURES, "pair_collisions", "tc_elastic", "events", "simulated_time",
+# A run's row; its first column is named by the quantity scanned (mass, speed, radius or xi).
+COLUMNS = ("seed", "finished", *MEASURES, "pair_collisions", "tc_elastic", "events", "simulated_time",
            "energy_fraction", "stop_reason", "wall_time")
 FINISHED = ("energy_fraction", "time")  # the crater's own stop rules; a stalled run measured nothing
 
@@ -54,54 +53,33 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
         except ParameterError as error:
             raise ParameterError(f"{vary} = {value:g}: {error.template}", *error.names) from None
     tasks = [{**crater, name: value, "seed": seed} for value in values for seed in range(seeds)]
-    results = run_all(experiments.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
-    rows = [{"value": task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
-             **{c: result[c] for c in COLUMNS[3:]}} for task, result in zip(tasks, results)]
+    results = run_all(runs.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
+    rows = [{vary: task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
+             **{c: result[c] for c in COLUMNS[2:]}} for task, result in zip(tasks, results)]
     fixed = {k: v for k, v in results[0]["parameters"].items() if k not in (name, "seed")}
     return rows, fixed
 
 
-def statistics(rows):
+def statistics(rows, vary):
     """Per scanned value, over the runs that finished: their number, how many
     stalled, and each measure's mean, standard deviation and standard error."""
     finished = [row for row in rows if row["finished"]]
-    table = {entry["value"]: entry for entry in summarize(finished, ("value",), MEASURES)}
+    table = {entry[vary]: entry for entry in summarize(finished, (vary,), MEASURES)}
     out = []
-    for value in dict.fromkeys(row["value"] for row in rows):
-        entry = table.get(value, {"value": value, "runs": 0})
+    for value in dict.fromkeys(row[vary] for row in rows):
+        entry = table.get(value, {"runs": 0})
         out.append({"value": value, "runs": entry["runs"],
-                    "stalled": sum(1 for row in rows if row["value"] == value and not row["finished"]),
+                    "stalled": sum(1 for row in rows if row[vary] == value and not row["finished"]),
                     **{m: {k: entry.get(f"{m}{suffix}", math.nan) for k, suffix in
                            (("mean", ""), ("std", "_std"), ("sem", "_sem"))} for m in MEASURES}})
     return out
 
 
 def fits(stats):
-    """How each measure follows the scanned value (values with finished runs
-    only): a least-squares line (slope and its error, intercept, R^2), the
-    change over the scan relative to the mean, and the exponent of a power
-    law (log-log slope). 'Roughly linear' shows as R^2 near 1 and an exponent
-    near 1; 'independent' as a slope within its error of 0. R^2 is None when
-    the measure does not vary at all."""
+    """How each measure's mean follows the scanned value (see `fit_line`), over the values with finished runs."""
     stats = [s for s in stats if s["runs"]]
-    x = np.array([s["value"] for s in stats], float)
-    out = {}
-    for measure in MEASURES:
-        y = np.array([s[measure]["mean"] for s in stats])
-        if len(x) < 3 or np.ptp(x) == 0:
-            continue
-        (slope, intercept), cov = np.polyfit(x, y, 1, cov="unscaled")
-        residual = y - (slope * x + intercept)
-        scale = residual @ residual / (len(x) - 2)
-        spread = ((y - y.mean()) ** 2).sum()
-        fit = {"slope": float(slope), "slope_error": float(np.sqrt(cov[0, 0] * scale)),
-               "intercept": float(intercept),
-               "r2": float(1.0 - (residual @ residual) / spread) if spread > 0 else None,
-               "relative_change": float(np.ptp(y) / abs(y.mean())) if y.mean() != 0 else None}
-        if (x > 0).all() and (y > 0).all():
-            fit["power_law_exponent"] = float(np.polyfit(np.log(x), np.log(y), 1)[0])
-        out[measure] = fit
-    return out
+    fitted = {m: fit_line([s["value"] for s in stats], [s[m]["mean"] for s in stats]) for m in MEASURES}
+    return {m: fit for m, fit in fitted.items() if fit is not None}
 
 
 def write_scan(rows, fixed, out, vary):
@@ -110,11 +88,8 @@ def write_scan(rows, fixed, out, vary):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     stem = out / f"crater-{vary}"
-    with open(stem.with_suffix(".csv"), "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
-    stats = statistics(rows)
+    write_rows(stem.with_suffix(".csv"), rows, (vary, *COLUMNS))
+    stats = statistics(rows, vary)
     result = {"vary": vary, "parameter": PARAMETERS[vary], "fixed": fixed, "rows": rows,
               "statistics": stats, "fits": fits(stats)}
     result["caption"] = plot_scan(result, stem)
@@ -128,7 +103,7 @@ def plot_scan(result, stem):
     fig, axes = plt.subplots(1, len(MEASURES), figsize=(11, 3.4), constrained_layout=True)
     labels = {"size": "displaced bed discs", "depth": "depth", "area": "excavated area"}
     for ax, measure in zip(axes, MEASURES):
-        rows = [(r["value"], r[measure]) for r in result["rows"] if r["finished"]]
+        rows = [(r[result["vary"]], r[measure]) for r in result["rows"] if r["finished"]]
         ax.plot(*zip(*rows), ".", color="0.7", label="runs")
         ax.errorbar(x, [s[measure]["mean"] for s in stats], yerr=[s[measure]["std"] for s in stats],
                     fmt="o-", capsize=3, label="mean ± std")

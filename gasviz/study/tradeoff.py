@@ -11,70 +11,57 @@ error each):
 - crater-n: bed resolution -> spread of the crater over seeds.
 - recording: frames per unit time and --box-every -> wall time, file size, and
   the recorded energy curve's interpolation error against a 3 200 fps reference.
-- engine: cell size and re-basing interval -> throughput, with energy, overlaps
-  and the Maxwell distance unchanged.
 Wall times come from one run at a time by default (`workers=1`): runs side by
 side on 2 cores slow each other and would blur the costs.
 """
 
-import csv
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import experiments
-from .analysis import KS_NOISE, summarize
+from ..analysis import KS_NOISE
+from . import runs
 from .ensemble import run_all
-from .output import plt, save_figure, write_table
+from .plots import log_log, plt, save_figure
+from .statistics import summarize
+from .tables import write_rows, write_table
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TradeoffSizes:
     """How big each knob's runs are."""
 
     label: str
-    seeds: int
-    gas_n: tuple  # gas-size
-    stop_n: int
-    stop_at: tuple
-    tc_n: int
-    tcs: tuple
-    tc_until: float
-    crater_n: tuple
-    crater_seeds: int
-    fps: tuple
-    engine_n: int
+    seeds: int  # per point, for every knob but crater-n
+    gas_n: tuple  # gas-size: the gases' disc counts
+    stop_n: int  # stop: the gas's discs
+    stop_at: tuple  # stop: collisions per disc before measuring
+    tc_n: int  # tc: the bed's discs
+    tcs: tuple  # tc: the contact durations
+    tc_until: float  # tc: the stop time, the same for every t_c
+    crater_n: tuple  # crater-n: the bed sizes
+    crater_seeds: int  # crater-n: seeds per bed size (its spread over them is the error)
+    fps: tuple  # recording: frames per unit time
 
 
-FULL = TradeoffSizes("full", 3, (2000, 5000, 20_000, 50_000), 50_000, (0.25, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50),
-             2000, (0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3), 0.25, (500, 1000, 2000, 5000, 10_000), 5,
-             (25, 50, 100, 200, 400, 800), 20_000)
-QUICK = TradeoffSizes("quick", 2, (1000, 4000), 4000, (0.5, 2, 5, 10, 20), 500, (1e-7, 1e-6, 1e-5), 0.25, (300, 600), 3,
-              (50, 200), 4000)
+FULL = TradeoffSizes(label="full", seeds=3, gas_n=(2000, 5000, 20_000, 50_000), stop_n=50_000,
+                     stop_at=(0.25, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50), tc_n=2000,
+                     tcs=(0.0, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3), tc_until=0.25,
+                     crater_n=(500, 1000, 2000, 5000, 10_000), crater_seeds=5, fps=(25, 50, 100, 200, 400, 800))
+QUICK = TradeoffSizes(label="quick", seeds=2, gas_n=(1000, 4000), stop_n=4000, stop_at=(0.5, 2, 5, 10, 20), tc_n=500,
+                      tcs=(1e-7, 1e-6, 1e-5), tc_until=0.25, crater_n=(300, 600), crater_seeds=3, fps=(50, 200))
 
 GAS_SNAPSHOTS = (20, 25, 30, 35, 40)  # collisions per disc: equilibrated (see `stop`), 5 apart
 REFERENCE_FPS = 3200.0
 BOX_EVERY = (1, 4)  # discs recorded at every frame, or every 4th
 
 
-def log_log(ax, xlabel, ylabel):
-    """Both axes logarithmic, labelled, with the legend."""
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
-
-
 def write_knob(out, name, rows, table, caption, parameters, seeds, plot):
     """out/name-runs.csv (every run), name.csv and .md (the means), .json (caption, parameters and the
     seeds 0 to seeds - 1), the plot (.png, .pdf)."""
-    with open(out / f"{name}-runs.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows(out / f"{name}-runs.csv", rows)
     columns = list(table[0])
     write_table(out / name, columns, [[entry[c] for c in columns] for entry in table])
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
@@ -85,7 +72,7 @@ def write_knob(out, name, rows, table, caption, parameters, seeds, plot):
 def gas_size(out, sizes, **run):
     tasks = [dict(seed=seed, n=n, snapshots_at=GAS_SNAPSHOTS, pooled=True)
              for n in sizes.gas_n for seed in range(sizes.seeds)]
-    rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
+    rows = [row for result in run_all(runs.maxwell_distances, tasks, **run) for row in result]
     table = summarize(rows, ("n", "snapshots"), ("wall_time", "pooled_ks", "pooled_kde_l2"))
     for entry in table:
         entry["ks_noise_floor"] = KS_NOISE / np.sqrt(entry["n"] * entry["snapshots"])
@@ -107,7 +94,7 @@ def gas_size(out, sizes, **run):
 
 def stop(out, sizes, **run):
     tasks = [dict(seed=seed, n=sizes.stop_n, snapshots_at=sizes.stop_at) for seed in range(sizes.seeds)]
-    rows = [row for result in run_all(experiments.maxwell_distances, tasks, **run) for row in result]
+    rows = [row for result in run_all(runs.maxwell_distances, tasks, **run) for row in result]
     table = summarize(rows, ("collisions_per_disc",), ("wall_time", "ks", "kde_l2"))
     floor = KS_NOISE / np.sqrt(sizes.stop_n)
 
@@ -134,7 +121,7 @@ def stop(out, sizes, **run):
 def tc(out, sizes, **run):
     tasks = [dict(seed=seed, n=sizes.tc_n, tc=t, until=sizes.tc_until) for t in sizes.tcs
              for seed in range(sizes.seeds)]
-    results = run_all(experiments.crater, tasks, **run)
+    results = run_all(runs.crater, tasks, **run)
     rows = [{"tc": task["tc"], "seed": r["seed"], "finished": r["stop_reason"] == "time",
              "energy_left": r["energy_fraction"], "events": r["events"], "pair_collisions": r["pair_collisions"],
              "elastic_share": r["tc_elastic"] / max(r["pair_collisions"], 1), "size": r["size"],
@@ -173,7 +160,7 @@ def tc(out, sizes, **run):
 
 def crater_n(out, sizes, **run):
     tasks = [dict(seed=seed, n=n) for n in sizes.crater_n for seed in range(sizes.crater_seeds)]
-    results = run_all(experiments.crater, tasks, **run)
+    results = run_all(runs.crater, tasks, **run)
     rows = [{"n": task["n"], "seed": r["seed"], "displaced_fraction": r["size"] / task["n"], "depth": r["depth"],
              "area": r["area"], "wall_time": r["wall_time"]} for task, r in zip(tasks, results)]
     table = summarize(rows, ("n",), ("wall_time", "displaced_fraction", "depth", "area"))
@@ -205,9 +192,9 @@ def curve_error(curve, reference):
 
 def recording(out, sizes, **run):
     seeds = range(sizes.seeds)
-    references = run_all(experiments.crater, [dict(seed=seed, fps=REFERENCE_FPS) for seed in seeds], **run)
+    references = run_all(runs.crater, [dict(seed=seed, fps=REFERENCE_FPS) for seed in seeds], **run)
     tasks = [dict(seed=seed, fps=f, box_every=k) for f in sizes.fps for k in BOX_EVERY for seed in seeds]
-    results = run_all(experiments.crater_recorded, tasks, **run)
+    results = run_all(runs.crater_recorded, tasks, **run)
     rows = [{"fps": r["fps"], "box_every": r["box_every"], "seed": r["seed"], "frames": r["frames"],
              "wall_time": r["wall_time"], "recording_time": r["recording_time"],
              "recorder_share": r["recording_time"] / r["wall_time"], "megabytes": r["bytes"] / 1e6,
@@ -233,44 +220,7 @@ def recording(out, sizes, **run):
     return write_knob(out, "recording", rows, table, caption, parameters, sizes.seeds, plot), table
 
 
-def engine(out, sizes, **run):
-    n = sizes.engine_n
-    settings = [("default", None, None)] + [("cell_factor", f, None) for f in (1.0, 1.5, 2.0, 3.0)] + \
-               [("sort_interval", None, k * n) for k in (1, 4, 64)] + [("sort_interval", None, 0)]
-    # Seed by seed through every setting: a slow spell of the machine then hits all settings alike.
-    order = [(setting, seed) for seed in range(sizes.seeds) for setting in settings]
-    tasks = [dict(seed=seed, n=n, packing=0.3, collisions=20, cell_factor=f, sort_interval=s)
-             for (_, f, s), seed in order]
-    results = run_all(experiments.engine_settings, tasks, **{**run, "workers": 1})  # timings: one at a time
-    rows = [{"setting": name, "value": f if name == "cell_factor" else s, "seed": r["seed"],
-             "pair_collisions_per_second": r["pair_collisions_per_second"], "energy_drift": abs(r["energy_drift"]),
-             "max_overlap": r["max_overlap"], "maxwell_ks": r["maxwell_ks"], "sorts": r["sorts"]}
-            for ((name, f, s), _), r in zip(order, results)]
-    for row in rows:
-        row["value"] = "default" if row["value"] is None else row["value"]
-    table = summarize(rows, ("setting", "value"), ("pair_collisions_per_second", "energy_drift", "max_overlap",
-                                                    "maxwell_ks"))
-
-    def plot(ax, table):
-        for e in table:
-            ax.errorbar(e["pair_collisions_per_second"] / 1e6, e["maxwell_ks"],
-                        xerr=e["pair_collisions_per_second_std"] / 1e6, fmt="o", capsize=2)
-            ax.annotate(f"{e['setting']}={e['value']}", (e["pair_collisions_per_second"] / 1e6, e["maxwell_ks"]),
-                        fontsize=7)
-        ax.axhline(KS_NOISE / np.sqrt(n), color="k", ls="--", lw=0.8, label="KS noise floor")
-        ax.set_xlabel("M pair collisions / s")
-        ax.set_ylabel("KS distance from Maxwell")
-        ax.legend(fontsize=8)
-
-    caption = (f"Engine settings (cell size as a multiple of the disc diameter; events between re-basings, 0: "
-               f"never) against throughput, N = {n}, packing 0.3, timed over 20 collisions per disc, "
-               f"{sizes.seeds} seeds; the accuracy columns (energy drift, deepest overlap, Maxwell distance) "
-               f"must not move.")
-    return write_knob(out, "engine", rows, table, caption, {"n": n, "packing": 0.3}, sizes.seeds, plot), table
-
-
-KNOBS = {"gas-size": gas_size, "stop": stop, "tc": tc, "crater-n": crater_n, "recording": recording,
-         "engine": engine}
+KNOBS = {"gas-size": gas_size, "stop": stop, "tc": tc, "crater-n": crater_n, "recording": recording}
 
 
 def make_tradeoffs(out, quick=False, knobs=None, scheduler=None, workers=1, progress=None):
