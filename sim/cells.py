@@ -11,7 +11,6 @@ with its column and row beside it in event["cx"] and event["cy"].
 import numpy as np
 
 from .jit import inline_kernel, kernel, prefetch
-from .state import P_CELL_H, P_CELL_W, Q_NCX, Q_NCY
 
 
 def grid_shape(box, cell_size):
@@ -27,9 +26,9 @@ def grid_shape(box, cell_size):
 
 
 @inline_kernel
-def cell_insert(disc, event, head, ipar, i, cx, cy):
+def cell_insert(disc, event, head, params, i, cx, cy):
     """List disc i in cell (cx, cy)."""
-    c = cy * ipar[Q_NCX] + cx
+    c = cy * params[0].ncx + cx
     e = event[i]
     e.cell = c
     e.cx = cx
@@ -53,26 +52,26 @@ def cell_remove(disc, event, head, i):
 
 
 @kernel
-def cells_build(disc, event, head, fpar, ipar):
+def cells_build(disc, event, head, params):
     """List every disc in the cell of its current position."""
-    ncx = ipar[Q_NCX]
-    ncy = ipar[Q_NCY]
+    ncx = params[0].ncx
+    ncy = params[0].ncy
     head[:] = -1
     # Insert in reverse so each cell lists its discs in increasing index order.
     for i in range(disc.shape[0] - 1, -1, -1):
-        cx = min(max(int(disc[i].x / fpar[P_CELL_W]), 0), ncx - 1)
-        cy = min(max(int(disc[i].y / fpar[P_CELL_H]), 0), ncy - 1)
-        cell_insert(disc, event, head, ipar, i, cx, cy)
+        cx = min(max(int(disc[i].x / params[0].cell_width), 0), ncx - 1)
+        cy = min(max(int(disc[i].y / params[0].cell_height), 0), ncy - 1)
+        cell_insert(disc, event, head, params, i, cx, cy)
 
 
 @inline_kernel
-def cross_time(disc, event, fpar, ipar, i):
+def cross_time(disc, event, params, i):
     """Time at which disc i's centre leaves its cell, and through which side.
 
     Sides: 0 towards -x, 1 towards +x, 2 towards -y, 3 towards +y. Cells on the
     box boundary have no outer side (the wall turns the disc first).
     """
-    ncx = ipar[Q_NCX]
+    ncx = params[0].ncx
     d = disc[i]
     cx = event[i].cx
     cy = event[i].cy
@@ -81,17 +80,17 @@ def cross_time(disc, event, fpar, ipar, i):
     vx = d.vx
     vy = d.vy
     if vx > 0.0 and cx < ncx - 1:
-        best = ((cx + 1) * fpar[P_CELL_W] - d.x) / vx
+        best = ((cx + 1) * params[0].cell_width - d.x) / vx
         side = 1
     elif vx < 0.0 and cx > 0:
-        best = (cx * fpar[P_CELL_W] - d.x) / vx
-    if vy > 0.0 and cy < ipar[Q_NCY] - 1:
-        t = ((cy + 1) * fpar[P_CELL_H] - d.y) / vy
+        best = (cx * params[0].cell_width - d.x) / vx
+    if vy > 0.0 and cy < params[0].ncy - 1:
+        t = ((cy + 1) * params[0].cell_height - d.y) / vy
         if t < best:
             best = t
             side = 3
     elif vy < 0.0 and cy > 0:
-        t = (cy * fpar[P_CELL_H] - d.y) / vy
+        t = (cy * params[0].cell_height - d.y) / vy
         if t < best:
             best = t
             side = 2
@@ -100,10 +99,10 @@ def cross_time(disc, event, fpar, ipar, i):
 
 
 @inline_kernel
-def prefetch_cells(head, ipar, c):
+def prefetch_cells(head, params, c):
     """Prefetch the list heads of the 3 x 3 cells around cell c (three rows;
     a prefetch past either end of the table has no effect)."""
-    ncx = ipar[Q_NCX]
+    ncx = params[0].ncx
     for row in (c - ncx, c, c + ncx):
         prefetch(head, row - 1)
         prefetch(head, row + 1)

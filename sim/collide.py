@@ -8,7 +8,7 @@ import math
 
 from .jit import inline_kernel
 from .state import (
-    C_TC, K_KE, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, T_LAST, WALL_LEFT,
+    WALL_LEFT,
     WALL_RIGHT, WALL_TOP,
 )
 
@@ -24,22 +24,22 @@ def advance_disc(disc, i, now):
 
 
 @inline_kernel
-def restitution(body, fpar, counts, xi, now, i, j):
+def restitution(last_collision, params, counts, xi, now, i, j):
     """Restitution for a collision of i (and j >= 0) at `now` under the TC model."""
-    tc = fpar[P_TC]
+    tc = params[0].tc
     if tc > 0.0:
-        recent = now - body[i, T_LAST] < tc or (j >= 0 and now - body[j, T_LAST] < tc)
-        body[i, T_LAST] = now
+        recent = now - last_collision[i] < tc or (j >= 0 and now - last_collision[j] < tc)
+        last_collision[i] = now
         if j >= 0:
-            body[j, T_LAST] = now
+            last_collision[j] = now
         if recent and xi < 1.0:
-            counts[C_TC] += 1
+            counts[0].tc_elastic += 1
             return 1.0
     return xi
 
 
 @inline_kernel
-def collide_pair(disc, event, body, fpar, counts, clock, i, j, now):
+def collide_pair(disc, event, last_collision, params, counts, clock, i, j, now):
     """Apply the pair law to discs i and j, both at `now` and touching.
     Returns the contact point and the size of the normal impulse.
 
@@ -53,7 +53,7 @@ def collide_pair(disc, event, body, fpar, counts, clock, i, j, now):
     dy = b.y - a.y
     approach = dx * (b.vx - a.vx) + dy * (b.vy - a.vy)
     dist2 = dx * dx + dy * dy
-    xi = restitution(body, fpar, counts, fpar[P_XI], now, i, j)
+    xi = restitution(last_collision, params, counts, params[0].xi, now, i, j)
     mi = event[i].m
     mj = event[j].m
     f = (1.0 + xi) * approach / (dist2 * (mi + mj))
@@ -63,23 +63,23 @@ def collide_pair(disc, event, body, fpar, counts, clock, i, j, now):
     b.vx -= f * mi * dx
     b.vy -= f * mi * dy
     ke_after = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
-    clock[K_KE] += ke_after - ke_before
+    clock[0].kinetic_energy += ke_after - ke_before
     dist = math.sqrt(dist2)
     overlap = 1.0 - dist / (a.r + b.r)
-    if overlap > clock[K_OVERLAP]:
-        clock[K_OVERLAP] = overlap
+    if overlap > clock[0].overlap:
+        clock[0].overlap = overlap
     impulse = -f * mi * mj * dist  # >= 0: the pair was approaching
-    clock[K_VIRIAL] += impulse * dist
+    clock[0].virial += impulse * dist
     s = a.r / dist
     return a.x + s * dx, a.y + s * dy, impulse
 
 
 @inline_kernel
-def collide_wall(disc, event, body, fpar, counts, clock, i, wall, now):
+def collide_wall(disc, event, last_collision, params, counts, clock, i, wall, now):
     """Apply the study's wall law to disc i, at `now` and touching `wall`:
     the normal component is reversed and both are scaled by xi.
     Returns the contact point and the normal impulse given to the wall."""
-    xi = restitution(body, fpar, counts, fpar[P_XI_WALL], now, i, -1)
+    xi = restitution(last_collision, params, counts, params[0].xi_wall, now, i, -1)
     d = disc[i]
     m = event[i].m
     vx = d.vx
@@ -89,16 +89,16 @@ def collide_wall(disc, event, body, fpar, counts, clock, i, wall, now):
         impulse = (1.0 + xi) * m * abs(vx)
         vx = -xi * vx
         vy = xi * vy
-        px = 0.0 if wall == WALL_LEFT else fpar[P_LX]
+        px = 0.0 if wall == WALL_LEFT else params[0].lx
         py = d.y
     else:
         impulse = (1.0 + xi) * m * abs(vy)
         vx = xi * vx
         vy = -xi * vy
         px = d.x
-        py = fpar[P_LY] if wall == WALL_TOP else 0.0
+        py = params[0].ly if wall == WALL_TOP else 0.0
     d.vx = vx
     d.vy = vy
-    clock[K_KE] += 0.5 * m * (vx * vx + vy * vy) - ke_before
-    clock[K_WALL_IMPULSE] += impulse
+    clock[0].kinetic_energy += 0.5 * m * (vx * vx + vy * vy) - ke_before
+    clock[0].wall_impulse += impulse
     return px, py, impulse

@@ -14,9 +14,8 @@ from .jit import inline_kernel, kernel, prefetch, unowned
 from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
-    C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SINCE_SORT, C_STALE, C_WALL, C_WINDOW, EV_PAIR, EV_WALL, F_IMPULSE,
-    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, K_BASE, K_KE, K_NOW, K_WINDOW, LOG_PAIR, LOG_WALL, Q_LOOKAHEAD,
-    Q_SORT_INTERVAL,
+    EV_PAIR, EV_WALL, F_IMPULSE,
+    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
@@ -37,14 +36,14 @@ STALL_ADVANCE = 1e-12
 @kernel
 def initialize(st):
     """List discs in cells and predict every disc's first event (engine time 0)."""
-    cells_build(st.disc, st.event, st.head, st.fpar, st.ipar)
+    cells_build(st.disc, st.event, st.head, st.params)
     queue_build(st.tree_t, st.tree_i, st.tree_off, np.full(st.disc.shape[0], np.inf))
     for i in range(st.disc.shape[0]):
-        predict(st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.fpar, st.ipar, i, 0.0)
+        predict(st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0)
 
 
 @inline_kernel
-def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
+def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, i, now):
     """Disc i's centre leaves its cell: move it to the next cell and look for
     a wall (in the outer ring) and partners in the row or column of cells that
     just came into reach, earlier than its scheduled event."""
@@ -62,10 +61,10 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
     else:
         cy += 1
     cell_remove(disc, event, head, i)
-    cell_insert(disc, event, head, ipar, i, cx, cy)
+    cell_insert(disc, event, head, params, i, cx, cy)
     best = e.t
-    if on_ring(ipar, cx, cy):
-        t_wall, wall = wall_time(disc, fpar, i)
+    if on_ring(params, cx, cy):
+        t_wall, wall = wall_time(disc, params, i)
         if t_wall < best:
             best = t_wall
             e.kind = EV_WALL
@@ -79,13 +78,13 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
         x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
     else:
         x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
-    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, x0, x1, y0, y1, -1)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, -1)
     if j >= 0:
         best = now + dt
         e.kind = EV_PAIR
         e.partner = j
         e.count = disc[j].counter
-    t_cross, side = cross_time(disc, event, fpar, ipar, i)
+    t_cross, side = cross_time(disc, event, params, i)
     e.t = best
     e.t_cross = t_cross
     e.side = side
@@ -93,7 +92,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now):
 
 
 @inline_kernel
-def prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, k):
+def prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, k):
     """Prefetch what disc k's scheduled event will read: its partner (a wall
     id or -1 prefetches a line never read, harmlessly), the cells around it
     and its path in the tree. k's own records must be in cache or on their
@@ -102,7 +101,7 @@ def prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, k):
         return
     e = event[k]
     prefetch(disc, e.partner)
-    prefetch_cells(head, ipar, e.cell)
+    prefetch_cells(head, params, e.cell)
     prefetch_path(tree_t, tree_i, tree_off, k)
 
 
@@ -129,20 +128,20 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     # The state's arrays, taken out once: each read of a named tuple's field
     # costs a reference-count update in Numba. Counters live in locals (LLVM
     # keeps them in registers) and are written back on the way out.
-    disc, event, body, head = unowned(st.disc), unowned(st.event), unowned(st.body), unowned(st.head)
+    disc, event, last_collision, head = (unowned(st.disc), unowned(st.event), unowned(st.last_collision),
+                                         unowned(st.head))
     tree_t, tree_i, tree_off = unowned(st.tree_t), unowned(st.tree_i), unowned(st.tree_off)
-    fpar, ipar, counts, clock, ident = (unowned(st.fpar), unowned(st.ipar), unowned(st.counts), unowned(st.clock),
-                                        unowned(st.ident))
+    params, counts, clock, ident = unowned(st.params), unowned(st.counts), unowned(st.clock), unowned(st.ident)
     capacity = logf.shape[0]
-    interval = ipar[Q_SORT_INTERVAL]
-    n_pair = counts[C_PAIR]
-    n_wall = counts[C_WALL]
-    n_cross = counts[C_CROSS]
-    n_stale = counts[C_STALE]
-    since_sort = counts[C_SINCE_SORT]
-    logged = counts[C_LOGGED]
-    window = counts[C_WINDOW]
-    lookahead = ipar[Q_LOOKAHEAD]
+    interval = params[0].sort_interval
+    n_pair = counts[0].pair
+    n_wall = counts[0].wall
+    n_cross = counts[0].cross
+    n_stale = counts[0].stale
+    since_sort = counts[0].since_sort
+    logged = counts[0].logged
+    window = counts[0].window
+    lookahead = params[0].lookahead
     done = 0
     code = STOP_MAX_EVENTS
     while done < max_events:
@@ -154,7 +153,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             code = STOP_NO_EVENTS
             break
         if t > t_stop:
-            clock[K_NOW] = t_stop
+            clock[0].now = t_stop
             code = STOP_TIME
             break
         i = tree_i[0]
@@ -164,26 +163,26 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         after = runner_up(tree_t, tree_i, tree_off, lookahead)
         prefetch(disc, after)
         prefetch(event, after)
-        clock[K_NOW] = t
+        clock[0].now = t
         done += 1
         since_sort += 1
         window += 1
         if window >= STALL_WINDOW:
-            absolute = t + clock[K_BASE]
-            if absolute - clock[K_WINDOW] <= STALL_ADVANCE * abs(absolute):
+            absolute = t + clock[0].base
+            if absolute - clock[0].window_start <= STALL_ADVANCE * abs(absolute):
                 code = STOP_STALLED
                 break
-            clock[K_WINDOW] = absolute
+            clock[0].window_start = absolute
             window = 0
         e = event[i]
         # Whatever the event, disc i's leaf is updated and cells around it are
         # scanned (for a crossing, those of the next cell, mostly the same).
-        prefetch_cells(head, ipar, e.cell)
+        prefetch_cells(head, params, e.cell)
         prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:
             n_cross += 1
-            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
-            cross_cell(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, t)
+            prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
+            cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, i, t)
             continue
         j = e.partner
         advance_disc(disc, i, t)
@@ -193,51 +192,51 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             if disc[j].counter != e.count:
                 n_stale += 1
             else:
-                prefetch_cells(head, ipar, event[j].cell)
+                prefetch_cells(head, params, event[j].cell)
                 prefetch_path(tree_t, tree_i, tree_off, j)
                 advance_disc(disc, j, t)
-                contact = collide_pair(disc, event, body, fpar, counts, clock, i, j, t)
+                contact = collide_pair(disc, event, last_collision, params, counts, clock, i, j, t)
                 kind = LOG_PAIR
                 n_pair += 1
                 disc[i].counter += 1
                 disc[j].counter += 1
                 second = j
         elif e.kind == EV_WALL:
-            contact = collide_wall(disc, event, body, fpar, counts, clock, i, j, t)
+            contact = collide_wall(disc, event, last_collision, params, counts, clock, i, j, t)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1
         else:
             continue
-        prefetch_event(disc, event, head, tree_t, tree_i, tree_off, ipar, after)
+        prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
         # One call site for the one or two discs to predict: each inlined copy
         # of predict (and its neighbour scan) costs seconds of compile time.
         # The two of a pair exclude each other: they can only separate.
         k, exclude = i, second
         for _ in range(2 if second >= 0 else 1):
-            predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, k, t, exclude)
+            predict(disc, event, head, tree_t, tree_i, tree_off, params, k, t, exclude)
             k, exclude = second, i
         if kind == NOT_LOGGED:  # a stale event: nothing happened
             continue
         if capacity > 0:
             partner = ident[j] if kind == LOG_PAIR else j
-            log_event(logf, logi, logged, t + clock[K_BASE], kind, ident[i], partner, contact)
+            log_event(logf, logi, logged, t + clock[0].base, kind, ident[i], partner, contact)
             logged += 1
         if n_pair >= pair_target:
             code = STOP_COLLISIONS
             break
-        if clock[K_KE] <= ke_target:
+        if clock[0].kinetic_energy <= ke_target:
             code = STOP_ENERGY
             break
         if logged >= capacity > 0:
             code = STOP_LOG_FULL
             break
-    counts[C_EVENTS] += done
-    counts[C_PAIR] = n_pair
-    counts[C_WALL] = n_wall
-    counts[C_CROSS] = n_cross
-    counts[C_STALE] = n_stale
-    counts[C_SINCE_SORT] = since_sort
-    counts[C_LOGGED] = logged
-    counts[C_WINDOW] = window
+    counts[0].events += done
+    counts[0].pair = n_pair
+    counts[0].wall = n_wall
+    counts[0].cross = n_cross
+    counts[0].stale = n_stale
+    counts[0].since_sort = since_sort
+    counts[0].logged = logged
+    counts[0].window = window
     return code

@@ -10,7 +10,7 @@ import numpy as np
 from .cells import cross_time
 from .jit import inline_kernel, prefetch, unsigned
 from .queue import queue_update
-from .state import EV_NONE, EV_PAIR, EV_WALL, P_LX, P_LY, Q_NCX, Q_NCY, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
+from .state import EV_NONE, EV_PAIR, EV_WALL, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
 
 
 @inline_kernel
@@ -43,7 +43,7 @@ def pair_time(disc, i, j, now):
 
 
 @inline_kernel
-def wall_time(disc, fpar, i):
+def wall_time(disc, params, i):
     """Time at which disc i next reaches a wall, and which wall (-1 for none).
 
     The study's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
@@ -53,13 +53,13 @@ def wall_time(disc, fpar, i):
     best = np.inf
     wall = -1
     if d.vx > 0.0:
-        best = (fpar[P_LX] - d.r - d.x) / d.vx
+        best = (params[0].lx - d.r - d.x) / d.vx
         wall = WALL_RIGHT
     elif d.vx < 0.0:
         best = (d.r - d.x) / d.vx
         wall = WALL_LEFT
     if d.vy > 0.0:
-        t = (fpar[P_LY] - d.r - d.y) / d.vy
+        t = (params[0].ly - d.r - d.y) / d.vy
         if t < best:
             best = t
             wall = WALL_TOP
@@ -72,7 +72,7 @@ def wall_time(disc, fpar, i):
 
 
 @inline_kernel
-def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
+def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     """The earliest pair event of disc i with the discs in cells [cx0, cx1] x
     [cy0, cy1], if it comes less than `limit` after `now`: (time from now, partner),
     partner -1 if none, never `exclude`. Reads only: callers write the result once.
@@ -80,8 +80,8 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
     Right after a pair collides each excludes the other: in exact arithmetic the
     pair can only separate, and a touching pair whose normal approach is below
     round-off would otherwise collide again at the same instant, for ever."""
-    ncx = ipar[Q_NCX]
-    ncy = ipar[Q_NCY]
+    ncx = params[0].ncx
+    ncy = params[0].ncy
     best = limit
     partner = -1
     # Ask for each cell's first disc before scanning: walking the lists would
@@ -104,15 +104,15 @@ def nearest_pair(disc, head, ipar, i, now, limit, cx0, cx1, cy0, cy1, exclude):
 
 
 @inline_kernel
-def on_ring(ipar, cx, cy):
+def on_ring(params, cx, cy):
     """Whether cell (cx, cy) touches a wall. A centre reaches x = r only inside
     the first cell (cells are wider than any radius), so discs elsewhere meet
     a cell boundary before any wall and need no wall prediction."""
-    return cx == 0 or cy == 0 or cx == ipar[Q_NCX] - 1 or cy == ipar[Q_NCY] - 1
+    return cx == 0 or cy == 0 or cx == params[0].ncx - 1 or cy == params[0].ncy - 1
 
 
 @inline_kernel
-def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now, exclude=-1):
+def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude=-1):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it (not with `exclude`), and the moment it leaves its cell. Disc i
     must be at `now`."""
@@ -121,17 +121,17 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, fpar, ipar, i, now, exc
     best = np.inf
     kind = EV_NONE
     partner = -1
-    if on_ring(ipar, cx, cy):
-        best, partner = wall_time(disc, fpar, i)
+    if on_ring(params, cx, cy):
+        best, partner = wall_time(disc, params, i)
         kind = EV_WALL if partner >= 0 else EV_NONE
-    dt, j = nearest_pair(disc, head, ipar, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude)
     e = event[i]
     if j >= 0:
         best = now + dt
         kind = EV_PAIR
         partner = j
         e.count = disc[j].counter
-    t_cross, side = cross_time(disc, event, fpar, ipar, i)
+    t_cross, side = cross_time(disc, event, params, i)
     e.t = best
     e.t_cross = t_cross
     e.kind = kind

@@ -16,7 +16,7 @@ import numpy as np
 from .collide import advance_disc
 from .jit import kernel
 from .queue import queue_build
-from .state import C_SINCE_SORT, C_SORTS, EV_PAIR, K_BASE, K_NOW, PAIR, T_LAST
+from .state import EV_PAIR, PAIR
 
 WORDS = PAIR.itemsize // 8  # a disc's and its event's records, as 8-byte words
 # The words are read through the disc view, which must start each block.
@@ -24,17 +24,17 @@ assert PAIR.fields["disc"][1] == 0
 
 
 @kernel
-def _rebase(disc, event, body, now):
+def _rebase(disc, event, last_collision, now):
     for i in range(disc.shape[0]):
         advance_disc(disc, i, now)
         disc[i].t = 0.0
-        body[i, T_LAST] -= now
+        last_collision[i] -= now
         event[i].t -= now
         event[i].t_cross -= now
 
 
 @kernel
-def _renumber(disc, event, words, body, ident, head):
+def _renumber(disc, event, words, last_collision, ident, head):
     """Reorder discs by cell (stably), relink the cell lists and return each
     disc's event time for the queue."""
     n = disc.shape[0]
@@ -50,19 +50,17 @@ def _renumber(disc, event, words, body, ident, head):
         start[c] += 1
     # Scalar loops rather than row slices and copy(): those cost seconds of
     # compile time, these nothing at run time.
-    old_words, old_body, old_ident = np.empty_like(words), np.empty_like(body), np.empty_like(ident)
+    old_words, old_last, old_ident = np.empty_like(words), np.empty_like(last_collision), np.empty_like(ident)
     for i in range(n):
         for w in range(words.shape[1]):
             old_words[i, w] = words[i, w]
-        for w in range(body.shape[1]):
-            old_body[i, w] = body[i, w]
+        old_last[i] = last_collision[i]
         old_ident[i] = ident[i]
     for i in range(n):
         k = new_index[i]
         for w in range(words.shape[1]):
             words[k, w] = old_words[i, w]
-        for w in range(body.shape[1]):
-            body[k, w] = old_body[i, w]
+        last_collision[k] = old_last[i]
         ident[k] = old_ident[i]
     for c in range(head.shape[0]):
         head[c] = -1
@@ -81,12 +79,12 @@ def _renumber(disc, event, words, body, ident, head):
 
 
 def rebase_and_sort(st):
-    now = st.clock[K_NOW]
-    _rebase(st.disc, st.event, st.body, now)
-    st.clock[K_BASE] += now
-    st.clock[K_NOW] = 0.0
+    now = st.clock[0]["now"]
+    _rebase(st.disc, st.event, st.last_collision, now)
+    st.clock[0]["base"] += now
+    st.clock[0]["now"] = 0.0
     words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
-    keys = _renumber(st.disc, st.event, words, st.body, st.ident, st.head)
+    keys = _renumber(st.disc, st.event, words, st.last_collision, st.ident, st.head)
     queue_build(st.tree_t, st.tree_i, st.tree_off, keys)
-    st.counts[C_SINCE_SORT] = 0
-    st.counts[C_SORTS] += 1
+    st.counts[0]["since_sort"] = 0
+    st.counts[0]["sorts"] += 1

@@ -18,12 +18,7 @@ from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import (
-    C_CROSS, C_EVENTS, C_LOGGED, C_PAIR, C_SORTS, C_STALE, C_TC, C_WALL, F_IMPULSE, F_PX, F_PY, F_TIME, G_I,
-    G_J, G_KIND, K_BASE, K_KE, K_NOW, K_OVERLAP, K_VIRIAL, K_WALL_IMPULSE, LOG_PAIR, LOG_WALL, P_CELL_H,
-    P_CELL_W, P_LX, P_LY, P_TC, P_XI, P_XI_WALL, Q_LOOKAHEAD, Q_NCX, Q_NCY, Q_SORT_INTERVAL, T_LAST, allocate,
-    empty_log, nbytes,
-)
+from .state import F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, allocate, empty_log, nbytes
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -264,11 +259,9 @@ class Simulation:
         st.disc["vx"], st.disc["vy"] = velocities.T
         st.disc["r"] = radii
         st.event["m"] = masses
-        st.body[:, T_LAST] = -np.inf
-        st.fpar[[P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H]] = (
-            lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy)
-        st.ipar[[Q_NCX, Q_NCY, Q_SORT_INTERVAL, Q_LOOKAHEAD]] = (ncx, ncy, sort_interval, lookahead)
-        st.clock[K_KE] = kinetic_energies(velocities, masses).sum()
+        st.last_collision[:] = -np.inf
+        st.params[0] = (lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy, ncx, ncy, sort_interval, lookahead)  # as in PARAMS
+        st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum()
         engine.initialize(st)
         self._st = st
         self._n = n
@@ -282,7 +275,7 @@ class Simulation:
             values = np.array(values)
             values.flags.writeable = False
             self._constants[name] = values
-        self.initial_kinetic_energy = float(st.clock[K_KE])
+        self.initial_kinetic_energy = float(st.clock[0]["kinetic_energy"])
         self.stop_reason = None
 
     # ---- reading the state, in the caller's disc order ----
@@ -310,13 +303,13 @@ class Simulation:
 
     @property
     def time(self):
-        return float(self._st.clock[K_BASE] + self._st.clock[K_NOW])
+        return float(self._st.clock[0]["base"] + self._st.clock[0]["now"])
 
     @property
     def positions(self):
         """Positions at `time` (a copy)."""
         d = self._st.disc
-        lag = self._st.clock[K_NOW] - d["t"]
+        lag = self._st.clock[0]["now"] - d["t"]
         return self._external(np.column_stack([d["x"] + d["vx"] * lag, d["y"] + d["vy"] * lag]))
 
     @property
@@ -344,33 +337,33 @@ class Simulation:
     @property
     def events(self):
         """All events processed: collisions, cell crossings and stale predictions."""
-        return int(self._st.counts[C_EVENTS])
+        return int(self._st.counts[0]["events"])
 
     @property
     def pair_collisions(self):
-        return int(self._st.counts[C_PAIR])
+        return int(self._st.counts[0]["pair"])
 
     @property
     def wall_collisions(self):
-        return int(self._st.counts[C_WALL])
+        return int(self._st.counts[0]["wall"])
 
     @property
     def cell_crossings(self):
-        return int(self._st.counts[C_CROSS])
+        return int(self._st.counts[0]["cross"])
 
     @property
     def stale_events(self):
-        return int(self._st.counts[C_STALE])
+        return int(self._st.counts[0]["stale"])
 
     @property
     def tc_elastic(self):
         """Collisions made elastic by the TC model."""
-        return int(self._st.counts[C_TC])
+        return int(self._st.counts[0]["tc_elastic"])
 
     @property
     def sorts(self):
         """Times the clock was re-based and discs renumbered in cell order."""
-        return int(self._st.counts[C_SORTS])
+        return int(self._st.counts[0]["sorts"])
 
     @property
     def collisions_per_disc(self):
@@ -379,19 +372,19 @@ class Simulation:
     @property
     def wall_impulse(self):
         """Total normal momentum given to the walls."""
-        return float(self._st.clock[K_WALL_IMPULSE])
+        return float(self._st.clock[0]["wall_impulse"])
 
     @property
     def virial(self):
         """Sum over pair collisions of r_ij . dp_i (r_ij = x_i - x_j, dp_i the
         momentum change of i): the collisional part of the pressure."""
-        return float(self._st.clock[K_VIRIAL])
+        return float(self._st.clock[0]["virial"])
 
     @property
     def max_overlap(self):
         """Largest overlap of a colliding pair at its collision, as a fraction of
         its contact distance (0 if no pair ever came closer than contact)."""
-        return float(self._st.clock[K_OVERLAP])
+        return float(self._st.clock[0]["overlap"])
 
     @property
     def memory_bytes(self):
@@ -442,15 +435,15 @@ class Simulation:
         st = self._st
         done = 0
         while True:
-            t_stop = np.inf if until_time is None else until_time - st.clock[K_BASE]
+            t_stop = np.inf if until_time is None else until_time - st.clock[0]["base"]
             chunk = CHUNK_EVENTS if max_events is None else min(CHUNK_EVENTS, max_events - done)
-            before = st.counts[C_EVENTS]
+            before = st.counts[0]["events"]
             code = engine.advance(st, *log, t_stop, pair_target, ke_target, chunk)
-            done += int(st.counts[C_EVENTS] - before)
-            if st.counts[C_LOGGED]:
-                k = int(st.counts[C_LOGGED])
+            done += int(st.counts[0]["events"] - before)
+            if st.counts[0]["logged"]:
+                k = int(st.counts[0]["logged"])
                 logged.append(Events.from_log(log[0][:k], log[1][:k]))
-                st.counts[C_LOGGED] = 0
+                st.counts[0]["logged"] = 0
                 if keep is not None and sum(len(e.t) for e in logged) >= keep:
                     log = empty_log(0)
             if progress is not None:

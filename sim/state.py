@@ -55,32 +55,39 @@ def _within(dtype, offset, itemsize):
 DISC_IN_PAIR = _within(DISC, PAIR.fields["disc"][1], PAIR.itemsize)
 EVENT_IN_PAIR = _within(EVENT, PAIR.fields["event"][1], PAIR.itemsize)
 
-# Columns of State.body: what only the TC model reads.
-T_LAST = 0
-
 # What a disc's scheduled event (event["kind"]) is; a cell crossing is kept apart.
 EV_NONE, EV_PAIR, EV_WALL = 0, 1, 2
 
 # Walls, as stored in event["partner"] for wall events: x = 0, x = Lx, y = 0, y = Ly.
 WALL_LEFT, WALL_RIGHT, WALL_BOTTOM, WALL_TOP = 0, 1, 2, 3
 
-# Slots of State.counts (int64).
-C_EVENTS, C_PAIR, C_WALL, C_CROSS, C_STALE, C_TC, C_SINCE_SORT, C_SORTS, C_LOGGED, C_WINDOW = range(10)
-N_COUNTS = 10
-
-# Slots of State.clock (float64). Times inside the engine are measured from
-# `base`; absolute time is base + now. Re-basing keeps `now` small.
-# K_OVERLAP: the largest overlap seen at a pair collision, relative to the contact distance.
-# K_WINDOW: absolute time when the current window of STALL_WINDOW events began.
-K_NOW, K_BASE, K_KE, K_WALL_IMPULSE, K_VIRIAL, K_OVERLAP, K_WINDOW = range(7)
-N_CLOCK = 7
-
-# Slots of State.fpar (float64) and State.ipar (int64): fixed run parameters.
-P_LX, P_LY, P_XI, P_XI_WALL, P_TC, P_CELL_W, P_CELL_H = range(7)
-N_FPAR = 7
-# Q_LOOKAHEAD: tree levels searched for the next event to prefetch (0: none).
-Q_NCX, Q_NCY, Q_SORT_INTERVAL, Q_LOOKAHEAD = range(4)
-N_IPAR = 4
+# One record each (arrays of length 1, read as params[0].xi in the kernels):
+# the run's fixed parameters, its counters, and its clock with the sums that
+# run along with it (energy, impulses).
+PARAMS = np.dtype([
+    ("lx", "f8"), ("ly", "f8"),  # the box's sides
+    ("xi", "f8"), ("xi_wall", "f8"),  # restitution of pair and wall collisions
+    ("tc", "f8"),  # the TC model's contact duration (0: off)
+    ("cell_width", "f8"), ("cell_height", "f8"),
+    ("ncx", "i8"), ("ncy", "i8"),  # cells along x and y
+    ("sort_interval", "i8"),  # events between re-basings (0: never)
+    ("lookahead", "i8"),  # tree levels searched for the next event to prefetch (0: none)
+])
+COUNTS = np.dtype([(name, "i8") for name in (
+    "events", "pair", "wall", "cross", "stale",
+    "tc_elastic",  # collisions the TC model made elastic
+    "since_sort", "sorts",  # events since the last re-basing, and re-basings
+    "logged",  # rows of the event log filled
+    "window",  # events in the current window of the stall check
+)])
+# Times inside the engine are measured from `base`; absolute time is base + now.
+# Re-basing keeps `now` small.
+CLOCK = np.dtype([
+    ("now", "f8"), ("base", "f8"),
+    ("kinetic_energy", "f8"), ("wall_impulse", "f8"), ("virial", "f8"),
+    ("overlap", "f8"),  # the largest overlap seen at a pair collision, over the contact distance
+    ("window_start", "f8"),  # absolute time when the current window of the stall check began
+])
 
 # Event kinds in the event log handed to recorders.
 LOG_PAIR, LOG_WALL = 0, 1
@@ -90,21 +97,20 @@ State = namedtuple(
     [
         "disc",     # (N,) DISC records
         "event",    # (N,) EVENT records
-        "body",     # (N, 1) float64: time of the last collision (TC model)
+        "last_collision",  # (N,) float64: time of each disc's last collision (what only the TC model reads)
         "head",     # (ncells,) int32: first disc in each cell, -1 if empty (int32: more cells per cache line)
         "tree_t",   # float64: tournament tree of event times (sim.queue)
         "tree_i",   # int64: disc that wins each node of the tree
         "tree_off", # int64: where each level of the tree starts, root first
         "ident",    # (N,) int64: the caller's index of each disc (discs are kept in cell order)
-        "fpar",     # (N_FPAR,) float64
-        "ipar",     # (N_IPAR,) int64
-        "counts",   # (N_COUNTS,) int64
-        "clock",    # (N_CLOCK,) float64
+        "params",   # (1,) PARAMS
+        "counts",   # (1,) COUNTS
+        "clock",    # (1,) CLOCK
     ],
 )
 
 # The event log handed to recorders: one row per collision, in time order,
-# filled up to State.counts[C_LOGGED].
+# filled up to State.counts[0].logged.
 # logf columns: absolute time, contact point x, y, size of the normal impulse.
 # logi columns: LOG_PAIR or LOG_WALL, caller's index of disc i, of partner j (or the wall id).
 F_TIME, F_PX, F_PY, F_IMPULSE = range(4)
@@ -161,16 +167,15 @@ def allocate(n, ncells):
     return State(
         disc=disc,
         event=event,
-        body=records(n, np.dtype(np.float64)).reshape(n, 1),
+        last_collision=records(n, np.dtype(np.float64)),
         head=head,
         tree_t=tree_t,
         tree_i=records(tree_size, np.dtype(np.int64)),
         tree_off=tree_off,
         ident=np.arange(n, dtype=np.int64),
-        fpar=np.zeros(N_FPAR),
-        ipar=np.zeros(N_IPAR, np.int64),
-        counts=np.zeros(N_COUNTS, np.int64),
-        clock=np.zeros(N_CLOCK),
+        params=np.zeros(1, PARAMS),
+        counts=np.zeros(1, COUNTS),
+        clock=np.zeros(1, CLOCK),
     )
 
 

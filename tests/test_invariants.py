@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 import sim
 from sim.queue import queue_build, runner_up, tree_levels
 from sim.simulation import LOOKAHEAD_FROM, LOOKAHEAD_LEVELS
-from sim.state import EV_PAIR, K_NOW, P_CELL_H, P_CELL_W, Q_LOOKAHEAD, Q_NCX, Q_NCY
+from sim.state import EV_PAIR
 
 from .helpers import gas
 
@@ -154,8 +154,8 @@ def test_runner_up_in_the_top_levels_is_the_best_outside_the_roots_bottom_subtre
 
 
 def test_default_lookahead_starts_at_the_threshold():
-    assert gas(LOOKAHEAD_FROM, 0.0005, seed=1)._st.ipar[Q_LOOKAHEAD] == LOOKAHEAD_LEVELS
-    assert gas(LOOKAHEAD_FROM - 1, 0.0005, seed=1)._st.ipar[Q_LOOKAHEAD] == 0
+    assert gas(LOOKAHEAD_FROM, 0.0005, seed=1)._st.params[0]["lookahead"] == LOOKAHEAD_LEVELS
+    assert gas(LOOKAHEAD_FROM - 1, 0.0005, seed=1)._st.params[0]["lookahead"] == 0
 
 
 def test_cell_lists_and_labels_stay_consistent_through_crossings_and_re_basing():
@@ -163,7 +163,7 @@ def test_cell_lists_and_labels_stay_consistent_through_crossings_and_re_basing()
     s.run(collisions_per_disc=15)
     assert s.sorts >= 10
     st = s._st
-    ncx, ncy = st.ipar[Q_NCX], st.ipar[Q_NCY]
+    ncx, ncy = st.params[0]["ncx"], st.params[0]["ncy"]
     event, disc = st.event, st.disc
     assert np.array_equal(event["cell"], event["cy"] * ncx + event["cx"])
     assert (event["cx"] >= 0).all() and (event["cx"] < ncx).all()
@@ -178,9 +178,9 @@ def test_cell_lists_and_labels_stay_consistent_through_crossings_and_re_basing()
             j = disc["next"][j]
     assert (seen == 1).all()
     # ...and that cell holds its centre (up to round-off at a boundary).
-    width, height = st.fpar[P_CELL_W], st.fpar[P_CELL_H]
-    x = disc["x"] + disc["vx"] * (st.clock[K_NOW] - disc["t"])
-    y = disc["y"] + disc["vy"] * (st.clock[K_NOW] - disc["t"])
+    width, height = st.params[0]["cell_width"], st.params[0]["cell_height"]
+    x = disc["x"] + disc["vx"] * (st.clock[0]["now"] - disc["t"])
+    y = disc["y"] + disc["vy"] * (st.clock[0]["now"] - disc["t"])
     slack = 1e-9
     assert (x >= event["cx"] * width - slack).all() and (x <= (event["cx"] + 1) * width + slack).all()
     assert (y >= event["cy"] * height - slack).all() and (y <= (event["cy"] + 1) * height + slack).all()

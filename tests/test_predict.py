@@ -13,7 +13,7 @@ import pytest
 
 from sim.cells import cross_time
 from sim.predict import pair_time
-from sim.state import P_CELL_H, P_CELL_W, Q_NCX, Q_NCY, allocate
+from sim.state import allocate
 
 R = 0.25  # radius of most discs below: a power of two, so contact distances are exact
 
@@ -168,13 +168,13 @@ CELL = 0.25  # cells of a 4 x 4 grid over the unit box; a power of two, so bound
 
 
 def grid_with_one_disc(x, y, vx, vy, cx, cy, t=0.0):
-    """disc, event, fpar, ipar for one disc labelled with cell (cx, cy) of a 4 x 4 grid."""
+    """disc, event, params for one disc labelled with cell (cx, cy) of a 4 x 4 grid."""
     st = allocate(1, 16)
-    st.fpar[P_CELL_W] = st.fpar[P_CELL_H] = CELL
-    st.ipar[Q_NCX] = st.ipar[Q_NCY] = 4
+    st.params[0]["cell_width"] = st.params[0]["cell_height"] = CELL
+    st.params[0]["ncx"] = st.params[0]["ncy"] = 4
     st.disc["x"][0], st.disc["y"][0], st.disc["vx"][0], st.disc["vy"][0], st.disc["t"][0] = x, y, vx, vy, t
     st.event["cx"][0], st.event["cy"][0] = cx, cy
-    return st.disc, st.event, st.fpar, st.ipar
+    return st.disc, st.event, st.params
 
 
 SIDE_LEFT, SIDE_RIGHT, SIDE_DOWN, SIDE_UP = 0, 1, 2, 3
