@@ -7,6 +7,9 @@ to lose the start, then timed over `--measure` collisions per disc.
 
     python benchmarks/engine.py                 # the full table (minutes)
     python benchmarks/engine.py --n 50000 --eta 0.3
+
+Absolute rates on these machines change 2-4x from one day to the next: the
+standing against other codes is measured side by side, in one run (docs/engine.md).
 """
 
 import argparse
@@ -17,12 +20,7 @@ import numpy as np
 import sim
 from gases import packed_gas
 
-ANCHOR = {  # best C code on this machine (measured on this kind of machine), M pair collisions/s
-    4096: (0.21, 0.38, 0.98, 1.74, 2.93),
-    50_000: (0.42, 0.68, 1.17, 1.13, 1.74),
-    262_144: (0.04, 0.10, 0.36, 0.66, 1.06),
-    1_048_576: (0.03, 0.08, 0.24, 0.38, 0.55),
-}
+SIZES = (4096, 50_000, 262_144, 1_048_576)
 ETAS = (0.04, 0.1, 0.3, 0.5, 0.7)
 
 
@@ -69,7 +67,7 @@ def warm_compile():
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, nargs="*", default=list(ANCHOR), help="numbers of discs")
+    ap.add_argument("--n", type=int, nargs="*", default=list(SIZES), help="numbers of discs")
     ap.add_argument("--eta", type=float, nargs="*", default=list(ETAS), help="packing fractions")
     ap.add_argument("--warmup", type=float, default=2.0, help="collisions per disc before timing")
     ap.add_argument("--measure", type=float, default=5.0, help="collisions per disc timed")
@@ -95,14 +93,12 @@ def main():
             setup, wall, pairs = problem_one()
             if k == 0 or wall < best["problem one"][1]:
                 best["problem one"] = setup, wall, pairs
-    print("| N | eta | M pair coll./s | best C (anchors) | events/pair | crossings/pair | stale/pair | bytes/disc |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| N | eta | M pair coll./s | events/pair | crossings/pair | stale/pair | bytes/disc |")
+    print("|---|---|---|---|---|---|---|")
     for n in args.n:
         for eta in args.eta:
             m = best[n, eta]
-            anchor = ANCHOR.get(n)
-            ref = f"{anchor[ETAS.index(eta)]:.2f}" if anchor and eta in ETAS else "-"
-            print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {ref} | {m['events_per_pair']:.2f} | "
+            print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {m['events_per_pair']:.2f} | "
                   f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} |",
                   flush=True)
     if not args.no_problem_one:
