@@ -20,14 +20,21 @@ import numpy as np
 import sim
 from gases import packed_gas
 
-SIZES = (4096, 50_000, 262_144, 1_048_576)
+SIZES = (4096, 50_000, 262_144, 1_048_576, 4_194_304, 16_777_216)
+# From this many discs on, one stretch of one collision per disc is timed (a
+# stretch of 5 would take minutes at 16 M): the rate varies little there.
+LARGE = 4_000_000
 ETAS = (0.04, 0.1, 0.3, 0.5, 0.7)
 
 
 def measure(n, eta, warmup=2.0, per_disc=5.0, seed=0, repeat=1, **engine):
     """Throughput over `per_disc` collisions per disc; the best of `repeat`
     consecutive stretches (this machine is shared: the best is the least disturbed)."""
+    t = time.perf_counter()
     s = packed_gas(n, eta, seed, **engine)
+    setup = time.perf_counter() - t
+    if n >= LARGE:
+        per_disc, repeat = min(per_disc, 1.0), 1
     s.run(collisions_per_disc=warmup)
     pairs0, events0, cross0, stale0 = s.pair_collisions, s.events, s.cell_crossings, s.stale_events
     wall = np.inf
@@ -38,7 +45,7 @@ def measure(n, eta, warmup=2.0, per_disc=5.0, seed=0, repeat=1, **engine):
     pairs = s.pair_collisions - pairs0
     rate = round(per_disc * n / 2) / wall
     return {
-        "n": n, "eta": eta, "rate": rate, "wall": wall,
+        "n": n, "eta": eta, "rate": rate, "wall": wall, "setup": setup,
         "events_per_pair": (s.events - events0) / pairs,
         "crossings_per_pair": (s.cell_crossings - cross0) / pairs,
         "stale_per_pair": (s.stale_events - stale0) / pairs,
@@ -93,13 +100,14 @@ def main():
             setup, wall, pairs = problem_one()
             if k == 0 or wall < best["problem one"][1]:
                 best["problem one"] = setup, wall, pairs
-    print("| N | eta | M pair coll./s | events/pair | crossings/pair | stale/pair | bytes/disc |")
-    print("|---|---|---|---|---|---|---|")
+    print("| N | eta | M pair coll./s | events/pair | crossings/pair | stale/pair | bytes/disc | setup s |")
+    print("|---|---|---|---|---|---|---|---|")
     for n in args.n:
         for eta in args.eta:
             m = best[n, eta]
             print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {m['events_per_pair']:.2f} | "
-                  f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} |",
+                  f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} | "
+                  f"{m['setup']:.1f} |",
                   flush=True)
     if not args.no_problem_one:
         setup, wall, pairs = best["problem one"]

@@ -25,6 +25,31 @@ def grid_shape(box, cell_size):
     return ncx, ncy
 
 
+@kernel
+def sort_by_label(labels, count):
+    """Indices 0..n-1 ordered by their label (0..count-1), stably: a counting
+    sort. Returns the order and where each label's run starts in it (count + 1
+    entries, the last n)."""
+    start = np.zeros(count + 1, np.int64)
+    for i in range(labels.shape[0]):
+        start[labels[i] + 1] += 1
+    for c in range(count):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(labels.shape[0], np.int64)
+    for i in range(labels.shape[0]):
+        order[fill[labels[i]]] = i
+        fill[labels[i]] += 1
+    return order, start
+
+
+def cell_labels(x, y, cell_width, cell_height, ncx, ncy):
+    """Each centre's cell, cy * ncx + cx, as cells_build computes it."""
+    cx = np.minimum((x / cell_width).astype(np.int64), ncx - 1)
+    cy = np.minimum((y / cell_height).astype(np.int64), ncy - 1)
+    return np.maximum(cy, 0) * ncx + np.maximum(cx, 0)
+
+
 @inline_kernel
 def cell_insert(disc, event, head, params, i, cx, cy):
     """List disc i in cell (cx, cy)."""

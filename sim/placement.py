@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from .cells import sort_by_label
 from .jit import kernel
 
 # Random sequential addition of equal discs jams near this packing fraction
@@ -163,38 +164,39 @@ def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
 
 @kernel
 def _overlaps(positions, radii, cell, ncx, ncy, limit, tolerance):
-    """Up to `limit` overlapping pairs (i < j), found through a grid."""
+    """Up to `limit` overlapping pairs (i < j), found through a grid.
+
+    The discs are first copied in cell order, so that each cell's neighbours
+    are read from consecutive memory: placed at random, a million discs or
+    more would otherwise cost a cache miss per neighbour."""
     n = positions.shape[0]
-    head = np.full(ncx * ncy, -1, np.int64)
-    nxt = np.full(n, -1, np.int64)
-    where = np.empty(n, np.int64)
+    labels = np.empty(n, np.int64)
     for i in range(n):
         cx = min(max(int(positions[i, 0] / cell), 0), ncx - 1)
         cy = min(max(int(positions[i, 1] / cell), 0), ncy - 1)
-        c = cy * ncx + cx
-        where[i] = c
-        nxt[i] = head[c]
-        head[c] = i
+        labels[i] = cy * ncx + cx
+    order, start = sort_by_label(labels, ncx * ncy)
+    xs, ys, rs = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        i = order[k]
+        xs[k], ys[k], rs[k] = positions[i, 0], positions[i, 1], radii[i]
     found = np.empty((limit, 2), np.int64)
-    k = 0
-    for i in range(n):
-        cx = where[i] % ncx
-        cy = where[i] // ncx
-        for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                j = head[gy * ncx + gx]
-                while j >= 0:
-                    if j > i:
-                        dx = positions[j, 0] - positions[i, 0]
-                        dy = positions[j, 1] - positions[i, 1]
-                        contact = radii[i] + radii[j]
-                        if math.sqrt(dx * dx + dy * dy) < contact * (1.0 - tolerance):
-                            if k < limit:
-                                found[k, 0] = i
-                                found[k, 1] = j
-                            k += 1
-                    j = nxt[j]
-    return found[: min(k, limit)], k
+    count = 0
+    for cy in range(ncy):
+        for cx in range(ncx):
+            for a in range(start[cy * ncx + cx], start[cy * ncx + cx + 1]):
+                for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                    for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                        for b in range(max(start[gy * ncx + gx], a + 1), start[gy * ncx + gx + 1]):
+                            dx = xs[b] - xs[a]
+                            dy = ys[b] - ys[a]
+                            contact = rs[a] + rs[b]
+                            if math.sqrt(dx * dx + dy * dy) < contact * (1.0 - tolerance):
+                                if count < limit:
+                                    found[count, 0] = min(order[a], order[b])
+                                    found[count, 1] = max(order[a], order[b])
+                                count += 1
+    return found[: min(count, limit)], count
 
 
 def overlapping_pairs(positions, radii, box, limit=10, tolerance=1e-10):

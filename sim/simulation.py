@@ -13,7 +13,7 @@ from enum import Enum
 import numpy as np
 
 from . import engine
-from .cells import grid_shape
+from .cells import cell_labels, grid_shape, sort_by_label
 from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
@@ -255,10 +255,15 @@ class Simulation:
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         st = allocate(n, ncx * ncy)
-        st.disc["x"], st.disc["y"] = positions.T
-        st.disc["vx"], st.disc["vy"] = velocities.T
-        st.disc["r"] = radii
-        st.event["m"] = masses
+        # The engine keeps its discs in cell order (re-basing renumbers them so): they start in it, else
+        # the first predictions and events would read neighbours all over memory (placement is random).
+        order, _ = sort_by_label(cell_labels(positions[:, 0], positions[:, 1], lx / ncx, ly / ncy, ncx, ncy),
+                                 ncx * ncy)
+        st.ident[:] = order
+        st.disc["x"], st.disc["y"] = positions[order].T
+        st.disc["vx"], st.disc["vy"] = velocities[order].T
+        st.disc["r"] = radii[order]
+        st.event["m"] = masses[order]
         st.last_collision[:] = -np.inf
         st.params[0] = (lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy, ncx, ncy, sort_interval, lookahead)  # as in PARAMS
         st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum()

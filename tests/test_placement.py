@@ -58,3 +58,30 @@ def test_lattice_positions_reach_dense_packings(fraction):
 def test_lattice_positions_refuse_impossible_packings():
     with pytest.raises(ValueError, match="do not fit"):
         sim.lattice_positions(3000, np.sqrt(0.95 / (3000 * np.pi)))
+
+
+def test_the_overlap_check_finds_every_overlapping_pair_and_only_those():
+    rng = np.random.default_rng(5)
+    n = 3000
+    pos, radii = rng.random((n, 2)), rng.uniform(0.002, 0.01, n)
+    d = np.hypot(*(pos[:, None, :] - pos[None, :, :]).transpose(2, 0, 1))
+    i, j = np.nonzero(np.triu(d < radii[:, None] + radii[None, :], 1))  # all pairs, the plain way
+    found, count = sim.overlapping_pairs(pos, radii, (1.0, 1.0), limit=10 * n, tolerance=0.0)
+    assert count == len(i) > 100
+    assert set(map(tuple, found.tolist())) == set(zip(i.tolist(), j.tolist()))  # each once, as (i < j)
+
+
+def test_discs_start_in_cell_order_and_are_read_back_in_the_callers():
+    from sim.cells import sort_by_label
+
+    labels = np.array([3, 0, 2, 0, 3, 1, 0])
+    order, start = sort_by_label(labels, 4)
+    assert order.tolist() == [1, 3, 6, 5, 2, 0, 4] and start.tolist() == [0, 3, 4, 5, 7]  # stable
+    n, radius = 2000, 0.005
+    pos = sim.random_positions(n, radius, seed=3)
+    vel = np.random.default_rng(4).normal(size=(n, 2))
+    s = sim.Simulation(pos, vel, radius, np.linspace(1, 2, n))
+    cells = s._st.event["cell"]
+    assert (np.diff(cells) >= 0).all() and not (s._st.ident == np.arange(n)).all()
+    assert np.array_equal(s.positions, pos) and np.array_equal(s.velocities, vel)
+    assert np.array_equal(s._st.event["m"], np.linspace(1, 2, n)[s._st.ident])
