@@ -23,8 +23,8 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from . import options
 from .options import given, keyword
 from .scenes import SCENES
-from .scenes.base import QUALITIES
-from .scenes.parameters import RECORDING, RUN
+from .scenes.base import PICTURE_NAMES, QUALITIES
+from .scenes.parameters import RUN
 
 app = typer.Typer(no_args_is_help=True, add_completion=False)
 console = Console(stderr=True)
@@ -396,7 +396,7 @@ def scan_options():
     """The crater's parameters a scan can hold fixed: all but the seed (the scan's own) and the picture."""
     crater = SCENES["crater"]
     return [options.option(p.but(help=p.help + "; a scan in xi: 0.3 where not given") if p.name == "until" else p)
-            for p in crater.PARAMETERS if p.name != "seed" and p.group != RECORDING]
+            for p in crater.PARAMETERS if p.name != "seed" and p.name not in PICTURE_NAMES]
 
 
 def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **crater):

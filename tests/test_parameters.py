@@ -95,3 +95,12 @@ def test_the_packing_limit_is_the_engines():
     assert checks.RANDOM_PACKING == sim.placement.RSA_LIMIT
     with pytest.raises(ParameterError, match="packing must be above 0 and at most 0.54, got 0.55"):
         CraterScene(packing=0.55)
+
+
+def test_a_crater_scan_takes_every_crater_parameter_but_the_seed_and_the_picture():
+    from gasviz.scenes.base import PICTURE_NAMES
+
+    text = " ".join(runner.invoke(app, ["scan", "crater", "--help"], env={"COLUMNS": "400"}).output.split())
+    for parameter in CraterScene.PARAMETERS:
+        held = parameter.name != "seed" and parameter.name not in PICTURE_NAMES
+        assert (f"{parameter.flag} " in text) == held, parameter.name
