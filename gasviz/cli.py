@@ -27,7 +27,7 @@ from .scenes.base import PICTURE_NAMES, QUALITIES
 from .scenes.parameters import RUN
 
 app = typer.Typer(no_args_is_help=True, add_completion=False)
-console = Console(stderr=True)
+console = Console(stderr=True, soft_wrap=True)  # an error is one line, however narrow the terminal
 
 
 def show_version(value):
@@ -296,7 +296,8 @@ def report_run(result, prefix):
                                                           "undefined (the light discs are at rest)"))
     if "collapse" in result:
         c = result["collapse"]
-        tc = "--tc" if result["scene"] in ("crater", "dissipation", "mixture") else "the TC model"
+        declares_tc = any(p.name == "tc" for p in SCENES[result["scene"]].PARAMETERS)
+        tc = "--tc" if declares_tc else "the TC model"
         console.print(f"[yellow]Warning:[/yellow] inelastic collapse at t = {c['simulated_time']:.4g} "
                       f"({escape(c['sign'])}): a cluster colliding ever faster at almost one instant; what comes "
                       f"after is not physics. Give {tc} a contact time (e.g. 1e-5) to run through it.")
@@ -401,13 +402,16 @@ def scan_options():
 
 def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **crater):
     """Crater size, depth and area against one projectile parameter, mean and spread over seeds."""
-    from .study.scan import PARAMETERS, scan_crater, write_scan
+    from .scenes.checks import ParameterError
+    from .study.scan import PARAMETERS, check_scan, scan_crater, write_scan
 
     if vary not in PARAMETERS:
         fail(f"--vary must be one of {', '.join(PARAMETERS)}, got {vary!r}")
     crater = given(ctx, crater)
-    if PARAMETERS[vary] in crater:
-        fail(f"--{PARAMETERS[vary].replace('_', '-')} cannot be given with --vary {vary}: --values sets it")
+    try:
+        check_scan(vary, values, seeds, crater)  # before the output directory is made
+    except ParameterError as error:
+        fail(error.spelled(options.spelling(SCENES["crater"].PARAMETERS)))
 
     def job(progress):
         rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress,

@@ -50,6 +50,7 @@ from .files import OutputError, Partial, check_target, free_bytes
 from .layout import LEGEND_DEPTH, blueprint
 from .pipeline import Pipeline
 from .resources import QUEUED_BYTES
+from .scenes.parameters import declared
 
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
@@ -71,14 +72,14 @@ VIEWER_PORT = 9876  # rerun's default
 LATEST_TIME = 9.2e9
 
 
-COUNTS = ("n", "seed", "box_every")  # the whole numbers among the properties
-
-
-def counted(key, value):
-    """A property's value with one type per name: rerun keeps the first type a
-    name is logged with in a process (fps = 200 after fps = 200.0 is refused)."""
+def counted(parameters, key, value):
+    """A property's value with one type per name, as its declaration among
+    `parameters` says (a whole number for a count, else a float): rerun keeps
+    the first type a name is logged with in a process (fps = 200 after fps =
+    200.0 is refused)."""
     if isinstance(value, (int, float, np.number)) and not isinstance(value, bool):
-        return int(value) if key in COUNTS else float(value)
+        parameter = declared(parameters, key)
+        return int(value) if parameter is not None and parameter.kind == "count" else float(value)
     return value
 
 
@@ -284,7 +285,8 @@ class Recorder:
         scene, rec = self.scene, self.rec
         parameters = scene.parameters()
         rec.send_recording_name(" · ".join([scene.name, f"seed {parameters['seed']}", scene.quality]))
-        rec.send_property("scene", rr.AnyValues(name=scene.name, **{k: counted(k, v) for k, v in parameters.items()}))
+        rec.send_property("scene", rr.AnyValues(name=scene.name, **{k: counted(scene.PARAMETERS, k, v)
+                                                                       for k, v in parameters.items()}))
         run = {"command": " ".join(sys.argv), "quality": scene.quality, **self.about,
                "disc_colors": self.drawing["color"],
                "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",

@@ -161,7 +161,7 @@ def test_a_measure_that_does_not_vary_has_no_r2():
 
 def test_a_bad_scan_value_fails_before_any_run_and_names_it(tmp_path):
     result = runner.invoke(app, ["scan", "crater", "--vary", "speed", "--values", "2,-5", "--out", str(tmp_path)])
-    assert result.exit_code == 2 and "speed = -5" in result.output and "--speed must be" in result.output
+    assert result.exit_code == 2 and "--values -5: --speed must be" in result.output
     result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "5,5", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "repeat" in result.output
     result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--mass-ratio", "3", "--values", "5"])

@@ -101,7 +101,9 @@ class Scene:
     def preset_help(cls):
         """What each quality preset sets, and what it was measured to cost."""
         def told(quality):
-            values = ", ".join(f"{name} {value:g}" for name, value in cls.PRESETS[quality].items()) or "the defaults"
+            flags = {p.name: p.flag for p in cls.PARAMETERS}
+            values = ", ".join(f"{flags[name]} {value:g}" for name, value in cls.PRESETS[quality].items()) or \
+                "the defaults"
             return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
 
         return "; ".join(told(quality) for quality in QUALITIES) + ". Parameters given win over it"
@@ -130,10 +132,6 @@ class Scene:
     def expected_duration(self):
         """Simulated time the run is expected to take (an estimate, for sizes)."""
         raise NotImplementedError
-
-    def expected_frames(self):
-        return sum((part.stop["collisions_per_disc"] / part.frame_collisions if part.frame_collisions
-                    else part.fps * part.expected_duration()) + 1 for _, part in self.parts())
 
     def track(self, frame, run):
         """Follow what the summary needs from every frame (recorded or not) in `run`'s state."""
@@ -356,8 +354,10 @@ def assemble(scene, built, summaries, wall, setup, recording, date):
     """The scene's summary from its parts' (those that ran); `date` is when it started."""
     about = {"gasviz": gasviz.__version__, "date": date, "units": UNITS, "quality": scene.quality}
     if len(built) == 1 and summaries:
+        # One simulation: its summary is the scene's, with the scene's own name and parameters.
         summary = summaries[built[0][0]]
-        summary.update(wall_time=wall, setup_time=setup, recording_time=recording,
+        summary.update(scene=scene.name, parameters=scene.parameters(), wall_time=wall, setup_time=setup,
+                       recording_time=recording,
                        pair_collisions_per_second=summary["pair_collisions"] / max(wall - setup - recording, 1e-12))
         return {**about, **summary}
     return {**about, "scene": scene.name, "parameters": scene.parameters(), "wall_time": wall, "setup_time": setup,

@@ -232,6 +232,7 @@ class CoolingMixture(MixtureScene):
     Maxwellian: its histograms are drawn beside the law at each species' own
     temperature, as a guide to how far it is from it)."""
 
+    name = "dissipation"
     PARAMETERS = MixtureScene.PARAMETERS + (XI, TC)
     plots = {"temperature": "temperature ratio, heavy over light"}
     series = {"temperature/heavy_over_light": "T heavy / T light"}

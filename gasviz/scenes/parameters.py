@@ -65,8 +65,7 @@ class Parameter:
             return tuple(self._number(v) for v in value)
         if self.kind == "count":
             if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not self.low <= value <= self.high:
-                raise ParameterError(f"{{{self.name}}} must be a whole number from {self.low:g} to {self.high:g}, "
-                                     f"got {value!r}", self.name)
+                raise ParameterError(f"{{{self.name}}} must be {self.range()}, got {value!r}", self.name)
             return int(value)
         if self.kind == "choice":
             if value not in self.choices:

@@ -28,12 +28,11 @@ COLUMNS = ("seed", "finished", *MEASURES, "pair_collisions", "tc_elastic", "even
 FINISHED = ("energy_fraction", "time")  # the crater's own stop rules; a stalled run measured nothing
 
 
-def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
-    """One crater run per (value, seed); `crater` holds the other CraterScene
-    parameters. Every run's scene is checked before any runs, so a bad value
-    fails at once and says which. Returns the rows (dicts with COLUMNS) in
-    (value, seed) order, and every parameter the runs shared (the scene's
-    defaults included)."""
+def check_scan(vary, values, seeds, crater):
+    """The scan's parameters checked, every value's scene among them, before
+    anything runs: a bad value fails at once and says which. Returns the
+    CraterScene parameter scanned, the values and the fixed parameters (with a
+    scan in xi's stop time)."""
     if vary not in PARAMETERS:
         raise ValueError(f"cannot scan {vary!r}: choose one of {', '.join(PARAMETERS)}")
     values = list(values)
@@ -41,17 +40,29 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
         raise ValueError("give at least one value to scan")
     repeated = sorted({v for v in values if values.count(v) > 1})
     if repeated:
-        raise ValueError(f"values repeat: {repeated} (each value already runs every seed)")
+        raise ParameterError(f"{{values}}: {', '.join(f'{v:g}' for v in repeated)} repeated (each value already "
+                             f"runs every seed)", "values")
     if seeds < 1:
         raise ValueError(f"seeds must be at least 1, got {seeds}")
-    if vary == "xi" and crater.get("until") is None:
-        crater["until"] = XI_SCAN_UNTIL
     name = PARAMETERS[vary]
+    if name in crater:
+        raise ParameterError(f"{{{name}}} cannot be given with a scan in {vary}: {{values}} sets it", name, "values")
+    if vary == "xi" and crater.get("until") is None:
+        crater = {**crater, "until": XI_SCAN_UNTIL}
     for value in values:
         try:
             CraterScene(**{**crater, name: value})
         except ParameterError as error:
-            raise ParameterError(f"{vary} = {value:g}: {error.template}", *error.names) from None
+            raise ParameterError(f"{{values}} {value:g}: {error.template}", "values", *error.names) from None
+    return name, values, crater
+
+
+def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
+    """One crater run per (value, seed); `crater` holds the other CraterScene
+    parameters (checked first, see check_scan). Returns the rows (dicts with
+    COLUMNS, after the scanned quantity's) in (value, seed) order, and every
+    parameter the runs shared (the scene's defaults included)."""
+    name, values, crater = check_scan(vary, values, seeds, crater)
     tasks = [{**crater, name: value, "seed": seed} for value in values for seed in range(seeds)]
     results = run_all(runs.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
     rows = [{vary: task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
