@@ -104,3 +104,9 @@ def test_a_crater_scan_takes_every_crater_parameter_but_the_seed_and_the_picture
     for parameter in CraterScene.PARAMETERS:
         held = parameter.name != "seed" and parameter.name not in PICTURE_NAMES
         assert (f"{parameter.flag} " in text) == held, parameter.name
+
+
+def test_a_dissipation_of_one_xi_reports_itself_as_the_command_ran_it(tmp_path):
+    data = summary_of(tmp_path, "dissipation", "--xi", "0.8", "--n", "300", "--collisions-per-disc", "2",
+                      "--no-save")
+    assert data["scene"] == "dissipation" and data["parameters"]["xis"] == [0.8] and "xi" not in data["parameters"]
