@@ -26,10 +26,20 @@ def main():
         app()
     except KeyboardInterrupt:
         interrupted(received)
-    except SystemExit:
+    except SystemExit as done:
         if received:  # typer turns an interrupt it meets into a silent exit
             interrupted(received)
+        if abandoned_recordings():
+            exit_now(done.code if isinstance(done.code, int) else 1)
         raise
+
+
+def abandoned_recordings():
+    """Whether a recording's file writer died (a full disk) and its stream was
+    left open: Python's teardown would drop it, and rerun would wait for the
+    dead writer for ever, so the process must end without one."""
+    record = sys.modules.get("gasviz.record")
+    return record is not None and bool(record.ABANDONED)
 
 
 def interrupted(received):

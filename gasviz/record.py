@@ -254,7 +254,7 @@ class Recorder:
             if dead is not None:
                 # Disconnecting the stream, collecting it, or rerun's own shutdown when Python exits
                 # would wait for the dead writer for ever (every other stream is flushed as it ends).
-                ABANDONED.append(self.rec)
+                ABANDONED.append(self.rec)  # the command then ends without Python's teardown (gasviz.main)
                 rr.unregister_shutdown()
             self.rec = None
         if self.partial is None:
