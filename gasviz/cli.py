@@ -24,7 +24,7 @@ from . import options
 from .options import given, keyword
 from .scenes import SCENES
 from .scenes.base import PICTURE_NAMES, QUALITIES
-from .scenes.parameters import RUN
+from .scenes.parameters import RUN, spelling
 
 app = typer.Typer(no_args_is_help=True, add_completion=False)
 console = Console(stderr=True, soft_wrap=True)  # an error is one line, however narrow the terminal
@@ -66,6 +66,11 @@ def port_number(value):
 
 def has_display():
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def fail_on(error, scene_class):
+    """A ParameterError as one line, naming the parameters as `scene_class`'s options."""
+    fail(error.spelled(spelling(scene_class.PARAMETERS)))
 
 
 def fail(message):
@@ -129,7 +134,7 @@ def prepare_and_run(scene_class, quality, given, save, no_save, summary, spawn, 
     try:
         scene = scene_class(quality=quality, **given)
     except ParameterError as error:
-        fail(error.spelled(options.spelling(scene_class.PARAMETERS)))
+        fail_on(error, scene_class)
     path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
@@ -337,7 +342,7 @@ def run_ensemble(label, out, job):
         with bar:
             return job(lambda done, total: bar.update(task, completed=done, total=total))
     except ParameterError as error:
-        fail(error.spelled(options.spelling(SCENES["crater"].PARAMETERS)))
+        fail_on(error, SCENES["crater"])
     except (ValueError, OSError, RuntimeError) as error:  # RuntimeError: Dask asked for but not installed
         fail(str(error))
 
@@ -403,15 +408,13 @@ def scan_options():
 def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **crater):
     """Crater size, depth and area against one projectile parameter, mean and spread over seeds."""
     from .scenes.checks import ParameterError
-    from .study.scan import PARAMETERS, check_scan, scan_crater, write_scan
+    from .study.scan import check_scan, scan_crater, write_scan
 
-    if vary not in PARAMETERS:
-        fail(f"--vary must be one of {', '.join(PARAMETERS)}, got {vary!r}")
     crater = given(ctx, crater)
     try:
         check_scan(vary, values, seeds, crater)  # before the output directory is made
     except ParameterError as error:
-        fail(error.spelled(options.spelling(SCENES["crater"].PARAMETERS)))
+        fail_on(error, SCENES["crater"])
 
     def job(progress):
         rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress,

@@ -74,8 +74,3 @@ def given(ctx, values):
     # By name: typer 0.29 carries its own copy of click's ParameterSource.
     return {name: plain(value) for name, value in values.items() if ctx.get_parameter_source(name).name != "DEFAULT"}
 
-
-def spelling(parameters):
-    """name -> its command-line option, for the names of a ParameterError."""
-    flags = {p.name: p.flag for p in parameters}
-    return lambda name: flags.get(name, "--" + name.replace("_", "-"))

@@ -106,9 +106,9 @@ def launch_viewer(port=VIEWER_PORT, timeout=20.0):
     return f"rerun+http://127.0.0.1:{port}/proxy"
 
 
-def recording_id(scene, drawing):
+def recording_id(scene):
     """The same scene, parameters and drawing options give the same recording id."""
-    key = json.dumps({"scene": scene.name, **scene.parameters(), **drawing}, sort_keys=True)
+    key = json.dumps({"scene": scene.name, **scene.parameters(), **scene.drawing()}, sort_keys=True)
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
@@ -195,8 +195,7 @@ class Recorder:
 
     def open(self):
         scene = self.scene
-        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, {**self.drawing,
-                                                                                  "box_every": self.every}))
+        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene))
         # One set of sinks: save() and spawn() each replace the sinks before them.
         sinks = [rr.FileSink(str(self.partial.path))] if self.partial is not None else []
         if self.spawn:

@@ -3,6 +3,7 @@ stop rule, hand each frame to a recorder, and sum up the run."""
 
 import dataclasses
 import datetime
+import math
 import time
 
 import numpy as np
@@ -11,7 +12,7 @@ import gasviz
 
 from ..picture import COLORINGS
 from .checks import MOST_DISCS, ParameterError
-from .parameters import RECORDING, RUN, Parameter, resolve
+from .parameters import RECORDING, RUN, Parameter, resolve, spelling
 
 # The engine (Numba) is imported where it is used: the command line reads the
 # scenes' declarations to build its options, and --help should not wait for it.
@@ -28,7 +29,7 @@ QUALITIES = ("draft", "standard", "precise")
 # Parameters every scene has; each scene gives its own defaults.
 N = Parameter("n", 2000, "number of discs", kind="count", low=2, high=MOST_DISCS)
 SEED = Parameter("seed", 0, "random seed: the same seed and parameters give the same run and recording",
-                 kind="count", high=2**63 - 1, group=RUN)
+                 kind="count", high=math.inf, group=RUN)
 FPS = Parameter("fps", None, "frames per unit of simulated time", unit="1 / time", group=RECORDING)
 BOX_EVERY = Parameter("box_every", 1, "record the discs, fields and speed histograms every K-th frame, the "
                       "energies and other scalars every frame", unit="frames", kind="count", low=1, group=RECORDING)
@@ -100,9 +101,10 @@ class Scene:
     @classmethod
     def preset_help(cls):
         """What each quality preset sets, and what it was measured to cost."""
+        flag = spelling(cls.PARAMETERS)
+
         def told(quality):
-            flags = {p.name: p.flag for p in cls.PARAMETERS}
-            values = ", ".join(f"{flags[name]} {value:g}" for name, value in cls.PRESETS[quality].items()) or \
+            values = ", ".join(f"{flag(name)} {value:g}" for name, value in cls.PRESETS[quality].items()) or \
                 "the defaults"
             return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
 

@@ -88,13 +88,19 @@ class Parameter:
         if self.kind in ("number", "numbers"):
             return span(self.low, self.high, self.low_included, self.high_included)
         if self.kind == "count":
-            return f"a whole number from {self.low:g}" + (f" to {self.high:g}" if self.high < 2**31 - 1 else " up")
+            return f"a whole number from {self.low:g}" + (f" to {int(self.high):,}" if self.high < math.inf else " up")
         return ""
 
     def described(self):
         """The help text with the unit and the range: what --help shows."""
         extra = "; ".join(part for part in (self.unit, self.range()) if part)
         return f"{self.help} [{extra}]" if extra else self.help
+
+
+def spelling(parameters):
+    """name -> its command-line option (a name no parameter has: --name-with-dashes)."""
+    flags = {p.name: p.flag for p in parameters}
+    return lambda name: flags.get(name, "--" + name.replace("_", "-"))
 
 
 def declared(parameters, name):

@@ -34,16 +34,16 @@ def check_scan(vary, values, seeds, crater):
     CraterScene parameter scanned, the values and the fixed parameters (with a
     scan in xi's stop time)."""
     if vary not in PARAMETERS:
-        raise ValueError(f"cannot scan {vary!r}: choose one of {', '.join(PARAMETERS)}")
+        raise ParameterError(f"{{vary}} must be one of {', '.join(PARAMETERS)}, got {vary!r}", "vary")
     values = list(values)
     if not values:
-        raise ValueError("give at least one value to scan")
+        raise ParameterError("give at least one value to scan with {values}", "values")
     repeated = sorted({v for v in values if values.count(v) > 1})
     if repeated:
         raise ParameterError(f"{{values}}: {', '.join(f'{v:g}' for v in repeated)} repeated (each value already "
                              f"runs every seed)", "values")
     if seeds < 1:
-        raise ValueError(f"seeds must be at least 1, got {seeds}")
+        raise ParameterError(f"{{seeds}} must be at least 1, got {seeds}", "seeds")
     name = PARAMETERS[vary]
     if name in crater:
         raise ParameterError(f"{{{name}}} cannot be given with a scan in {vary}: {{values}} sets it", name, "values")
