@@ -3,6 +3,7 @@
 The engine (numpy, Numba) and rerun are imported by the commands that use
 them, not here: `gasviz --help` and a bad option answer at once."""
 
+import dataclasses
 import inspect
 import json
 import os
@@ -92,16 +93,33 @@ def progress_of(scene):
             f"{left:.0%} of the energy left")
 
 
+FINAL_STATE_HELP = ("save the simulation's state at the end (or where Ctrl-C stops it) to this .npz file, to "
+                    "continue later: sim.Simulation.load, or initial_state in a scene file (gasviz run). Runs side "
+                    "by side get one file each, named after the run")
+
+
+@dataclasses.dataclass(frozen=True)
+class Outputs:
+    """What a scene command writes, as its options say."""
+
+    save: Optional[Path] = None
+    no_save: bool = False
+    summary: Optional[Path] = None
+    final_state: Optional[Path] = None
+    spawn: bool = False
+
+
 def scene_command(scene):
     """The command that runs `scene`: an option for each of its parameters, and the output's."""
-    def command(ctx, save, no_save, summary, spawn, quality, **values):
-        run(scene, quality.value, given(ctx, values), save, no_save, summary, spawn)
+    def command(ctx, save, no_save, summary, final_state, spawn, quality, **values):
+        run(scene, quality.value, given(ctx, values), Outputs(save, no_save, summary, final_state, spawn))
 
     output = [
         keyword("save", Optional[Path], None, "where to write the recording (.rrd); default "
                 "recordings/<scene>-seed<seed>.rrd", OUTPUT),
         keyword("no_save", bool, False, "do not write a recording (the run is faster)", OUTPUT, "--no-save"),
         keyword("summary", Optional[Path], None, "write the run's summary as JSON to this file", OUTPUT),
+        keyword("final_state", Optional[Path], None, FINAL_STATE_HELP, OUTPUT),
         keyword("spawn", bool, False, "also show the run live in the rerun viewer (needs a display; without one, "
                 "see gasviz view --web)", OUTPUT, "--spawn"),
         keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN)]
@@ -109,7 +127,7 @@ def scene_command(scene):
                            inspect.getdoc(scene).split("\n")[0])
 
 
-def run(scene, quality, given, save, no_save, summary, spawn):
+def run(scene, quality, given, outputs):
     """Build `scene` from the options `given` on the command line, the quality
     preset filling in the others, check that it can run and that its files can
     be written, run it, record it, report it. Nothing is written before the run
@@ -118,24 +136,26 @@ def run(scene, quality, given, save, no_save, summary, spawn):
 
     with signals_interrupt() as received:
         try:
-            prepare_and_run(scene, quality, given, save, no_save, summary, spawn, received)
+            prepare_and_run(scene, quality, given, outputs, received)
         except KeyboardInterrupt:  # an interrupt the run itself did not catch: it had not begun
             console.print(f"Interrupted ({received.name}) before the run started; nothing was written.")
             exit_now(received.exit_code)
 
 
-def prepare_and_run(scene_class, quality, given, save, no_save, summary, spawn, received):
+def prepare_and_run(scene_class, quality, given, outputs, received):
     os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
     from .files import OutputError, check_target, free_bytes, write_text
     from .resources import memory_available, memory_needed, recording_size
     from .scenes import RunInterrupted, run_scene
+    from .scenes.base import state_paths
     from .scenes.checks import ParameterError
 
     try:
         scene = scene_class(quality=quality, **given)
     except ParameterError as error:
         fail_on(error, scene_class)
-    path = None if no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
+    save, summary, spawn = outputs.save, outputs.summary, outputs.spawn
+    path = None if outputs.no_save else (save or RECORDINGS / f"{scene.name}-seed{scene.seed}.rrd")
     if spawn and not has_display():
         console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
                       + (f"; saving to {path}, then see it in a browser with `gasviz view {path} --web`." if path
@@ -151,6 +171,9 @@ def prepare_and_run(scene_class, quality, given, save, no_save, summary, spawn, 
     try:
         if summary is not None:
             check_target(summary, "--summary")
+        if outputs.final_state is not None:
+            for target in state_paths(scene, outputs.final_state).values():
+                check_target(target, "--final-state")
         if recording:
             from .record import Recorder  # rerun (a quarter of a second) loads only when something is recorded
 
@@ -173,7 +196,7 @@ def prepare_and_run(scene_class, quality, given, save, no_save, summary, spawn, 
     fraction, goal = progress_of(scene)
     with progress_line(f"{scene.name} to {goal}") as show:
         try:
-            result = run_scene(scene, recorder, progress=lambda s: show(fraction(s)))
+            result = run_scene(scene, recorder, progress=lambda s: show(fraction(s)), final_state=outputs.final_state)
             stopped = None
         except RunInterrupted as interrupt:
             result, stopped = interrupt.summary, received
@@ -281,6 +304,9 @@ def report(result):
         if r["frames_beyond_timeline"]:
             console.print(f"[yellow]Warning:[/yellow] the last {r['frames_beyond_timeline']} frames came after "
                           f"t = 9.2e9, where a recording's timeline ends: they are not in it")
+    if "final_state" in result:
+        console.print(f"final state: {', '.join(result['final_state'].values())} (continue from it with "
+                      f"initial_state in a scene file, or sim.Simulation.load)")
 
 
 def report_run(result, prefix):

@@ -24,19 +24,27 @@ assert PAIR.fields["disc"][1] == 0
 
 
 @kernel
-def _rebase(disc, event, last_collision, now):
+def _rebase(disc, event, last_collision, clock):
+    """Bring every disc to the clock's time and restart the clock there; the
+    clock moves in the same kernel, so that no interrupt (a Python signal
+    handler runs between kernels) can leave discs and clock apart."""
+    now = clock[0].now
     for i in range(disc.shape[0]):
         advance_disc(disc, i, now)
         disc[i].t = 0.0
         last_collision[i] -= now
         event[i].t -= now
         event[i].t_cross -= now
+    clock[0].base += now
+    clock[0].now = 0.0
 
 
 @kernel
-def _renumber(disc, event, words, last_collision, ident, head):
-    """Reorder discs by cell (stably), relink the cell lists and return each
-    disc's event time for the queue."""
+def _renumber(disc, event, words, last_collision, ident, head, tree_t, tree_i, tree_off, counts):
+    """Reorder discs by cell (stably), relink the cell lists, rebuild the
+    event tree and count the re-basing done: one kernel, so that an interrupt
+    comes before or after it. (One between the two kernels leaves the
+    re-basing due: done again, it shifts nothing and renumbers the same.)"""
     n = disc.shape[0]
     start = np.zeros(head.shape[0] + 1, np.int64)
     for i in range(n):
@@ -75,16 +83,13 @@ def _renumber(disc, event, words, last_collision, ident, head):
         if k == 0 or event[k - 1].cell != c:
             head[c] = k
         keys[k] = min(e.t, e.t_cross)
-    return keys
+    queue_build(tree_t, tree_i, tree_off, keys)
+    counts[0].since_sort = 0
+    counts[0].sorts += 1
 
 
 def rebase_and_sort(st):
-    now = st.clock[0]["now"]
-    _rebase(st.disc, st.event, st.last_collision, now)
-    st.clock[0]["base"] += now
-    st.clock[0]["now"] = 0.0
+    _rebase(st.disc, st.event, st.last_collision, st.clock)
     words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
-    keys = _renumber(st.disc, st.event, words, st.last_collision, st.ident, st.head)
-    queue_build(st.tree_t, st.tree_i, st.tree_off, keys)
-    st.counts[0]["since_sort"] = 0
-    st.counts[0]["sorts"] += 1
+    _renumber(st.disc, st.event, words, st.last_collision, st.ident, st.head, st.tree_t, st.tree_i, st.tree_off,
+              st.counts)

@@ -12,7 +12,7 @@ from enum import Enum
 
 import numpy as np
 
-from . import engine
+from . import engine, saving
 from .cells import cell_labels, grid_shape, sort_by_label
 from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
@@ -268,11 +268,16 @@ class Simulation:
         st.params[0] = (lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy, ncx, ncy, sort_interval, lookahead)  # as in PARAMS
         st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum()
         engine.initialize(st)
+        self._adopt(st, radii, masses, species, float(st.clock[0]["kinetic_energy"]))
+
+    def _adopt(self, st, radii, masses, species, initial_kinetic_energy, stop_reason=None):
+        """Take on the engine's state `st`, with the per-disc constants in the caller's order."""
+        params = st.params[0]
         self._st = st
-        self._n = n
-        self._box = (lx, ly)
-        self._restitution = (xi, xi_wall)
-        self._tc = tc
+        self._n = len(st.disc)
+        self._box = (float(params["lx"]), float(params["ly"]))
+        self._restitution = (float(params["xi"]), float(params["xi_wall"]))
+        self._tc = float(params["tc"])
         # Per-disc constants in the caller's order, read-only: the engine never
         # changes them, so they are kept rather than gathered back at every read.
         self._constants = {}
@@ -280,8 +285,29 @@ class Simulation:
             values = np.array(values)
             values.flags.writeable = False
             self._constants[name] = values
-        self.initial_kinetic_energy = float(st.clock[0]["kinetic_energy"])
-        self.stop_reason = None
+        self.initial_kinetic_energy = initial_kinetic_energy
+        self.stop_reason = stop_reason
+
+    # ---- saving and loading ----
+    def save(self, path):
+        """Write the whole state to one .npz file (whole or not at all): the
+        engine's records, from which `load` continues bit for bit, and in the
+        caller's order positions and velocities now, radii, masses, species,
+        box, restitutions, tc, time, counters and engine settings (see
+        sim.saving)."""
+        saving.save(self, path)
+
+    @classmethod
+    def load(cls, path):
+        """The simulation saved in `path`, continuing exactly as the saved one
+        would have. A file of another format version, truncated, or whose
+        arrays disagree is refused with a ValueError saying why."""
+        arrays = saving.read(path)
+        simulation = cls.__new__(cls)
+        reason = str(arrays["stop_reason"])
+        simulation._adopt(saving.restore(arrays), arrays["radii"], arrays["masses"], arrays["species"],
+                          float(arrays["initial_kinetic_energy"]), StopReason(reason) if reason else None)
+        return simulation
 
     # ---- reading the state, in the caller's disc order ----
     def _external(self, values):

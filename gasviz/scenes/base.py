@@ -5,6 +5,7 @@ import dataclasses
 import datetime
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -294,7 +295,32 @@ def interrupt(error):
         isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt))
 
 
-def run_scene(scene, recorder=None, progress=None, observer=None):
+def state_paths(scene, path):
+    """Where each part's final state goes: `path` for a scene of one simulation,
+    else `path` with the part's name added (final-xi_0.9.npz)."""
+    path = Path(path)
+    prefixes = [prefix for prefix, _ in scene.parts()]
+    if len(prefixes) == 1:
+        return {prefixes[0]: path}
+    return {prefix: path.with_name(f"{path.stem}-{prefix.strip('/')}{path.suffix or '.npz'}") for prefix in prefixes}
+
+
+def save_states(built, paths):
+    """Save each built part's simulation where `paths` says; returns {part: path}."""
+    from ..files import OutputError
+
+    saved = {}
+    for prefix, _, run in built:
+        try:
+            Path(paths[prefix]).parent.mkdir(parents=True, exist_ok=True)
+            run.simulation.save(paths[prefix])
+        except OSError as error:
+            raise OutputError(f"--final-state {paths[prefix]}: {error.strerror or error}") from None
+        saved[prefix.rstrip("/")] = str(paths[prefix])
+    return saved
+
+
+def run_scene(scene, recorder=None, progress=None, observer=None, final_state=None):
     """Run `scene` to its stop rule; log every frame to `recorder` (or nothing),
     hand each to `observer(frame, run, prefix)` (on this thread, as the run
     goes) and return the summary (a JSON-ready dict). A scene made of parts (one
@@ -302,7 +328,9 @@ def run_scene(scene, recorder=None, progress=None, observer=None):
     one recording, each under its own entity subtree, and its summary holds
     each part's under "runs". On an interrupt the recording keeps the run so
     far and RunInterrupted carries its summary; on an error it is removed.
-    The engine's kernels are loaded first, untimed."""
+    With `final_state` (a path) each simulation's state is saved at the end,
+    or where an interrupt stopped it, for `sim.Simulation.load` to continue
+    (`state_paths` says where). The engine's kernels are loaded first, untimed."""
     import sim
 
     sim.load_kernels()
@@ -344,12 +372,17 @@ def run_scene(scene, recorder=None, progress=None, observer=None):
             where = {"part": None, "simulated_time": None, "frames": 0}
         summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recording, date)
         summary["interrupted"] = where
+        if final_state is not None:
+            summary["final_state"] = save_states(built, state_paths(scene, final_state))
         raise RunInterrupted(summary) from None
     if recorder is not None:
         t = time.perf_counter()
         recorder.end()
         recording += time.perf_counter() - t
-    return assemble(scene, built, summaries, time.perf_counter() - start, setup, recording, date)
+    summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recording, date)
+    if final_state is not None:
+        summary["final_state"] = save_states(built, state_paths(scene, final_state))
+    return summary
 
 
 def assemble(scene, built, summaries, wall, setup, recording, date):
