@@ -85,3 +85,13 @@ def crater_depth(start, radius, lowest):
     """How far below the bed's surface (the top of its highest disc at the
     start) the lowest point `lowest` reached; 0 if it stayed above."""
     return float(max(0.0, start[:, 1].max() + radius - lowest))
+
+
+def mean_squared_displacement(path, most_lag=None):
+    """Mean squared displacement of a path sampled at equal steps ((T, 2)
+    positions): for each lag k from 0 to `most_lag` (default T // 4), the mean
+    of |x(t + k) - x(t)|^2 over every origin t. Long lags have few origins; a
+    quarter of the path keeps at least three quarters of them."""
+    path = np.asarray(path, dtype=float)
+    most_lag = len(path) // 4 if most_lag is None else min(most_lag, len(path) - 1)
+    return np.array([np.mean(np.sum((path[k:] - path[: len(path) - k]) ** 2, axis=1)) for k in range(most_lag + 1)])

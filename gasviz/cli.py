@@ -88,6 +88,9 @@ def progress_of(scene):
     if "until_time" in stop:
         until = stop["until_time"]
         return lambda s: s.time / until, f"t = {until:g}"
+    if "energy_fraction" not in stop:
+        most = stop["max_events"]
+        return lambda s: s.events / most, f"{most:,} events"
     left = stop["energy_fraction"]
     return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
             f"{left:.0%} of the energy left")
@@ -114,17 +117,20 @@ def scene_command(scene):
     def command(ctx, save, no_save, summary, final_state, spawn, quality, **values):
         run(scene, quality.value, given(ctx, values), Outputs(save, no_save, summary, final_state, spawn))
 
-    output = [
+    return options.command(command, [options.option(p) for p in scene.PARAMETERS] + output_options() + [
+        keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN)], inspect.getdoc(scene).split("\n")[0])
+
+
+def output_options():
+    """What a scene command writes: the recording, the summary, the final state; and a live viewer."""
+    return [
         keyword("save", Optional[Path], None, "where to write the recording (.rrd); default "
                 "recordings/<scene>-seed<seed>.rrd", OUTPUT),
         keyword("no_save", bool, False, "do not write a recording (the run is faster)", OUTPUT, "--no-save"),
         keyword("summary", Optional[Path], None, "write the run's summary as JSON to this file", OUTPUT),
         keyword("final_state", Optional[Path], None, FINAL_STATE_HELP, OUTPUT),
         keyword("spawn", bool, False, "also show the run live in the rerun viewer (needs a display; without one, "
-                "see gasviz view --web)", OUTPUT, "--spawn"),
-        keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN)]
-    return options.command(command, [options.option(p) for p in scene.PARAMETERS] + output,
-                           inspect.getdoc(scene).split("\n")[0])
+                "see gasviz view --web)", OUTPUT, "--spawn")]
 
 
 def run(scene, quality, given, outputs):
@@ -320,7 +326,7 @@ def report_run(result, prefix):
     for name, s in result["species"].items():
         if s["discs"]:
             console.print(f"  {name}: {s['discs']} discs, mean speed {s['mean_speed']:.6g}, "
-                          f"mean kinetic energy {s['mean_kinetic_energy']:.6g}")
+                          f"mean kinetic energy {s['mean_kinetic_energy']:.6g} (kT)")
     if "temperature_ratio" in result:
         ratio = result["temperature_ratio"]
         console.print("  heavy / light temperature: " + (f"{ratio:.4f}" if ratio is not None else
@@ -341,6 +347,29 @@ def report_run(result, prefix):
 
 for scene_class in SCENES.values():
     app.command(scene_class.name)(scene_command(scene_class))
+
+
+def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn, **values):
+    """Run a scene described in a TOML file (docs/scenes.md): options given here override the file's."""
+    from .scenes.checks import ParameterError
+    from .scenes.from_file import scene_class
+
+    try:
+        scene = scene_class(scene_file)
+    except ParameterError as error:
+        fail(str(error))
+    run(scene, Quality.standard.value, given(ctx, values), Outputs(save, no_save, summary, final_state, spawn))
+
+
+def file_options():
+    from .scenes.from_file import options as overrides
+
+    scene_file = inspect.Parameter("scene_file", inspect.Parameter.KEYWORD_ONLY, annotation=Annotated[
+        Path, typer.Argument(help="the scene file (TOML; see docs/scenes.md and examples/)", dir_okay=False)])
+    return [scene_file, *(options.option(p) for p in overrides()), *output_options()]
+
+
+app.command("run")(options.command(run_file_command, file_options(), run_file_command.__doc__))
 
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.

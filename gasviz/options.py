@@ -24,16 +24,18 @@ def option(parameter):
     of the command's signature (what typer reads)."""
     default, show = parameter.default, parameter.default is not None
     if parameter.kind == "number":
-        annotation = Optional[float] if parameter.optional else float
+        annotation = float
     elif parameter.kind == "count":
         annotation = int
     elif parameter.kind == "numbers":
         annotation, default = list[float], list(default)
     elif parameter.kind == "choice":
         annotation = choice_type(parameter.name.title(), parameter.choices)
-        default = annotation(default)
+        default = None if default is None else annotation(default)
     else:
         annotation = bool
+    if parameter.optional and parameter.kind != "numbers":
+        annotation = Optional[annotation]
     flag = parameter.flag
     names = (f"{flag}/--no-{flag[2:]}",) if parameter.kind == "flag" else (flag,)
     # escape(): the [unit; range] of the help is text, not rich's markup.

@@ -68,9 +68,52 @@ def _add_random(candidates, r, x0, y0, head, following, ncx, ncy, cell, out, pla
     return placed, used
 
 
-def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_attempts=None):
+@kernel
+def _clear(points, radius, positions, radii, cell, ncx, ncy, head, following):
+    """Whether a disc of `radius` at each point overlaps none of the discs
+    (positions, radii), listed per grid cell at least radius + max(radii) wide."""
+    clear = np.ones(points.shape[0], np.bool_)
+    for k in range(points.shape[0]):
+        cx = min(max(int(points[k, 0] / cell), 0), ncx - 1)
+        cy = min(max(int(points[k, 1] / cell), 0), ncy - 1)
+        for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                j = head[gy * ncx + gx]
+                while j >= 0:
+                    dx = positions[j, 0] - points[k, 0]
+                    dy = positions[j, 1] - points[k, 1]
+                    contact = radius + radii[j]
+                    if dx * dx + dy * dy < contact * contact:
+                        clear[k] = False
+                    j = following[j]
+    return clear
+
+
+def clear_of(avoid, radius):
+    """A test of candidate centres: which of them put a disc of `radius`
+    clear of the discs `avoid` = (positions, radii); None when there are none."""
+    if avoid is None or len(avoid[0]) == 0:
+        return None
+    positions = np.ascontiguousarray(avoid[0], dtype=float)
+    radii = np.broadcast_to(np.asarray(avoid[1], dtype=float), (len(positions),)).copy()
+    cell = max(radius + radii.max(), math.sqrt(np.ptp(positions[:, 0]) * np.ptp(positions[:, 1]) / len(positions)))
+    ncx = max(1, math.ceil((positions[:, 0].max() + cell) / cell))
+    ncy = max(1, math.ceil((positions[:, 1].max() + cell) / cell))
+    labels = (np.clip((positions[:, 1] / cell).astype(np.int64), 0, ncy - 1) * ncx
+              + np.clip((positions[:, 0] / cell).astype(np.int64), 0, ncx - 1))
+    head = np.full(ncx * ncy, -1, np.int64)
+    following = np.full(len(positions), -1, np.int64)
+    for j, label in enumerate(labels):
+        following[j] = head[label]
+        head[label] = j
+    return lambda points: _clear(np.ascontiguousarray(points, dtype=float), float(radius), positions, radii, cell,
+                                 ncx, ncy, head, following)
+
+
+def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_attempts=None, avoid=None):
     """Centres of `n` non-overlapping discs of `radius`, uniformly at random and
-    wholly inside `region` = (x0, y0, x1, y1), by random sequential addition.
+    wholly inside `region` = (x0, y0, x1, y1), by random sequential addition;
+    none overlapping the discs `avoid` = (positions, radii), if given.
 
     Reaches packing fractions up to about 0.54 of the region; use
     `lattice_positions` beyond. Raises ValueError when the packing cannot be
@@ -94,10 +137,15 @@ def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_atte
     lo = np.array([x0 + radius, y0 + radius])
     span = np.array([x1 - x0 - 2 * radius, y1 - y0 - 2 * radius])
     budget = 200 * n + 100_000 if max_attempts is None else int(max_attempts)
+    clear = clear_of(avoid, radius)
     placed = attempts = 0
     while placed < n and attempts < budget:
         batch = min(max(2 * (n - placed), 1024), budget - attempts)
         candidates = lo + span * rng.random((batch, 2))
+        if clear is not None:  # those on an avoided disc count as attempts used
+            free = clear(candidates)
+            attempts += int(np.sum(~free))
+            candidates = candidates[free]
         placed, used = _add_random(candidates, radius, x0, y0, head, following, ncx, ncy, cell, out, placed, n)
         attempts += used
     if placed < n:
@@ -117,12 +165,14 @@ def _lattice_shape(width, height, spacing):
     return cols, rows
 
 
-def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
+def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, avoid=None):
     """Centres of `n` discs of `radius` on a triangular lattice inside `region`,
     spaced as widely as the region allows, for packings up to 0.85.
 
     When the lattice has more sites than `n`, a random choice of sites (from
-    `seed`) is left empty. Raises ValueError when `n` discs cannot fit.
+    `seed`) is left empty. With `avoid` = (positions, radii), sites on those
+    discs are left out, and the lattice is as wide as leaves n others.
+    Raises ValueError when `n` discs cannot fit.
     """
     radius, (x0, y0, x1, y1), fraction = _check_region(n, radius, region)
     if n == 0:
@@ -132,7 +182,21 @@ def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
     height = (y1 - y0 - 2 * radius) * (1 - 1e-9)
     contact = 2 * radius * (1 + 1e-9)
 
+    clear = clear_of(avoid, radius)
+
+    def lattice(a):
+        cols, rows = _lattice_shape(width, height, a)
+        dy = a * math.sqrt(3) / 2
+        # Centred in the region.
+        off_x = x0 + radius + 0.5 * (width - ((cols - 1) * a + (0.5 * a if rows > 1 else 0.0)))
+        off_y = y0 + radius + 0.5 * (height - (rows - 1) * dy)
+        row, col = np.divmod(np.arange(cols * rows), cols)
+        pts = np.column_stack([off_x + col * a + 0.5 * a * (row % 2), off_y + row * dy])
+        return pts if clear is None else pts[clear(pts)]
+
     def sites(a):
+        if clear is not None:
+            return len(lattice(a))
         cols, rows = _lattice_shape(width, height, a)
         return cols * rows
 
@@ -142,20 +206,14 @@ def lattice_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None):
             f"triangular lattice (packing fraction {fraction:.3f} asked, at most about 0.9)"
         )
     lo, hi = contact, max(width, height, contact) * 2 + contact
-    for _ in range(200):
+    # Halvings of the spacing's range: 64 bring it to round-off; each costs a whole lattice where discs are avoided.
+    for _ in range(200 if clear is None else 64):
         mid = 0.5 * (lo + hi)
         if sites(mid) >= n:
             lo = mid
         else:
             hi = mid
-    a = lo
-    cols, rows = _lattice_shape(width, height, a)
-    dy = a * math.sqrt(3) / 2
-    # Centre the lattice in the region.
-    off_x = x0 + radius + 0.5 * (width - ((cols - 1) * a + (0.5 * a if rows > 1 else 0.0)))
-    off_y = y0 + radius + 0.5 * (height - (rows - 1) * dy)
-    row, col = np.divmod(np.arange(cols * rows), cols)
-    pts = np.column_stack([off_x + col * a + 0.5 * a * (row % 2), off_y + row * dy])
+    pts = lattice(lo)
     if len(pts) > n:
         keep = np.sort(np.random.default_rng(seed).choice(len(pts), n, replace=False))
         pts = pts[keep]

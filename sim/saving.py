@@ -86,6 +86,8 @@ def read(path):
     """The arrays of a state file, checked: {name: array}, or Refused."""
     path = Path(path)
     try:
+        if not zipfile.is_zipfile(path):  # np.load would take it for a pickle, and say so
+            raise Refused(f"{path} cannot be read as a state: it is no .npz file (truncated or damaged?)")
         with np.load(path, allow_pickle=False) as data:
             names = set(data.files)
             if "format" not in names or str(data["format"]) != FORMAT:

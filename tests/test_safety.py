@@ -16,6 +16,8 @@ from hypothesis import strategies as st
 from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
+import sim
+
 from gasviz.cli import app
 
 runner = CliRunner()
@@ -89,13 +91,13 @@ def test_a_run_that_succeeds_replaces_it_whole_with_the_usual_permissions(tmp_pa
     assert oct(save.stat().st_mode & 0o777) == oct(0o666 & ~mask)
 
 
-def stop_midway(tmp_path, signum, delay=3.0):
+def stop_midway(tmp_path, signum, delay=3.0, *extra):
     """`gasviz equilibrium` (half a minute) stopped by `signum` after `delay` seconds."""
     save, summary = tmp_path / "r.rrd", tmp_path / "s.json"
     save.write_bytes(EARLIER)
     run = subprocess.Popen([sys.executable, "-m", "gasviz", "equilibrium", "--n", "20000", "--radius", "0.001",
                             "--collisions-per-disc", "500",
-                            "--save", str(save), "--summary", str(summary)],
+                            "--save", str(save), "--summary", str(summary), *extra],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     time.sleep(delay)
     run.send_signal(signum)
@@ -118,6 +120,19 @@ def test_a_signal_closes_the_recording_keeps_the_run_so_far_and_says_where(tmp_p
                  store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
     assert frames == s["frames"] == s["interrupted"]["frames"] > 0
     assert files(tmp_path) == ["r.rrd", "s.json"]
+
+
+def test_an_interrupted_run_saves_its_state_to_go_on_from(tmp_path):
+    state = tmp_path / "state.npz"
+    returncode, output, save, summary = stop_midway(tmp_path, signal.SIGINT, 3.0, "--final-state", str(state))
+    assert returncode == 130 and f"final state: {state}" in output, output
+    s = json.loads(summary.read_text())
+    simulation = sim.Simulation.load(state)
+    assert simulation.time == s["simulated_time"] > 0 and simulation.pair_collisions == s["pair_collisions"] > 0
+    energy = simulation.kinetic_energy()
+    simulation.run(max_events=20_000)
+    assert simulation.kinetic_energy() == pytest.approx(energy, rel=1e-12) and simulation.max_overlap < 1e-9
+    assert files(tmp_path) == ["r.rrd", "s.json", "state.npz"]
 
 
 @pytest.mark.parametrize("delay", [0.15, 0.3, 0.5])

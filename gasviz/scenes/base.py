@@ -187,6 +187,8 @@ def species_summary(scene, simulation):
             "discs": int(mask.sum()),
             "mean_speed": float(speeds[mask].mean()) if mask.any() else None,
             "mean_kinetic_energy": float(energy[mask].mean()) if mask.any() else None,
+            # In two dimensions each disc's mean kinetic energy is kT (k = 1): two degrees of freedom.
+            "temperature": float(energy[mask].mean()) if mask.any() else None,
         }
     return out
 
@@ -200,16 +202,18 @@ def event_budget(simulation):
 
 
 def frames_of(scene, simulation, events, progress):
-    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`)."""
+    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`).
+    A stop rule's max_events counts the events of the whole run, from its start."""
     import sim
 
-    budget = event_budget(simulation)
+    stop = dict(scene.stop)
+    budget = min(event_budget(simulation), stop.pop("max_events", math.inf))
     if scene.frame_collisions is None:
         yield from simulation.frames(1.0 / scene.fps, events=events, frame_events=FRAME_EVENTS, progress=progress,
-                                     max_events=budget, **scene.stop)
+                                     max_events=max(budget - simulation.events, 1), **stop)
         return
-    target = scene.stop["collisions_per_disc"]
-    goal, index = 0.0, 0
+    target = stop["collisions_per_disc"]
+    goal, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
     while True:
         goal = min(goal + scene.frame_collisions, target)
         # One step: frames() yields the state it starts from (already yielded, but for the first), then the

@@ -1,0 +1,453 @@
+"""A scene described in a TOML file: a box, groups of discs (each a species),
+the physics, the stop rule and the frames. `gasviz run SCENE.toml` runs one;
+docs/scenes.md describes the format, and `KEYS` below is its one source.
+
+Reading checks the whole file before anything is built: every key known,
+every value of its type and range, the groups' discs inside the box and on
+no other disc. A fault is a SceneFileError of one line that names the file,
+the table (and the group) and the key, and the value found.
+"""
+
+import hashlib
+import json
+import math
+import tomllib
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from . import checks
+from .base import BOX_EVERY, COLLISIONS, COLOR, FIELDS, SEED, FPS, Scene
+from .gas import FRAME_COUNT, collision_rate
+from .parameters import Parameter
+
+
+class SceneFileError(checks.ParameterError):
+    """A scene file that cannot run, in one line: where, which key, what value, what is wrong."""
+
+    def __init__(self, message):
+        super().__init__(braced(message))
+
+
+class Key(NamedTuple):
+    """One key of a table. kind: "positive", "non-negative", "fraction" (0 to 1), "count" (a whole number
+    from 1), "seed" (from 0), "text", "choice:<a>|<b>", "pair" ([a, b] of positive numbers), "vector" ([a, b]),
+    "region" ([x0, y0, x1, y1]), "points" ([[x, y], ...]) or "flag". default: its value when left out (None:
+    none, or one derived, which `said` describes)."""
+
+    kind: str
+    default: object
+    unit: str
+    help: str
+    said: str = ""
+
+
+KEYS = {
+    "": {
+        "name": Key("text", None, "", said="the file's name without .toml",
+                    help="the scene's name: in the summary and the default recording's name"),
+        "seed": Key("seed", 0, "", "random seed of placement and velocities (--seed overrides it)"),
+        "initial_state": Key("text", None, "", "a state saved with --final-state (a path, relative to this file) to "
+                          "start from instead of groups; its groups are species 0, 1, ..."),
+    },
+    "box": {
+        "size": Key("pair", [1.0, 1.0], "length", "the box's sides [Lx, Ly]; walls all round"),
+    },
+    "group": {
+        "name": Key("text", None, "", "the group's name: its species in the recording, the report and the summary"),
+        "n": Key("count", None, "", "number of discs (may be left out with positions: their number)"),
+        "radius": Key("positive", None, "length", "disc radius"),
+        "mass": Key("positive", 1.0, "mass", "disc mass"),
+        "positions": Key("points", None, "length", "explicit centres [[x, y], ...], instead of region and placement"),
+        "region": Key("region", None, "length", said="the whole box",
+                      help="where the discs are placed: [x0, y0, x1, y1]"),
+        "placement": Key("choice:random|lattice", "random", "", "random: random sequential addition (up to a "
+                         "packing of 0.54 of the region); lattice: a triangular lattice with random gaps (up to "
+                         "0.85)"),
+        "velocity": Key("vector", [0.0, 0.0], "length / time", "every disc's velocity [vx, vy]"),
+        "speed": Key("non-negative", None, "length / time", "instead of velocity: this speed, in random directions"),
+        "temperature": Key("non-negative", None, "energy", "instead of velocity: Maxwell-Boltzmann velocities at this "
+                        "kT (each component normal, variance kT / m)"),
+    },
+    "physics": {
+        "restitution": Key("fraction", 1.0, "", "restitution coefficient of pair collisions"),
+        "wall_restitution": Key("fraction", None, "", said="restitution",
+                                help="restitution coefficient of wall collisions"),
+        "tc": Key("non-negative", 0.0, "time", "TC-model contact duration: a disc's collision within tc of its last "
+               "one is elastic (0: off)"),
+    },
+    "stop": {
+        "until_time": Key("positive", None, "time", "stop at this simulated time (counted from the first run's start)"),
+        "collisions_per_disc": Key("positive", None, "collisions", "stop at this many pair collisions per disc (2 x "
+                                "pairs / N, counted from the first run's start)"),
+        "energy_fraction": Key("fraction", None, "", "stop when this fraction of the first run's initial kinetic "
+                               "energy is left"),
+        "max_events": Key("count", None, "events", "stop after this many events of any kind"),
+    },
+    "record": {
+        "fps": Key("positive", None, "1 / time", said="`frames` frames spread over the run",
+                   help="frames per unit of simulated time"),
+        "frames": Key("count", 100, "", "frames over the run, where fps is not given"),
+        "box_every": Key("count", 1, "frames", BOX_EVERY.help),
+        "color": Key("choice:species|speed|displacement", "species", "", COLOR.help),
+        "fields": Key("flag", False, "", FIELDS.help),
+        "collisions": Key("flag", True, "", COLLISIONS.help),
+        "maxwell": Key("flag", True, "", "draw each species' speed histogram beside the Maxwell-Boltzmann law at its "
+                    "own temperature"),
+    },
+}
+STOPS = tuple(KEYS["stop"])
+
+
+def key_rows(table):
+    """The Markdown rows documenting `table`'s keys (docs/scenes.md holds them as written here)."""
+    rows = []
+    for key, spec in KEYS[table].items():
+        default = spec.said or ("none" if spec.default is None else f"`{shown(spec.default)}`")
+        rows.append(f"| `{key}` | {spec.unit or '-'} | {default} | {spec.help} |")
+    return rows
+VELOCITIES = ("velocity", "speed", "temperature")
+
+
+def shown(value):
+    """A value as the file spells it (true, "text", [1.0, 2.0])."""
+    try:
+        return json.dumps(value)
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+def table_name(table, group=None):
+    if table == "group":
+        return f'group "{group}"' if group else "group"
+    return f"[{table}]" if table else "the top level"
+
+
+def checked(value, kind, path, where, key):
+    """`value` if it is of `kind` (see KEYS), as Python numbers; else SceneFileError."""
+    def wrong(what):
+        raise SceneFileError(f"{path}: {where}: {key} = {shown(value)}: {what}")
+
+    def number(v):
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+    if kind in ("positive", "non-negative", "fraction"):
+        if not number(value):
+            wrong("must be a finite number")
+        if kind == "positive" and not value > 0:
+            wrong("must be positive")
+        if kind == "non-negative" and not value >= 0:
+            wrong("must be 0 or more")
+        if kind == "fraction" and not 0 <= value <= 1:
+            wrong("must be from 0 to 1")
+        return float(value)
+    if kind in ("count", "seed"):
+        if isinstance(value, bool) or not isinstance(value, int) or value < (0 if kind == "seed" else 1):
+            wrong("must be a whole number " + ("of 0 or more" if kind == "seed" else "of 1 or more"))
+        if value > checks.MOST_DISCS and kind == "count" and key == "n":
+            wrong(f"at most {checks.MOST_DISCS:,} discs")
+        return value
+    if kind == "text":
+        if not isinstance(value, str) or not value:
+            wrong("must be a non-empty string")
+        return value
+    if kind.startswith("choice:"):
+        choices = kind.split(":")[1].split("|")
+        if value not in choices:
+            wrong(f"must be one of {', '.join(repr(c) for c in choices)}")
+        return value
+    if kind == "flag":
+        if not isinstance(value, bool):
+            wrong("must be true or false")
+        return value
+    if kind in ("pair", "vector", "region"):
+        size = 4 if kind == "region" else 2
+        if not isinstance(value, list) or len(value) != size or not all(number(v) for v in value):
+            wrong(f"must be a list of {size} finite numbers")
+        if kind == "pair" and not all(v > 0 for v in value):
+            wrong("must be positive")
+        if kind == "region" and not (value[0] < value[2] and value[1] < value[3]):
+            wrong("must be [x0, y0, x1, y1] with x0 < x1 and y0 < y1")
+        return [float(v) for v in value]
+    # points
+    if not isinstance(value, list) or not value or not all(
+            isinstance(p, list) and len(p) == 2 and all(number(v) for v in p) for p in value):
+        wrong("must be a non-empty list of [x, y] pairs of finite numbers")
+    return np.array(value, dtype=float)
+
+
+def table(raw, name, path, group=None):
+    """The keys of one table, checked, with the defaults of those left out (None: none)."""
+    where = table_name(name, group)
+    if not isinstance(raw, dict):
+        raise SceneFileError(f"{path}: {where} must be a table, got {raw!r}")
+    known = KEYS[name]
+    for key in raw:
+        if key not in known:
+            raise SceneFileError(f"{path}: {where}: unknown key {key!r}; the keys are {', '.join(known)}")
+    return {key: checked(raw[key], spec.kind, path, where, key) if key in raw else spec.default
+            for key, spec in known.items()}
+
+
+def read(path):
+    """The scene described in `path`, checked: a dict of its tables ('groups': a list), or SceneFileError."""
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise SceneFileError(f"{path}: cannot be read: {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise SceneFileError(f"{path}: is not text: {error}") from None
+    except tomllib.TOMLDecodeError as error:
+        raise SceneFileError(f"{path}: is not valid TOML: {error}") from None
+    tables = set(KEYS) - {""}
+    top = {key: value for key, value in raw.items() if key not in tables}
+    scene = table(top, "", path)
+    scene["name"] = scene["name"] or path.stem
+    for name in ("box", "physics", "stop", "record"):
+        scene[name] = table(raw.get(name, {}), name, path)
+    groups = raw.get("group", [])
+    if not isinstance(groups, list):
+        raise SceneFileError(f"{path}: group must be an array of tables ([[group]]), got {groups!r}")
+    scene["groups"] = [group_of(g, k, path) for k, g in enumerate(groups)]
+    names = [g["name"] for g in scene["groups"]]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise SceneFileError(f"{path}: group names must differ; {', '.join(twice)} is used more than once")
+    if scene["initial_state"] is not None:
+        if scene["groups"]:
+            raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} starts from a saved state: "
+                                 f"leave out the groups (or initial_state)")
+        if any(raw.get(name) for name in ("box", "physics")):
+            raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} brings its own box and "
+                                 f"physics: leave out [box] and [physics]")
+        scene["initial_state"] = str((path.parent / scene["initial_state"]).resolve())
+    elif not scene["groups"]:
+        raise SceneFileError(f"{path}: no discs: give at least one [[group]], or initial_state")
+    physics = scene["physics"]
+    if physics["wall_restitution"] is None:
+        physics["wall_restitution"] = physics["restitution"]
+    return scene
+
+
+def group_of(raw, k, path):
+    name = raw.get("name") if isinstance(raw, dict) else None
+    label = name if isinstance(name, str) and name else f"number {k + 1}"
+    group = table(raw, "group", path, label)
+    where = table_name("group", label)
+    if group["name"] is None:
+        raise SceneFileError(f"{path}: {where}: give it a name")
+    if group["radius"] is None:
+        raise SceneFileError(f"{path}: {where}: give its radius")
+    given = [key for key in VELOCITIES if key in raw]
+    if len(given) > 1:
+        raise SceneFileError(f"{path}: {where}: give one of {', '.join(VELOCITIES)}, not {' and '.join(given)}")
+    group["velocities"] = given[0] if given else "velocity"
+    if group["positions"] is not None:
+        for key in ("region", "placement"):
+            if key in raw:
+                raise SceneFileError(f"{path}: {where}: positions are explicit: leave out {key}")
+        count = len(group["positions"])
+        if group["n"] is not None and group["n"] != count:
+            raise SceneFileError(f"{path}: {where}: n = {group['n']} but positions lists {count}")
+        group["n"] = count
+    elif group["n"] is None:
+        raise SceneFileError(f"{path}: {where}: give n (or positions)")
+    return group
+
+
+def place(scene, seed, path):
+    """Positions, velocities, radii, masses and species labels of every group, in
+    order; each group's discs inside the box and clear of every disc before them."""
+    import sim
+
+    lx, ly = scene["box"]["size"]
+    rng = np.random.default_rng(seed)
+    parts = []
+    for label, group in enumerate(scene["groups"]):
+        where = table_name("group", group["name"])
+        n, r = group["n"], group["radius"]
+        before = [np.concatenate([p[0] for p in parts]), np.concatenate([p[2] for p in parts])] if parts else None
+        if group["positions"] is not None:
+            positions = group["positions"]
+            outside = ((positions[:, 0] < r) | (positions[:, 0] > lx - r) | (positions[:, 1] < r)
+                       | (positions[:, 1] > ly - r))
+            if outside.any():
+                k = int(np.flatnonzero(outside)[0])
+                raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()}: a disc of radius "
+                                     f"{r:g} there reaches outside the box [0, {lx:g}] x [0, {ly:g}]")
+            own, count = sim.overlapping_pairs(positions, np.full(n, r), (lx, ly))
+            if count:
+                a, b = own[0]
+                raise SceneFileError(f"{path}: {where}: positions[{a}] and positions[{b}] overlap (discs of radius "
+                                     f"{r:g} at {positions[a].tolist()} and {positions[b].tolist()})")
+            if before is not None:
+                clear = sim.placement.clear_of(before, r)(positions)
+                if not clear.all():
+                    k = int(np.flatnonzero(~clear)[0])
+                    raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()} lies on a disc "
+                                         f"of an earlier group")
+        else:
+            region = group["region"] or [0.0, 0.0, lx, ly]
+            if region[0] < 0 or region[1] < 0 or region[2] > lx or region[3] > ly:
+                raise SceneFileError(f"{path}: {where}: region = {region}: must lie in the box [0, {lx:g}] x "
+                                     f"[0, {ly:g}]")
+            place_in = sim.random_positions if group["placement"] == "random" else sim.lattice_positions
+            try:
+                positions = place_in(n, r, region=region, seed=rng, avoid=before)
+            except ValueError as error:
+                raise SceneFileError(f"{path}: {where}: n = {n}, radius = {r:g}: the discs do not fit "
+                                     f"({error})") from None
+        parts.append((positions, velocities_of(group, rng), np.full(n, r), np.full(n, group["mass"]),
+                      np.full(n, label, np.int64)))
+    return tuple(np.concatenate(column) for column in zip(*parts))
+
+
+def velocities_of(group, rng):
+    n = group["n"]
+    if group["velocities"] == "speed":
+        angle = rng.uniform(0.0, 2.0 * np.pi, n)
+        return group["speed"] * np.column_stack([np.cos(angle), np.sin(angle)])
+    if group["velocities"] == "temperature":
+        return rng.normal(scale=math.sqrt(group["temperature"] / group["mass"]), size=(n, 2))
+    return np.tile(group["velocity"], (n, 1))
+
+
+# The command line's options for a scene file: each overrides the file.
+def options():
+    """The parameters `gasviz run` takes, each defaulting to the file's value."""
+    from_file = "(default: the file's)"
+    stops = [Parameter(key, None, f"{help} {from_file}; one given replaces the file's [stop]", unit=unit,
+                       kind="count" if kind == "count" else "number", optional=True,
+                       low=1 if kind == "count" else 0.0, high=1.0 if kind == "fraction" else math.inf,
+                       low_included=kind == "fraction")
+             for key, (kind, _, unit, help, _) in KEYS["stop"].items()]
+    return (SEED.but(default=None, optional=True, help=f"{SEED.help} {from_file}"),
+            FPS.but(optional=True, help="frames per unit of simulated time (default: the file's; without one, "
+                    "--frames frames spread over the run)"),
+            FRAME_COUNT.but(default=None, optional=True, help=f"frames over the run, where --fps is not given "
+                            f"{from_file}"),
+            *stops, *(p.but(default=None, optional=True, help=f"{p.help} {from_file}")
+                      for p in (BOX_EVERY, COLOR, FIELDS, COLLISIONS)))
+
+
+def scene_class(path):
+    """A Scene class for the file at `path` (read and checked now: SceneFileError),
+    whose parameters default to the file's values and may be overridden by name."""
+    description = read(path)
+    record = description["record"]
+    values = {"seed": description["seed"], **description["stop"], **record}
+    # The file's values are the defaults; what the file always has (seed, frames) is no longer optional, and
+    # the stop rules stay so (one given replaces the file's whole).
+    declared = tuple(p.but(default=values[p.name], optional=values[p.name] is None or p.name in STOPS)
+                     for p in options())
+    # The file's digest: two files of one name are two scenes (and two recording ids).
+    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    return type("FileScene", (FileScene,), {"PARAMETERS": declared, "description": description, "path": Path(path),
+                                            "name": description["name"], "digest": digest})
+
+
+class FileScene(Scene):
+    """A scene read from a file (see `scene_class`, which makes one class per file)."""
+
+    description = {}
+    path = None
+    digest = None
+    plots = {}
+    temperature = "species"  # each group its own: two gases of different temperatures side by side
+    PRESETS = {quality: {} for quality in ("draft", "standard", "precise")}
+
+    def __init__(self, quality="standard", **given):
+        if any(name in given for name in STOPS):  # a stop rule given replaces the file's whole
+            given = {**{name: None for name in STOPS}, **given}
+        super().__init__(quality, **given)
+
+    def prepare(self):
+        stops = {name: getattr(self, name) for name in STOPS if getattr(self, name) is not None}
+        if not stops:
+            raise checks.ParameterError(f"{braced(self.path)}: [stop] is empty: give one of "
+                                        f"{', '.join('{' + s + '}' for s in STOPS)}", *STOPS)
+        self.stops = stops
+        self.maxwell = self.description["record"]["maxwell"]
+        if self.description["initial_state"] is None:
+            self.species = {k: g["name"] for k, g in enumerate(self.description["groups"])}
+            self.n = sum(g["n"] for g in self.description["groups"])
+            self.tracked = {g["name"]: sum(h["n"] for h in self.description["groups"][:k])
+                            for k, g in enumerate(self.description["groups"]) if g["n"] == 1}
+        else:
+            self._load()
+        if self.fps is None:
+            if set(stops) - {"max_events"} == {"collisions_per_disc"}:
+                self.frame_collisions = (stops["collisions_per_disc"] - self.start_collisions) / self.frames
+            elif "until_time" in stops:
+                self.fps = self.frames / max(stops["until_time"] - self.start_time, 1e-300)
+            else:
+                raise checks.ParameterError(f"{braced(self.path)}: the stop rule sets no time span for the frames: "
+                                            f"give {{fps}} ([record] fps)", "fps")
+        if self.fps is None:
+            self.fps = self.frames / self.expected_duration()
+        checks.frames(self.fps * self.expected_duration(), ("fps",))
+
+    start_time = 0.0
+    start_collisions = 0.0
+
+    def _load(self):
+        import sim
+
+        try:
+            self.initial = sim.Simulation.load(self.description["initial_state"])
+        except ValueError as error:
+            raise SceneFileError(f"{self.path}: initial_state: {error}") from None
+        labels = np.unique(self.initial.species)
+        self.species = {int(s): f"species {s}" for s in labels}
+        self.n = self.initial.n
+        self.tracked = {}
+        self.start_time, self.start_collisions = self.initial.time, self.initial.collisions_per_disc
+
+    def parameters(self):
+        return {"file": str(self.path), "file_sha256": self.digest, **super().parameters()}
+
+    def build(self):
+        import sim
+
+        if self.description["initial_state"] is not None:
+            return sim.Simulation.load(self.description["initial_state"])
+        positions, velocities, radii, masses, labels = place(self.description, self.seed, self.path)
+        physics = self.description["physics"]
+        return sim.Simulation(positions, velocities, radii, masses, box=self.description["box"]["size"],
+                              restitution=physics["restitution"], wall_restitution=physics["wall_restitution"],
+                              tc=physics["tc"], species=labels)
+
+    @property
+    def stop(self):
+        return self.stops
+
+    def expected_duration(self):
+        """Simulated time the run should take: to until_time, else an estimate by kinetic theory."""
+        if "until_time" in self.stops:
+            return max(self.stops["until_time"] - self.start_time, 1e-300)
+        if "collisions_per_disc" in self.stops and self.description["initial_state"] is None:
+            groups = self.description["groups"]
+            area = math.prod(self.description["box"]["size"])
+            radius = sum(g["n"] * g["radius"] for g in groups) / self.n
+            speed = sum(g["n"] * mean_speed(g) for g in groups) / self.n
+            rate = collision_rate(self.n / area, radius, speed) if speed > 0 else 0.0
+            if rate > 0:
+                return (self.stops["collisions_per_disc"] - self.start_collisions) / rate
+        return self.frames / self.fps if self.fps else 1.0
+
+
+def braced(text):
+    """`text` as literal text in a ParameterError's template."""
+    return str(text).replace("{", "{{").replace("}", "}}")
+
+
+def mean_speed(group):
+    """A group's mean speed at the start."""
+    if group["velocities"] == "speed":
+        return group["speed"]
+    if group["velocities"] == "temperature":
+        return math.sqrt(math.pi * group["temperature"] / (2 * group["mass"]))
+    return math.hypot(*group["velocity"])
+

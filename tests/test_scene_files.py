@@ -1,0 +1,171 @@
+"""Scenes from a file: `gasviz run SCENE.toml`, the examples, bad files, resumed states."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import sim
+from gasviz.analysis import displaced
+from gasviz.cli import app
+from gasviz.scenes import CraterScene, run_scene
+from gasviz.scenes.from_file import KEYS, key_rows, scene_class
+from tests.test_recording import Recording
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+runner = CliRunner()
+
+
+def gasviz(*args):
+    result = runner.invoke(app, [str(a) for a in args])
+    return result.exit_code, result.output
+
+
+def run_file(tmp_path, text, *args, name="scene.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return gasviz("run", path, "--no-save", *args)
+
+
+def summary_of(tmp_path, scene_file, *args):
+    out = tmp_path / f"{Path(scene_file).stem}.json"
+    code, output = gasviz("run", scene_file, "--summary", out, *args)
+    assert code == 0, output
+    return json.loads(out.read_text())
+
+
+def test_the_crater_file_digs_the_crater_of_gasviz_crater(tmp_path):
+    from_file = scene_class(EXAMPLES / "crater.toml")()
+    built = CraterScene(seed=0)
+    a = run_scene(from_file, final_state=tmp_path / "file.npz")
+    b = run_scene(built, final_state=tmp_path / "crater.npz")
+    assert a["pair_collisions"] == b["pair_collisions"] and a["simulated_time"] == b["simulated_time"]
+    file_state, crater_state = sim.Simulation.load(tmp_path / "file.npz"), sim.Simulation.load(tmp_path / "crater.npz")
+    assert np.array_equal(file_state.positions, crater_state.positions)
+    bed = scene_class(EXAMPLES / "crater.toml")().build().positions[:2000]
+    assert displaced(bed, file_state.positions[:2000], built.radius) == b["crater"]["size"] > 500
+
+
+def test_groups_are_species_in_the_summary_and_the_recording(tmp_path):
+    summary = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--until-time", "0.05",
+                         "--save", tmp_path / "two.rrd")
+    assert summary["scene"] == "two-temperatures" and summary["stop_reason"] == "time"
+    hot, cold = summary["species"]["hot"], summary["species"]["cold"]
+    assert hot["discs"] == cold["discs"] == 400
+    assert hot["temperature"] == hot["mean_kinetic_energy"] > 2 * cold["temperature"]
+    recording = Recording(tmp_path / "two.rrd")
+    assert {"/energy/hot", "/energy/cold", "/speed/hot", "/speed/cold"} <= recording.entities
+    classes = recording.static("/", "AnnotationContext:context")[0]
+    assert {c["class_description"]["info"]["label"]: c["class_id"] for c in classes} == {"hot": 0, "cold": 1}
+
+
+def test_two_gases_side_by_side_reach_one_temperature(tmp_path):
+    summary = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--no-save")
+    hot, cold = summary["species"]["hot"]["temperature"], summary["species"]["cold"]["temperature"]
+    assert abs(hot - cold) < 0.1 * (hot + cold) / 2  # from 4 and 1 at the start
+    assert summary["energy"]["fraction"] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_the_brownian_example_and_its_plot(tmp_path):
+    summary = summary_of(tmp_path, EXAMPLES / "brownian.toml", "--until-time", "0.2", "--no-save")
+    assert summary["species"]["tracer"]["discs"] == 1 and summary["species"]["gas"]["discs"] == 3000
+    done = subprocess.run([sys.executable, EXAMPLES / "brownian.py", "--until", "1.0", "--out", tmp_path],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    rows = np.loadtxt(tmp_path / "brownian-msd.csv", delimiter=",", skiprows=1)
+    lag, msd = rows[:, 0], rows[:, 1]
+    assert msd[0] == 0 and np.all(np.diff(msd) > 0)
+    # Ballistic at the first lag: 2 kT / M t^2 of a tracer of mass 100 at kT = 1 (within the noise of one run).
+    assert 0.3 < msd[1] / (2 * 1.0 / 100 * lag[1] ** 2) < 3
+    assert (tmp_path / "brownian-msd.png").stat().st_size > 10_000
+
+
+def test_options_override_the_file(tmp_path):
+    a = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--until-time", "0.02", "--no-save")
+    b = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--until-time", "0.02", "--seed", "4", "--no-save")
+    c = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--collisions-per-disc", "1", "--no-save")
+    assert a["parameters"]["seed"] == 0 and b["parameters"]["seed"] == 4
+    assert a["pair_collisions"] != b["pair_collisions"] and a["simulated_time"] == b["simulated_time"] == 0.02
+    assert c["stop_reason"] == "collisions_per_disc" and c["collisions_per_disc"] == pytest.approx(1.0, abs=0.01)
+    assert c["parameters"]["until_time"] is None and a["parameters"]["until_time"] == 0.02  # replaced whole
+
+
+GAS = """
+[[group]]
+name = "gas"
+n = 200
+radius = 0.01
+temperature = 1.0
+
+[stop]
+until_time = 0.2
+"""
+
+
+def test_a_run_resumed_from_its_state_continues_bit_for_bit(tmp_path):
+    (tmp_path / "gas.toml").write_text(GAS.replace("temperature = 1.0", "temperature = 1.0\nmass = 2.0") +
+                                       "\n[physics]\nrestitution = 0.9\ntc = 1e-4\n")
+    code, output = gasviz("run", tmp_path / "gas.toml", "--no-save", "--until-time", "0.1", "--final-state",
+                          tmp_path / "half.npz")
+    assert code == 0 and "half.npz" in output, output
+    (tmp_path / "resume.toml").write_text('initial_state = "half.npz"\n[stop]\nuntil_time = 0.2\n')
+    summary = summary_of(tmp_path, tmp_path / "resume.toml", "--no-save", "--final-state", tmp_path / "resumed.npz")
+    assert summary["species"]["species 0"]["discs"] == 200
+    code, output = gasviz("run", tmp_path / "gas.toml", "--no-save", "--final-state", tmp_path / "whole.npz")
+    assert code == 0, output
+    whole, resumed = sim.Simulation.load(tmp_path / "whole.npz"), sim.Simulation.load(tmp_path / "resumed.npz")
+    assert whole.time == resumed.time == 0.2 and whole.events == resumed.events
+    assert np.array_equal(whole.positions, resumed.positions) and np.array_equal(whole.velocities, resumed.velocities)
+
+
+BAD = [
+    (GAS.replace("radius", "radus"), ["unknown key 'radus'", 'group "gas"']),
+    (GAS.replace("0.01", '"big"'), ['group "gas"', 'radius = "big"', "must be a finite number"]),
+    (GAS.replace("n = 200", "n = 2.5"), ["n = 2.5", "whole number"]),
+    (GAS.replace("n = 200", "n = 100000"), ['group "gas"', "n = 100000", "do not fit"]),
+    (GAS.replace("until_time = 0.2", "until_time = -1"), ["[stop]", "until_time = -1", "positive"]),
+    (GAS.replace("[stop]\nuntil_time = 0.2", ""), ["[stop] is empty", "--until-time"]),
+    (GAS + "\n[physics]\nrestitution = 1.5\n", ["[physics]", "restitution = 1.5", "from 0 to 1"]),
+    (GAS + "\n[box]\nsize = [1.0]\n", ["[box]", "size = [1.0]", "2 finite numbers"]),
+    (GAS + "\n[record]\ncolour = 'speed'\n", ["[record]", "unknown key 'colour'"]),
+    ('speed = 3\n' + GAS, ["the top level", "unknown key 'speed'"]),
+    (GAS + '\n[[group]]\nname = "pair"\nradius = 0.1\npositions = [[0.3, 0.3], [0.4, 0.3]]\n',
+     ['group "pair"', "positions[0] and positions[1] overlap"]),
+    (GAS + '\n[[group]]\nname = "out"\nradius = 0.1\npositions = [[0.05, 0.5]]\n',
+     ['group "out"', "positions[0] = [0.05, 0.5]", "outside the box"]),
+    ('[[group]]\nname = "a"\nradius = 0.1\npositions = [[0.5, 0.5]]\n[[group]]\nname = "b"\nradius = 0.1\n'
+     'positions = [[0.6, 0.5]]\n[stop]\nuntil_time = 1\n', ['group "b"', "lies on a disc of an earlier group"]),
+    (GAS.replace("temperature = 1.0", "temperature = 1.0\nspeed = 2.0"), ["give one of velocity, speed, temperature"]),
+    (GAS.replace("n = 200", "n = 200\nregion = [0, 0, 2, 1]"), ["region = [0.0, 0.0, 2.0, 1.0]", "in the box"]),
+    (GAS + "\n[[group]]\nn = 3\nradius = 0.01\n", ['group "number 2"', "give it a name"]),
+    (GAS.replace('name = "gas"', 'name = "gas"\nstate = 1'), ["unknown key 'state'"]),
+    ("[[group]\nname = 1", ["is not valid TOML"]),
+    ('initial_state = "nowhere.npz"\n[stop]\nuntil_time = 1\n', ["initial_state", "nowhere.npz"]),
+]
+
+
+@pytest.mark.parametrize("text, said", BAD, ids=range(len(BAD)))
+def test_a_bad_file_is_one_line_naming_the_file_the_key_and_the_value(tmp_path, text, said):
+    code, output = run_file(tmp_path, text, name="bad.toml")
+    assert code == 2, output
+    lines = output.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in output, output
+    assert "bad.toml" in lines[0], output
+    for part in said:
+        assert part in lines[0], output
+
+
+def test_a_missing_file_is_one_line(tmp_path):
+    code, output = gasviz("run", tmp_path / "none.toml", "--no-save")
+    assert code == 2 and "none.toml" in output and "cannot be read" in output and len(output.strip().splitlines()) == 1
+
+
+def test_every_key_is_documented_with_its_unit_and_default():
+    text = (EXAMPLES.parent / "docs" / "scenes.md").read_text()
+    for table in KEYS:
+        for row in key_rows(table):
+            assert row in text, row
