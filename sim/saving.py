@@ -63,11 +63,15 @@ def state_arrays(simulation):
     return arrays
 
 
-def save(simulation, path):
+def save(simulation, path, species_names=None):
     """Write `simulation`'s state to `path`, whole or not at all (written
-    beside it and renamed into place)."""
+    beside it and renamed into place); `species_names` ({label: name}), if
+    given, goes with it for whoever reads the file (loading ignores it)."""
     path = Path(path)
     arrays = state_arrays(simulation)
+    if species_names:
+        arrays["species_labels"] = np.array(list(species_names), dtype=np.int64)
+        arrays["species_names"] = np.array([str(name) for name in species_names.values()])
     fd, name = tempfile.mkstemp(prefix=f"{path.stem}.partial-", suffix=".npz", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
@@ -80,6 +84,14 @@ def save(simulation, path):
 
 class Refused(ValueError):
     """A file that is no state this version can continue; the message says why."""
+
+
+def species_names(path):
+    """{label: name} saved with a state file, or {} if it has none."""
+    with np.load(path, allow_pickle=False) as data:
+        if "species_labels" not in data.files or "species_names" not in data.files:
+            return {}
+        return dict(zip(data["species_labels"].tolist(), data["species_names"].tolist()))
 
 
 def read(path):

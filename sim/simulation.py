@@ -289,13 +289,14 @@ class Simulation:
         self.stop_reason = stop_reason
 
     # ---- saving and loading ----
-    def save(self, path):
+    def save(self, path, species_names=None):
         """Write the whole state to one .npz file (whole or not at all): the
         engine's records, from which `load` continues bit for bit, and in the
         caller's order positions and velocities now, radii, masses, species,
         box, restitutions, tc, time, counters and engine settings (see
-        sim.saving)."""
-        saving.save(self, path)
+        sim.saving); `species_names` ({label: name}) names the species for
+        whoever reads the file (sim.saving.species_names)."""
+        saving.save(self, path, species_names)
 
     @classmethod
     def load(cls, path):

@@ -79,6 +79,9 @@ def test_the_file_holds_the_state_in_the_callers_order(tmp_path):
         counters = dict(zip(data["counter_names"].tolist(), data["counters"].tolist()))
         assert counters["pair"] == simulation.pair_collisions and counters["events"] == simulation.events
         assert int(data["version"]) == 1
+    assert sim.saving.species_names(tmp_path / "s.npz") == {}
+    simulation.save(tmp_path / "named.npz", species_names={0: "light", 1: "heavy", 2: "tracer"})
+    assert sim.saving.species_names(tmp_path / "named.npz") == {0: "light", 1: "heavy", 2: "tracer"}
 
 
 def rewrite(source, target, **changes):

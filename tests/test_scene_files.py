@@ -114,7 +114,7 @@ def test_a_run_resumed_from_its_state_continues_bit_for_bit(tmp_path):
     assert code == 0 and "half.npz" in output, output
     (tmp_path / "resume.toml").write_text('initial_state = "half.npz"\n[stop]\nuntil_time = 0.2\n')
     summary = summary_of(tmp_path, tmp_path / "resume.toml", "--no-save", "--final-state", tmp_path / "resumed.npz")
-    assert summary["species"]["species 0"]["discs"] == 200
+    assert summary["species"]["gas"]["discs"] == 200  # the name saved with the state
     code, output = gasviz("run", tmp_path / "gas.toml", "--no-save", "--final-state", tmp_path / "whole.npz")
     assert code == 0, output
     whole, resumed = sim.Simulation.load(tmp_path / "whole.npz"), sim.Simulation.load(tmp_path / "resumed.npz")

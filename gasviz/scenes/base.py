@@ -314,10 +314,10 @@ def save_states(built, paths):
     from ..files import OutputError
 
     saved = {}
-    for prefix, _, run in built:
+    for prefix, part, run in built:
         try:
             Path(paths[prefix]).parent.mkdir(parents=True, exist_ok=True)
-            run.simulation.save(paths[prefix])
+            run.simulation.save(paths[prefix], species_names=part.species)
         except OSError as error:
             raise OutputError(f"--final-state {paths[prefix]}: {error.strerror or error}") from None
         saved[prefix.rstrip("/")] = str(paths[prefix])

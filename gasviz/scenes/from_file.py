@@ -49,7 +49,7 @@ KEYS = {
                     help="the scene's name: in the summary and the default recording's name"),
         "seed": Key("seed", 0, "", "random seed of placement and velocities (--seed overrides it)"),
         "initial_state": Key("text", None, "", "a state saved with --final-state (a path, relative to this file) to "
-                          "start from instead of groups; its groups are species 0, 1, ..."),
+                              "start from instead of groups, with its species' names"),
     },
     "box": {
         "size": Key("pair", [1.0, 1.0], "length", "the box's sides [Lx, Ly]; walls all round"),
@@ -399,8 +399,8 @@ class FileScene(Scene):
             self.initial = sim.Simulation.load(self.description["initial_state"])
         except ValueError as error:
             raise SceneFileError(f"{self.path}: initial_state: {error}") from None
-        labels = np.unique(self.initial.species)
-        self.species = {int(s): f"species {s}" for s in labels}
+        named = sim.saving.species_names(self.description["initial_state"])
+        self.species = {int(s): named.get(int(s), f"species_{s}") for s in np.unique(self.initial.species)}
         self.n = self.initial.n
         self.tracked = {}
         self.start_time, self.start_collisions = self.initial.time, self.initial.collisions_per_disc
