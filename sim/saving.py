@@ -19,7 +19,7 @@ rebuilt from the discs' event times, which gives the same tree.
 """
 
 import os
-import tempfile
+import secrets
 import zipfile
 from pathlib import Path
 
@@ -72,13 +72,15 @@ def save(simulation, path, species_names=None):
     if species_names:
         arrays["species_labels"] = np.array(list(species_names), dtype=np.int64)
         arrays["species_names"] = np.array([str(name) for name in species_names.values()])
-    fd, name = tempfile.mkstemp(prefix=f"{path.stem}.partial-", suffix=".npz", dir=path.parent)
+    # Created as open() would create the file, with the usual permissions (mkstemp's are the owner's alone).
+    name = path.parent / f"{path.stem}.partial-{secrets.token_hex(6)}.npz"
+    fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     try:
         with os.fdopen(fd, "wb") as f:
             np.savez(f, **arrays)
         os.replace(name, path)
     except BaseException:
-        Path(name).unlink(missing_ok=True)
+        name.unlink(missing_ok=True)
         raise
 
 

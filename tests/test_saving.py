@@ -1,5 +1,6 @@
 """A saved state, loaded, continues bit for bit; a bad file is refused whole."""
 
+import os
 import zipfile
 
 import numpy as np
@@ -172,4 +173,7 @@ def test_save_replaces_a_file_whole_and_leaves_nothing_beside_it(saved, tmp_path
     simulation = sim.Simulation.load(path)
     simulation.save(target)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["state.npz"]
+    mask = os.umask(0)
+    os.umask(mask)
+    assert oct(target.stat().st_mode & 0o777) == oct(0o666 & ~mask)  # as any file the user writes
     assert_same(sim.Simulation.load(target), simulation)
