@@ -1,6 +1,6 @@
 """The tracer of examples/brownian.toml: its mean squared displacement against time.
 
-    python examples/brownian.py [--until T] [--out DIR]
+    python examples/brownian.py [--until T] [--out DIR]     (DIR: figures/ by default)
 
 Runs the scene file (no recording), keeps the tracer's position at every
 frame and plots its mean squared displacement (averaged over time origins)
@@ -41,7 +41,7 @@ def tracer_path(until=None):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--until", type=float, help="simulated time to run to (default: the file's)")
-    parser.add_argument("--out", type=Path, default=Path("."), help="directory for the plot and the table")
+    parser.add_argument("--out", type=Path, default=Path("figures"), help="directory for the plot and the table")
     args = parser.parse_args()
     times, path, mass, kT = tracer_path(args.until)
     msd = mean_squared_displacement(path)
