@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .queue import queue_build
-from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, allocate
+from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, allocate, caller_order, positions_at, velocities_of
 
 FORMAT = "gasviz simulation state"
 VERSION = 1
@@ -148,13 +148,10 @@ def check(arrays, path):
     if not np.array_equal(np.sort(ident), np.arange(n)):
         refuse("engine/ident is not an ordering of the discs")
     clock = arrays["engine/clock"][0]
-    lag = clock["now"] - disc["t"]
-    engine_positions = np.empty((n, 2))
-    engine_positions[ident] = np.column_stack([disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag])
-    engine_velocities = np.empty((n, 2))
-    engine_velocities[ident] = np.column_stack([disc["vx"], disc["vy"]])
-    agree = {"positions": engine_positions, "velocities": engine_velocities,
-             "radii": _external(disc["r"], ident), "masses": _external(event["m"], ident),
+    # Read back as Simulation reads its state: equal bit for bit to what it saved.
+    agree = {"positions": caller_order(positions_at(disc, clock["now"]), ident),
+             "velocities": caller_order(velocities_of(disc), ident),
+             "radii": caller_order(disc["r"], ident), "masses": caller_order(event["m"], ident),
              "box": np.array([params[0]["lx"], params[0]["ly"]]),
              "restitution": np.array([params[0]["xi"], params[0]["xi_wall"]]), "tc": params[0]["tc"],
              "time": clock["base"] + clock["now"]}
@@ -171,12 +168,6 @@ def check(arrays, path):
     kind, partner = event["kind"], event["partner"]
     if np.any((kind == EV_PAIR) & ((partner < 0) | (partner >= n))):
         refuse("a pair event names a disc that is not there")
-
-
-def _external(values, ident):
-    out = np.empty_like(values)
-    out[ident] = values
-    return out
 
 
 def _check_cells(disc, event, head, ncx, ncy, refuse):

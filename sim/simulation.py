@@ -18,7 +18,8 @@ from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, allocate, empty_log, nbytes
+from .state import (F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, allocate, caller_order,
+                    empty_log, nbytes, positions_at, velocities_of)
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -312,9 +313,7 @@ class Simulation:
 
     # ---- reading the state, in the caller's disc order ----
     def _external(self, values):
-        out = np.empty_like(values)
-        out[self._st.ident] = values
-        return out
+        return caller_order(values, self._st.ident)
 
     @property
     def n(self):
@@ -340,13 +339,11 @@ class Simulation:
     @property
     def positions(self):
         """Positions at `time` (a copy)."""
-        d = self._st.disc
-        lag = self._st.clock[0]["now"] - d["t"]
-        return self._external(np.column_stack([d["x"] + d["vx"] * lag, d["y"] + d["vy"] * lag]))
+        return self._external(positions_at(self._st.disc, self._st.clock[0]["now"]))
 
     @property
     def velocities(self):
-        return self._external(np.column_stack([self._st.disc["vx"], self._st.disc["vy"]]))
+        return self._external(velocities_of(self._st.disc))
 
     @property
     def radii(self):

@@ -179,6 +179,24 @@ def allocate(n, ncells):
     )
 
 
+def caller_order(values, ident):
+    """Per-disc `values` in the engine's order, put back in the caller's (`ident`)."""
+    out = np.empty_like(values)
+    out[ident] = values
+    return out
+
+
+def positions_at(disc, now):
+    """(N, 2) positions of the discs' records at engine time `now`, in the engine's order."""
+    lag = now - disc["t"]
+    return np.column_stack([disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag])
+
+
+def velocities_of(disc):
+    """(N, 2) velocities of the discs' records, in the engine's order."""
+    return np.column_stack([disc["vx"], disc["vy"]])
+
+
 def nbytes(state):
     """Memory held by the state's arrays (disc and event views of one block counted once)."""
     return sum(a.nbytes for a in state) - state.event.nbytes // 2 - state.disc.nbytes // 2
