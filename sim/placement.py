@@ -69,23 +69,22 @@ def _add_random(candidates, r, x0, y0, head, following, ncx, ncy, cell, out, pla
 
 
 @kernel
-def _clear(points, radius, positions, radii, cell, ncx, ncy, head, following):
+def _clear(points, radius, xs, ys, rs, start, cell, ncx, ncy):
     """Whether a disc of `radius` at each point overlaps none of the discs
-    (positions, radii), listed per grid cell at least radius + max(radii) wide."""
+    (xs, ys, rs), held in cell order (`start`: where each cell's run begins)
+    on a grid of cells at least radius + max(rs) wide."""
     clear = np.ones(points.shape[0], np.bool_)
     for k in range(points.shape[0]):
         cx = min(max(int(points[k, 0] / cell), 0), ncx - 1)
         cy = min(max(int(points[k, 1] / cell), 0), ncy - 1)
         for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
             for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                j = head[gy * ncx + gx]
-                while j >= 0:
-                    dx = positions[j, 0] - points[k, 0]
-                    dy = positions[j, 1] - points[k, 1]
-                    contact = radius + radii[j]
+                for j in range(start[gy * ncx + gx], start[gy * ncx + gx + 1]):
+                    dx = xs[j] - points[k, 0]
+                    dy = ys[j] - points[k, 1]
+                    contact = radius + rs[j]
                     if dx * dx + dy * dy < contact * contact:
                         clear[k] = False
-                    j = following[j]
     return clear
 
 
@@ -94,20 +93,18 @@ def clear_of(avoid, radius):
     clear of the discs `avoid` = (positions, radii); None when there are none."""
     if avoid is None or len(avoid[0]) == 0:
         return None
-    positions = np.ascontiguousarray(avoid[0], dtype=float)
-    radii = np.broadcast_to(np.asarray(avoid[1], dtype=float), (len(positions),)).copy()
+    positions = np.asarray(avoid[0], dtype=float)
+    radii = np.broadcast_to(np.asarray(avoid[1], dtype=float), (len(positions),))
     cell = max(radius + radii.max(), math.sqrt(np.ptp(positions[:, 0]) * np.ptp(positions[:, 1]) / len(positions)))
     ncx = max(1, math.ceil((positions[:, 0].max() + cell) / cell))
     ncy = max(1, math.ceil((positions[:, 1].max() + cell) / cell))
     labels = (np.clip((positions[:, 1] / cell).astype(np.int64), 0, ncy - 1) * ncx
               + np.clip((positions[:, 0] / cell).astype(np.int64), 0, ncx - 1))
-    head = np.full(ncx * ncy, -1, np.int64)
-    following = np.full(len(positions), -1, np.int64)
-    for j, label in enumerate(labels):
-        following[j] = head[label]
-        head[label] = j
-    return lambda points: _clear(np.ascontiguousarray(points, dtype=float), float(radius), positions, radii, cell,
-                                 ncx, ncy, head, following)
+    # In cell order, as _overlaps reads them: each cell's discs from consecutive memory.
+    order, start = sort_by_label(labels, ncx * ncy)
+    xs, ys, rs = positions[order, 0].copy(), positions[order, 1].copy(), radii[order].copy()
+    return lambda points: _clear(np.ascontiguousarray(points, dtype=float), float(radius), xs, ys, rs, start, cell,
+                                 ncx, ncy)
 
 
 def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_attempts=None, avoid=None):
