@@ -395,15 +395,15 @@ class FileScene(Scene):
     def _load(self):
         import sim
 
-        try:
-            self.initial = sim.Simulation.load(self.description["initial_state"])
+        try:  # checked whole now, so that a bad state is refused before anything runs; not kept (build loads it)
+            initial = sim.Simulation.load(self.description["initial_state"])
         except ValueError as error:
             raise SceneFileError(f"{self.path}: initial_state: {error}") from None
         named = sim.saving.species_names(self.description["initial_state"])
-        self.species = {int(s): named.get(int(s), f"species_{s}") for s in np.unique(self.initial.species)}
-        self.n = self.initial.n
+        self.species = {int(s): named.get(int(s), f"species_{s}") for s in np.unique(initial.species)}
+        self.n = initial.n
         self.tracked = {}
-        self.start_time, self.start_collisions = self.initial.time, self.initial.collisions_per_disc
+        self.start_time, self.start_collisions = initial.time, initial.collisions_per_disc
 
     def parameters(self):
         return {"file": str(self.path), "file_sha256": self.digest, **super().parameters()}
