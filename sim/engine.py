@@ -15,7 +15,7 @@ from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
     EV_PAIR, EV_WALL, F_IMPULSE,
-    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL,
+    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, PREFETCH_FROM,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
@@ -142,6 +142,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     logged = counts[0].logged
     window = counts[0].window
     lookahead = params[0].lookahead
+    cold = disc.shape[0] >= PREFETCH_FROM
     done = 0
     code = STOP_MAX_EVENTS
     while done < max_events:
@@ -177,8 +178,9 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
         e = event[i]
         # Whatever the event, disc i's leaf is updated and cells around it are
         # scanned (for a crossing, those of the next cell, mostly the same).
-        prefetch_cells(head, params, e.cell)
-        prefetch_path(tree_t, tree_i, tree_off, i)
+        if cold:
+            prefetch_cells(head, params, e.cell)
+            prefetch_path(tree_t, tree_i, tree_off, i)
         if e.t_cross < e.t:
             n_cross += 1
             prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
@@ -192,8 +194,9 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
             if disc[j].counter != e.count:
                 n_stale += 1
             else:
-                prefetch_cells(head, params, event[j].cell)
-                prefetch_path(tree_t, tree_i, tree_off, j)
+                if cold:
+                    prefetch_cells(head, params, event[j].cell)
+                    prefetch_path(tree_t, tree_i, tree_off, j)
                 advance_disc(disc, j, t)
                 contact = collide_pair(disc, event, last_collision, params, counts, clock, i, j, t)
                 kind = LOG_PAIR

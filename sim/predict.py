@@ -10,27 +10,34 @@ import numpy as np
 from .cells import cross_time
 from .jit import inline_kernel, prefetch, unsigned
 from .queue import queue_update
-from .state import EV_NONE, EV_PAIR, EV_WALL, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
+from .state import EV_NONE, EV_PAIR, EV_WALL, PREFETCH_FROM, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
 
 
 @inline_kernel
 def pair_time(disc, i, j, now):
-    """Time from `now` until discs i and j touch, or inf if they never do.
+    """Time from `now` until discs i and j touch, or inf if they never do."""
+    a = disc[unsigned(i)]
+    ta = now - a.t
+    return time_to_meet(a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r, disc[unsigned(j)], now)
+
+
+@inline_kernel
+def time_to_meet(x, y, vx, vy, r, o, now):
+    """Time from `now` until a disc at (x, y) at `now`, of velocity (vx, vy) and
+    radius r, touches disc record o, or inf if they never do. A scan takes the
+    first disc's position once, not again for every neighbour.
 
     Uses the cancellation-free root c / (-b + sqrt(d)). A pair that overlaps by
     round-off and is approaching gets 0: it collides at once, never skipped.
     Written without branches: a mispredicted branch costs more than the root.
     """
-    a = disc[unsigned(i)]
-    o = disc[unsigned(j)]
-    ta = now - a.t
     to = now - o.t
-    dx = (o.x + o.vx * to) - (a.x + a.vx * ta)
-    dy = (o.y + o.vy * to) - (a.y + a.vy * ta)
-    dvx = o.vx - a.vx
-    dvy = o.vy - a.vy
+    dx = (o.x + o.vx * to) - x
+    dy = (o.y + o.vy * to) - y
+    dvx = o.vx - vx
+    dvy = o.vy - vy
     b = dx * dvx + dy * dvy
-    contact = a.r + o.r
+    contact = r + o.r
     c = dx * dx + dy * dy - contact * contact
     # d = b^2 - |dv|^2 c by Lagrange's identity, without its cancellation when
     # the pair is predicted from far away (|dx| >> contact): that form errs by
@@ -84,18 +91,22 @@ def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude)
     ncy = params[0].ncy
     best = limit
     partner = -1
+    a = disc[unsigned(i)]
+    ta = now - a.t
+    x, y, vx, vy, r = a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r
     # Ask for each cell's first disc before scanning: walking the lists would
     # otherwise wait for one cold record after another (an empty cell's -1
     # prefetches a line that is never read, harmlessly).
-    for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
-        for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
-            prefetch(disc, head[unsigned(cy * ncx + cx)])
+    if disc.shape[0] >= PREFETCH_FROM:
+        for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
+            for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
+                prefetch(disc, head[unsigned(cy * ncx + cx)])
     for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
         for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
             j = head[unsigned(cy * ncx + cx)]
             while j >= 0:
-                dt = pair_time(disc, i, j, now)
-                # Disc i meets itself never: pair_time(i, i) is inf (b = 0).
+                dt = time_to_meet(x, y, vx, vy, r, disc[unsigned(j)], now)
+                # Disc i meets itself never: their b is 0, their time inf.
                 if dt < best and j != exclude:
                     best = dt
                     partner = j

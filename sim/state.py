@@ -41,6 +41,12 @@ EVENT = np.dtype([
     ("cy", "i4"),
 ], align=True)
 
+# From this many discs on, the state (about 170 bytes a disc) outgrows the 2 MB
+# second-level cache and the event loop prefetches what each event will read.
+# Below it everything is in cache already, and prefetching only costs
+# instructions: 8 % of those of a collision at 4 096 discs, packing 0.7.
+PREFETCH_FROM = 16_384
+
 # A disc and its event side by side in one 128-byte block (see allocate), and
 # the two views of such blocks the kernels work on.
 PAIR = np.dtype([("disc", DISC), ("event", EVENT)], align=True)
