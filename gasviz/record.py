@@ -106,9 +106,10 @@ def launch_viewer(port=VIEWER_PORT, timeout=20.0):
     return f"rerun+http://127.0.0.1:{port}/proxy"
 
 
-def recording_id(scene):
-    """The same scene, parameters and drawing options give the same recording id."""
-    key = json.dumps({"scene": scene.name, **scene.parameters(), **scene.drawing()}, sort_keys=True)
+def recording_id(scene, name=None):
+    """The same scene, parameters and drawing options (and `name`) give the same recording id."""
+    named = {} if name is None else {"name": name}
+    key = json.dumps({"scene": scene.name, **scene.parameters(), **scene.drawing(), **named}, sort_keys=True)
     return hashlib.sha256(key.encode()).hexdigest()[:32]
 
 
@@ -157,8 +158,12 @@ class Recorder:
     The file is written beside `path` and moved there by `end()`: a run that
     fails, or whose recording cannot be written, leaves `path` as it was."""
 
-    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS):
+    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS, viewer=None, name=None):
         self.path = None if path is None else Path(path)
+        # A notebook's viewer (rerun.notebook.Viewer) to stream to, in place of
+        # a file and a spawned viewer; `name` tells the recording apart from
+        # another of the same scene and parameters in it (see recording_id).
+        self.viewer, self.name = viewer, name
         if self.path is not None:
             check_target(self.path, "the recording")  # before the run, so that a bad path costs nothing
         self.partial = None
@@ -195,12 +200,16 @@ class Recorder:
 
     def open(self):
         scene = self.scene
-        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene))
-        # One set of sinks: save() and spawn() each replace the sinks before them.
-        sinks = [rr.FileSink(str(self.partial.path))] if self.partial is not None else []
-        if self.spawn:
-            sinks.append(rr.GrpcSink(launch_viewer()))
-        self.rec.set_sinks(*sinks, default_blueprint=blueprint(scene, list(self.parts.values())))
+        self.rec = rr.RecordingStream("gasviz", recording_id=recording_id(scene, self.name))
+        layout = blueprint(scene, list(self.parts.values()))
+        if self.viewer is not None:
+            self.viewer.add_recording(self.rec, blueprint=layout)
+        else:
+            # One set of sinks: save() and spawn() each replace the sinks before them.
+            sinks = [rr.FileSink(str(self.partial.path))] if self.partial is not None else []
+            if self.spawn:
+                sinks.append(rr.GrpcSink(launch_viewer()))
+            self.rec.set_sinks(*sinks, default_blueprint=layout)
         self.describe()
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))

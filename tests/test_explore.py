@@ -1,0 +1,269 @@
+"""The notebook app (gasviz.explore): controls made from the scenes' declarations,
+runs streamed into the embedded viewer, a picked disc's story, the frame at a
+time, the example notebook run headless, and the whole in JupyterLab in a browser."""
+
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+
+from gasviz import webview
+from gasviz.record import Recorder
+from gasviz.scenes import SCENES, CraterScene, EquilibriumScene, run_scene
+from gasviz.scenes.parameters import resolve
+
+from .test_recording import Recording
+
+widgets = pytest.importorskip("ipywidgets")
+explore = pytest.importorskip("gasviz.explore")
+ROOT = Path(__file__).resolve().parent.parent
+CRATER = dict(n=300, seed=2)
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_every_parameter_gets_a_control_showing_its_value(name):
+    scene = SCENES[name]
+    app = explore.Explorer(name)
+    assert list(app.controls) == [p.name for p in scene.PARAMETERS]
+    wanted = resolve(scene.PARAMETERS, scene.PRESETS["standard"], {}, name)
+    shown = app.values()
+    for p in scene.PARAMETERS:
+        value = wanted[p.name]
+        assert (list(value) if isinstance(value, tuple) else value) == pytest.approx(shown[p.name]), p.name
+        widget = app.controls[p.name]
+        assert p.name.replace("_", " ") in widget.description and p.unit in widget.description
+        if p.kind == "choice":
+            assert isinstance(widget, widgets.Dropdown) and list(widget.options) == list(p.choices)
+        elif p.kind == "flag":
+            assert isinstance(widget, widgets.Checkbox)
+        elif p.kind == "number" and not p.optional and value > 0:
+            assert isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider)), p.name
+            low, high = widget.min, widget.max
+            if isinstance(widget, widgets.FloatLogSlider):
+                low, high = 10 ** low, 10 ** high
+            assert p.low <= low < value < high <= p.high or low <= value <= high, (p.name, low, value, high)
+
+
+def test_a_closed_range_is_a_linear_slider_over_all_of_it():
+    xi = explore.Explorer("crater").controls["xi"]
+    assert isinstance(xi, widgets.FloatSlider) and (xi.min, xi.max) == (0.0, 1.0)
+
+
+def test_a_quality_shows_its_preset_and_a_run_uses_what_is_shown():
+    app = explore.Explorer("equilibrium")
+    app.quality.value = "draft"
+    assert app.values()["n"] == EquilibriumScene.PRESETS["draft"]["n"]
+    assert app.values()["collisions_per_disc"] == EquilibriumScene.PRESETS["draft"]["collisions_per_disc"]
+    app.quality.value = "standard"
+    assert app.values()["n"] == 50_000
+
+
+def test_bad_values_name_the_parameter():
+    with pytest.raises(ValueError, match="xi"):
+        explore.Explorer("crater", xi=1.5)
+    app = explore.Explorer("dissipation")
+    app.controls["xis"].value = "1, zero"
+    with pytest.raises(ValueError, match="xis"):
+        app.run()
+
+
+def crater_app():
+    app = explore.Explorer("crater", **CRATER)
+    summary = app.run()
+    return app, summary
+
+
+def test_a_picked_disc_tells_its_story_from_the_run():
+    app, summary = crater_app()
+    # The same run alone: the projectile's collisions and speed at the end.
+    ends = {}
+    scene = CraterScene(**CRATER)
+    run_scene(scene, observer=lambda frame, run, prefix: ends.update(
+        counts=run.simulation.collision_counts, velocity=frame.velocities[scene.n]))
+    before = app.facts.value
+    story = app.select(scene.n)  # the projectile: the disc after the bed's
+    assert story["species"] == "projectile" and story["mass"] == scene.mass_ratio
+    assert story["radius"] == pytest.approx(scene.radius_ratio * scene.radius)
+    assert story["collisions"][-1] == ends["counts"][scene.n] > 0
+    assert story["speed"][-1] == pytest.approx(np.hypot(*ends["velocity"]), rel=1e-6)
+    assert np.all(np.diff(story["collisions"]) >= 0) and len(story["time"]) == summary["frames"]
+    assert app.facts.value != before and f"<b>{story['collisions'][-1]}</b> collisions" in app.facts.value
+    assert app.plot.value[:4] == b"\x89PNG"
+    bed = app.select(7)
+    assert bed["species"] == "bed" and bed["mass"] == 1.0
+    with pytest.raises(ValueError, match="disc 9999"):
+        app.select(9999)
+
+
+def test_at_time_gives_the_recorded_energies_of_that_frame(tmp_path):
+    app, _ = crater_app()
+    path = tmp_path / "crater.rrd"
+    run_scene(CraterScene(**CRATER), Recorder(path))
+    recording = Recording(path)
+    bed = dict(recording.rows("/energy/bed", "Scalars:scalars"))
+    projectile = dict(recording.rows("/energy/projectile", "Scalars:scalars"))
+    times = app.runs[-1].parts[""].times
+    k = len(times) // 2
+    numbers = app.at_time(times[k] + 0.4 * (times[k + 1] - times[k]))  # between frames: the one before
+    assert numbers["time"] == times[k]
+    assert numbers["energy/bed"] == pytest.approx(bed[k][0], rel=1e-12)
+    assert numbers["energy/projectile"] == pytest.approx(projectile[k][0], rel=1e-12)
+    assert "crater/displaced" in numbers and f"t = {times[k]:.4g}" in app.frame_numbers.value
+    app.select(CRATER["n"])
+    assert app.story()["time"][-1] == times[k]  # the story stops at the panel's time
+
+
+def test_the_run_streams_into_the_viewer_and_a_new_run_is_a_new_recording(tmp_path):
+    app, _ = crater_app()
+    sent = [buffers[0] for _, buffers in app.viewer._viewer._event_queue if buffers]  # no browser: queued
+    assert sent and all(b[:4] == b"RRF2" for b in sent)
+    entities = set()
+    for k, data in enumerate(sent):
+        (tmp_path / f"{k}.rrd").write_bytes(data)
+        try:
+            entities.update(RrdReader(str(tmp_path / f"{k}.rrd")).store().schema().entity_paths())
+        except Exception:  # a message that holds no recording's data (the blueprint's)
+            pass
+    assert {"/box/discs", "/energy/bed", "/energy/projectile", "/crater/displaced"} <= entities
+    first = app.runs[-1].recording_id
+    app.run(xi=0.9)
+    assert app.controls["xi"].value == 0.9 and app.runs[-1].scene.xi == 0.9
+    assert len(app.runs) == 2 and app.runs[-1].recording_id != first
+
+
+def test_viewer_events_drive_the_panel():
+    import rerun.notebook as rrn
+
+    app, _ = crater_app()
+    rid = app.runs[-1].recording_id
+    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
+        rrn.EntitySelectionItem(entity_path="/box/discs", instance_id=CRATER["n"])]))
+    assert app.picked == ("", CRATER["n"]) and "projectile" in app.facts.value
+    app._on_event(rrn.TimelineChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None,
+                                          timeline="sim_time", time=0.02e9))
+    assert app.time == pytest.approx(0.02)
+    app._on_event(rrn.TimeUpdateEvent(application_id="gasviz", recording_id=rid, segment_id=None, time=0.04e9))
+    assert app.time == pytest.approx(0.04) and "t = 0.04" in app.frame_numbers.value
+
+
+def test_without_the_extra_the_import_says_how_to_install_it():
+    code = ("import sys; sys.modules['ipywidgets'] = None\n"
+            "try:\n    import gasviz.explore\nexcept ModuleNotFoundError as e:\n    print(e)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == 'gasviz.explore needs the notebook extra: pip install -e ".[notebook]"'
+
+
+def test_the_example_notebook_runs_headless_and_reaches_the_viewers():
+    import nbclient
+    import nbformat
+
+    notebook = nbformat.read(ROOT / "examples" / "explore.ipynb", as_version=4)
+    assert all(not cell.get("outputs") for cell in notebook.cells if cell.cell_type == "code")  # saved without
+    notebook.cells.append(nbformat.v4.new_code_cell(
+        "print(sum(len(b[0]) for app in (crater, gas, mixture, cooling) for _, b in app.viewer._viewer._event_queue "
+        "if b) > 0, len(scan.rows))"))
+    nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
+                            resources={"metadata": {"path": str(ROOT / "examples")}}).execute()
+    outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    views = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    assert len(views) == 4 * 3 + 1  # each Explorer: its controls, its viewer, its panel; the scan
+    assert notebook.cells[-1].outputs[-1]["text"].split() == ["True", "2"]
+
+
+BROWSER_READY = importlib.util.find_spec("playwright") is not None and os.path.exists(webview.BROWSER)
+
+
+@pytest.mark.skipif(not BROWSER_READY, reason=f"needs playwright and Chromium at {webview.BROWSER} (.ci/run)")
+def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
+    """JupyterLab on 127.0.0.1 with a token, the notebook run in headless
+    Chromium, the embedded viewer drawn, the projectile clicked in it."""
+    import nbformat
+    from PIL import Image
+    from playwright.sync_api import sync_playwright
+
+    from gasviz.picture import species_colour
+
+    from .test_viewer import coloured, inside_walls
+
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [nbformat.v4.new_code_cell(
+        'from gasviz.explore import Explorer\ncrater = Explorer("crater", n=400, height=520)\ncrater'),
+        nbformat.v4.new_code_cell("crater.run();")]
+    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    (tmp_path / "notebooks").mkdir()
+    nbformat.write(notebook, tmp_path / "notebooks" / "crater.ipynb")
+    port, token = webview.free_port(), "gasviz-test-token"
+    lab = subprocess.Popen(
+        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
+         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={tmp_path / 'notebooks'}",
+         "--ServerApp.allow_root=True", "--LabApp.expose_app_in_browser=True"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+        env={**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
+             "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime")})
+    try:
+        deadline = time.monotonic() + 60
+        while not webview.port_in_use(port):
+            assert time.monotonic() < deadline and lab.poll() is None, "JupyterLab did not start"
+            time.sleep(0.2)
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=webview.BROWSER, headless=True, args=webview.BROWSER_FLAGS)
+            page = browser.new_page(viewport={"width": 1400, "height": 1700})
+            page.goto(f"http://127.0.0.1:{port}/lab/tree/crater.ipynb?token={token}")
+            page.wait_for_function("() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
+                                   " return w && w.sessionContext && w.sessionContext.session &&"
+                                   " w.sessionContext.session.kernel; }", timeout=120_000)
+            time.sleep(2)
+            page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
+            page.get_by_text("run 1:").wait_for(timeout=120_000)
+            page.get_by_text("Pick a disc in the viewer").wait_for(timeout=30_000)
+            page.mouse.move(5, 5)
+            time.sleep(20)  # software WebGL: the viewer loads and draws
+            page.screenshot(path=str(tmp_path / "before.png"))
+            image = np.asarray(Image.open(tmp_path / "before.png").convert("RGB")).astype(float)
+            box, _ = inside_walls(image)
+            projectile = coloured(image[box], species_colour(1))
+            assert projectile.sum() > 200, "the viewer drew no projectile"
+            rows, columns = np.nonzero(projectile)
+            # Its upper part (its velocity's label lies over the middle); hovered first: rerun picks what is
+            # under the pointer a frame or two after it moves there.
+            x, y = box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2))
+            for dx in (0, 1):
+                page.mouse.move(x + dx, y)
+                time.sleep(1.5)
+            page.mouse.click(x + 1, y)
+            page.get_by_text("collisions so far").wait_for(timeout=30_000)
+            text = page.get_by_text("collisions so far").inner_text()
+            time.sleep(3)
+            page.screenshot(path=str(tmp_path / "after.png"))
+            browser.close()
+        shutil.copy(tmp_path / "after.png", Path(tempfile.gettempdir()) / "gasviz-explore-picked.png")
+        assert "projectile" in text and "mass 25" in text
+    finally:
+        os.killpg(lab.pid, 15)
+        lab.wait(timeout=30)
+
+
+def test_a_scene_file_is_explored_like_a_scene():
+    app = explore.Explorer(ROOT / "examples" / "two-temperatures.toml", until_time=0.2)
+    summary = app.run()
+    assert summary["simulated_time"] == pytest.approx(0.2)
+    names = {app.select(0)["species"], app.select(app.runs[-1].parts[""].masses.size - 1)["species"]}
+    assert len(names) == 2
+
+
+def test_the_crater_scan_widget_adds_a_point_per_run():
+    scan = explore.CraterScan(vary="mass", values=(4, 25), seeds=1, n=200)
+    rows = scan.scan()
+    assert [(r["value"], r["seed"]) for r in rows] == [(4.0, 0), (25.0, 0)]
+    assert scan.progress.value == scan.progress.max == 2 and scan.plot.value[:4] == b"\x89PNG"
+    assert rows[1]["depth"] > rows[0]["depth"]  # a heavier projectile digs deeper
+
