@@ -37,6 +37,8 @@ except ModuleNotFoundError:
 import numpy as np
 import rerun as rr
 
+import sim
+
 from .picture import species_colour
 from .record import Recorder, recording_id
 from .scenes import SCENES, run_scene
@@ -173,6 +175,7 @@ class Explorer:
     def __init__(self, scene, quality="standard", width="auto", height=VIEWER_HEIGHT, **parameters):
         self.scene_class = scene_of(scene)
         self.scene_class(quality, **parameters)  # bad values fail here, with the parameter's name
+        sim.load_kernels()  # now, not when Run is pressed (compiled once, on the first use after installing)
         self.given = dict(parameters)
         self.quality = widgets.Dropdown(options=list(QUALITIES), value=quality, description="quality",
                                         tooltip=self.scene_class.preset_help(),
@@ -358,7 +361,7 @@ class Explorer:
         colour = species_colour(int(record.species[i]))
         path = np.array([p[i] for p in record.positions])
         entity = f"{part}box/{STORY_ENTITY}"
-        rec.log(entity, rr.Clear(recursive=True), static=True)
+        # At every frame's time: the last logged at a time wins, so a new pick replaces the one before.
         for k, t in enumerate(record.times):
             rec.set_time("frame", sequence=k)
             rec.set_time("sim_time", duration=t)

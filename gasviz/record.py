@@ -192,6 +192,7 @@ class Recorder:
         self.scalars = []
         self.styled = set()
         self.flushed = time.perf_counter()
+        self.first_sent = False
         discs = max(part.n for part in self.parts.values())
         self.pipeline = Pipeline(self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs),
                                                             PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1]))
@@ -383,7 +384,9 @@ class Recorder:
             else:
                 part.unrecorded = frame
             self.scalars.append((prefix, frame, self.frame_scalars(part, frame)))
-        if time.perf_counter() - self.flushed >= self.flush_seconds:
+        # The first frame goes out at once: a live viewer shows the start without waiting a flush interval.
+        if not self.first_sent or time.perf_counter() - self.flushed >= self.flush_seconds:
+            self.first_sent = True
             self.flush()
 
     def frame_scalars(self, part, frame):
