@@ -24,8 +24,8 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from . import options
 from .options import given, keyword
 from .scenes import SCENES
-from .scenes.base import PICTURE_NAMES, QUALITIES
-from .scenes.parameters import RUN, spelling
+from .scenes.base import PICTURE_NAMES, QUALITIES, progress_of
+from .scenes.parameters import RUN, numbers_in, spelling
 
 app = typer.Typer(no_args_is_help=True, add_completion=False)
 console = Console(stderr=True, soft_wrap=True)  # an error is one line, however narrow the terminal
@@ -77,23 +77,6 @@ def fail_on(error, scene_class):
 def fail(message):
     console.print(f"[red]Error:[/red] {escape(message)}")  # the message's own [brackets] are text, not markup
     raise typer.Exit(2)
-
-
-def progress_of(scene):
-    """Fraction of the run done, from the scene's stop rule."""
-    stop = scene.stop
-    if "collisions_per_disc" in stop:
-        target = stop["collisions_per_disc"]
-        return lambda s: s.collisions_per_disc / target, f"{target:g} collisions per disc"
-    if "until_time" in stop:
-        until = stop["until_time"]
-        return lambda s: s.time / until, f"t = {until:g}"
-    if "energy_fraction" not in stop:
-        most = stop["max_events"]
-        return lambda s: s.events / most, f"{most:,} events"
-    left = stop["energy_fraction"]
-    return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
-            f"{left:.0%} of the energy left")
 
 
 FINAL_STATE_HELP = ("save the simulation's state at the end (or where Ctrl-C stops it) to this .npz file, to "
@@ -445,12 +428,9 @@ app.add_typer(scan, name="scan")
 
 def values_list(text):
     try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise typer.BadParameter(f"must be numbers separated by commas, got {text!r}") from None
-    if not values:
-        raise typer.BadParameter("give at least one value")
-    return values
+        return numbers_in(text)
+    except ValueError as error:
+        raise typer.BadParameter(str(error)) from None
 
 
 def scan_options():

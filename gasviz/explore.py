@@ -13,6 +13,7 @@ The methods the viewer's callbacks call (`run`, `select`, `at_time`) are
 public, so a notebook or a test drives the app without a browser.
 """
 
+import html
 import io
 import math
 import os
@@ -40,11 +41,11 @@ import rerun as rr
 import sim
 
 from .picture import species_colour
-from .record import Recorder, recording_id
+from .record import Recorder, frame_scalars, recording_id
 from .scenes import SCENES, run_scene
-from .scenes.base import QUALITIES
+from .scenes.base import QUALITIES, progress_of
 from .scenes.checks import ParameterError
-from .scenes.parameters import resolve
+from .scenes.parameters import declared, numbers_in
 
 # A slider spans at most this ratio of its parameter's default either way
 # where the declared range is open or wider (mass 1e-6 to 1e6, say).
@@ -53,6 +54,10 @@ SLIDER_STEPS = 1000
 INT_SLIDER_MOST = 10_000  # a count with a wider range gets a box, not a slider
 VIEWER_HEIGHT = 620
 STORY_ENTITY = "story"  # under a part's box: the picked disc's path
+# Runs whose frames the panel keeps (16 bytes a disc a frame: 3 MB for the
+# study's crater, 80 MB for 50 000 discs over 100 frames); the viewer keeps
+# older recordings, their stories are gone.
+KEPT_RUNS = 4
 
 
 def scene_of(scene):
@@ -86,8 +91,7 @@ def control(parameter, value):
     if kind == "flag":
         return widgets.Checkbox(value=bool(value), indent=False, **common)
     if kind == "numbers" or parameter.optional:
-        text = "" if value is None else ", ".join(f"{v:g}" for v in np.atleast_1d(value))
-        return widgets.Text(value=text, placeholder="default" if parameter.optional else "", **common)
+        return widgets.Text(value=as_text(value), placeholder="default" if parameter.optional else "", **common)
     if kind == "count":
         low, high = int(parameter.low), int(min(parameter.high, 2**31 - 1))
         if high - low <= INT_SLIDER_MOST:
@@ -97,21 +101,31 @@ def control(parameter, value):
     if math.isfinite(high) and (low < 0 or (low == 0 and parameter.low_included) or
                                 (low > 0 and high / low <= 10 ** SLIDER_DECADES)):
         # A closed range of a few decades (restitution 0 to 1): the whole of it, linear.
-        low += 0.0 if parameter.low_included else (high - low) / SLIDER_STEPS
+        low = min(low + (0.0 if parameter.low_included else (high - low) / SLIDER_STEPS), value)
         slider = widgets.FloatSlider(min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g",
                                      **common)
         slider.value = value  # after the ends: given with them, it is clamped to the default ends first
         return slider
     if value > 0 and low >= 0:
         # Decades either side of the value, on a logarithmic scale (a mass ratio, a speed).
-        low = math.log10(max(low, value * 10.0 ** -SLIDER_DECADES))
-        high = math.log10(min(high, value * 10.0 ** SLIDER_DECADES))
+        low, high = log_span(parameter, value)
         slider = widgets.FloatLogSlider(base=10, min=low, max=high, step=(high - low) / SLIDER_STEPS,
                                         readout_format=".3g", **common)
         slider.value = value  # after the ends: given with them, it is clamped to the default ends first
         return slider
     # A value no logarithmic scale reaches (t_c = 0: off): typed.
     return widgets.BoundedFloatText(value=value, min=max(low, -1e300), max=min(high, 1e300), **common)
+
+
+def log_span(parameter, value):
+    """A logarithmic slider's ends (as exponents): SLIDER_DECADES either side of `value`, within the range."""
+    return (math.log10(max(parameter.low, value * 10.0 ** -SLIDER_DECADES)),
+            math.log10(min(parameter.high, value * 10.0 ** SLIDER_DECADES)))
+
+
+def as_text(value):
+    """A value as a text control shows it: numbers separated by commas, nothing for None."""
+    return "" if value is None else ", ".join(f"{v:g}" for v in np.atleast_1d(value))
 
 
 def value_of(parameter, widget):
@@ -121,38 +135,44 @@ def value_of(parameter, widget):
         if not text:
             return None
         try:
-            numbers = [float(part) for part in text.replace(";", ",").split(",") if part.strip()]
-        except ValueError:
-            raise ParameterError(f"{{{parameter.name}}} must be numbers separated by commas, got {text!r}",
-                                 parameter.name) from None
-        return numbers if parameter.kind == "numbers" else numbers[0]
+            numbers = numbers_in(text)
+        except ValueError as error:
+            raise ParameterError(f"{{{parameter.name}}} {error}", parameter.name) from None
+        if parameter.kind == "numbers":
+            return numbers
+        if len(numbers) > 1:
+            raise ParameterError(f"{{{parameter.name}}} takes one value, got {text!r}", parameter.name)
+        return int(numbers[0]) if parameter.kind == "count" and numbers[0].is_integer() else numbers[0]
     return widget.value
 
 
 class PartLog:
-    """What the panel needs of one simulation, frame by frame, kept as the run goes."""
+    """What the panel needs of one simulation, frame by frame, kept as the run goes.
+    Its lists grow on the run's thread; `times` last, so that a reader taking
+    len(times) frames finds every list that long."""
 
-    def __init__(self, scene, simulation):
-        self.scene = scene
+    def __init__(self, prefix, scene, simulation):
+        self.prefix, self.scene = prefix, scene
         self.masses = simulation.masses
         self.radii = simulation.radii
         self.species = simulation.species
-        self.times, self.positions, self.velocities, self.collisions, self.numbers = [], [], [], [], []
+        present = set(np.unique(self.species).tolist())
+        self.named = {s: name for s, name in scene.species.items() if s in present}
+        self.times, self.positions, self.velocities, self.collisions, self.scalars = [], [], [], [], []
 
     def add(self, frame, run):
-        self.times.append(frame.time)
         self.positions.append(frame.positions.astype(np.float32))
         self.velocities.append(frame.velocities.astype(np.float32))
         self.collisions.append(run.simulation.collision_counts.astype(np.int32))
-        energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(self.scene.species) + 1)
-        numbers = {"energy/total": float(energy.sum())}
-        numbers.update({f"energy/{name}": float(energy[s]) for s, name in self.scene.species.items()})
-        numbers.update({k: float(v) for k, v in self.scene.observe(frame, run).items()})
-        self.numbers.append(numbers)
+        self.scalars.append({k: float(v) for k, v in frame_scalars(self.scene, self.named, frame, run).items()})
+        self.times.append(frame.time)
 
     def index_at(self, t):
-        """The last frame at or before simulated time t (the first, before it)."""
-        return max(int(np.searchsorted(self.times, t, side="right")) - 1, 0)
+        """The last frame at or before simulated time t (the first, before it; the last, for None)."""
+        frames = len(self.times)
+        if t is None:
+            return frames - 1
+        return max(int(np.searchsorted(self.times[:frames], t, side="right")) - 1, 0)
 
 
 class RunLog:
@@ -161,9 +181,15 @@ class RunLog:
     def __init__(self, scene, name):
         self.scene = scene
         self.name = name
-        self.recording_id = recording_id(scene, name)
+        self.recording_id = recording_id(scene, name)  # the Recorder's, for the same scene and name
         self.parts = {}
         self.summary = None
+
+    def part(self, prefix):
+        if prefix not in self.parts:
+            names = ", ".join(repr(p) for p in self.parts) or "none yet"
+            raise ValueError(f"part must be one of the run's parts ({names}), got {prefix!r}")
+        return self.parts[prefix]
 
 
 class Explorer:
@@ -180,7 +206,7 @@ class Explorer:
         self.quality = widgets.Dropdown(options=list(QUALITIES), value=quality, description="quality",
                                         tooltip=self.scene_class.preset_help(),
                                         style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
-        shown = self._resolved(quality)
+        shown = self.scene_class.resolved(quality, self.given)
         self.controls = {p.name: control(p, shown[p.name]) for p in self.scene_class.PARAMETERS}
         self.quality.observe(self._preset, names="value")
         self.button = widgets.Button(description="Run", button_style="primary", icon="play")
@@ -194,9 +220,11 @@ class Explorer:
         self.frame_numbers = widgets.HTML()
         self.plot = widgets.Image(format="png", layout=widgets.Layout(max_width="720px"))
         self.panel = widgets.VBox([self.facts, self.frame_numbers, self.plot])
-        self.runs = []
+        self.runs = []  # the last KEPT_RUNS, the newest last
+        self.current = None  # the run the panel shows
         self.picked = None  # (part prefix, disc index)
         self.time = None  # the viewer's simulated time, None: the run's end
+        self.started = 0  # runs made, for their names
         self._busy = threading.Lock()
 
     # ---- what the callbacks call ----
@@ -207,38 +235,21 @@ class Explorer:
     def run(self, **changes):
         """Run the scene with the controls' values (and `changes`, which the
         controls then show) into a new recording in the viewer; returns its summary."""
-        for name, value in changes.items():
-            self._show(name, value)
-        scene = self.scene_class(self.quality.value, **self.values())
-        log = RunLog(scene, name=f"explore-{len(self.runs) + 1}")
-        self.runs.append(log)
-        self.picked, self.time = None, None
-        fraction = progress_fraction(scene)
-        self.progress.value = 0.0
-        self.status.value = f"running {scene.name} ({len(self.runs)})…"
-
-        def observer(frame, run, prefix):
-            if prefix not in log.parts:
-                log.parts[prefix] = PartLog(scene if prefix == "" else dict(scene.parts())[prefix], run.simulation)
-            log.parts[prefix].add(frame, run)
-
-        recorder = Recorder(viewer=self.viewer, name=log.name)
-        log.summary = run_scene(scene, recorder=recorder, observer=observer,
-                                progress=lambda s: setattr(self.progress, "value", min(max(fraction(s), 0.0), 1.0)))
-        self.progress.value = 1.0
-        self.status.value = (f"run {len(self.runs)}: {log.summary.get('pair_collisions', 0):,} pair collisions, "
-                             f"{log.summary['wall_time']:.1f} s")
-        return log.summary
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError("a run is going on: wait for it to end")
+        try:
+            return self._run(changes)
+        finally:
+            self._busy.release()
 
     def select(self, instance_id, part=""):
         """Tell the story of disc `instance_id` (its index in the scene) of the
-        latest run's part `part` in the panel, and draw its path into the recording."""
-        log = self._current()
-        if part not in log.parts:
-            raise ValueError(f"no part {part!r} in this run; it has {', '.join(map(repr, log.parts))}")
-        record = log.parts[part]
-        if not 0 <= instance_id < len(record.masses):
-            raise ValueError(f"disc {instance_id} is not in the scene (it has {len(record.masses)} discs)")
+        shown run's part `part` in the panel, and draw its path into the recording."""
+        log = self._shown()
+        record = log.part(part)
+        n = len(record.masses)
+        if not (isinstance(instance_id, (int, np.integer)) and 0 <= instance_id < n):
+            raise ValueError(f"disc must be a whole number from 0 to {n - 1}, got {instance_id!r}")
         self.picked = (part, int(instance_id))
         self._draw_path(log, part, int(instance_id))
         self._refresh()
@@ -246,13 +257,14 @@ class Explorer:
 
     def at_time(self, t):
         """Show the frame at simulated time t (the last at or before it): its
-        energies per species and the scene's own numbers, and the picked
-        disc's at that time. Returns those numbers."""
+        energies per species and the scene's own numbers (those of the picked
+        disc's part, else the first part's), and the picked disc's story to
+        then. Returns that frame's numbers and its time."""
         self.time = float(t)
         self._refresh()
-        log = self._current()
-        record = next(iter(log.parts.values()))
-        return dict(record.numbers[record.index_at(self.time)], time=record.times[record.index_at(self.time)])
+        record = self._panel_part()
+        k = record.index_at(self.time)
+        return dict(record.scalars[k], time=record.times[k])
 
     def story(self):
         """The picked disc's story as numbers (None if none is picked): species,
@@ -261,9 +273,8 @@ class Explorer:
         if self.picked is None:
             return None
         part, i = self.picked
-        record = self._current().parts[part]
-        last = record.index_at(self.time) if self.time is not None else len(record.times) - 1
-        frames = slice(0, last + 1)
+        record = self._shown().part(part)
+        frames = slice(0, record.index_at(self.time) + 1)
         velocity = np.array([v[i] for v in record.velocities[frames]], dtype=float)
         speed = np.hypot(velocity[:, 0], velocity[:, 1])
         return {"disc": i, "part": part, "species": record.scene.species[int(record.species[i])],
@@ -283,86 +294,120 @@ class Explorer:
         self.viewer.display()
         display(self.panel)
 
+    def _run(self, changes):
+        for name, value in changes.items():
+            self._show(name, value)
+        scene = self.scene_class(self.quality.value, **self.values())
+        self.started += 1
+        log = RunLog(scene, name=f"explore-{self.started}")
+        parts = dict(scene.parts())
+        self.runs = [*self.runs[-(KEPT_RUNS - 1):], log]
+        fraction = progress_of(scene)[0]
+        self.progress.value = 0.0
+        self.status.value = f"running {scene.name} ({self.started})…"
+
+        def observer(frame, run, prefix):
+            if prefix not in log.parts:
+                log.parts[prefix] = PartLog(prefix, parts[prefix], run.simulation)
+                if self.current is not log:  # the panel follows the new run from its first frame
+                    self.current, self.picked, self.time = log, None, None
+            log.parts[prefix].add(frame, run)
+
+        log.summary = run_scene(scene, recorder=Recorder(viewer=self.viewer, name=log.name), observer=observer,
+                                progress=lambda s: setattr(self.progress, "value", min(max(fraction(s), 0.0), 1.0)))
+        self.progress.value = 1.0
+        self.status.value = (f"run {self.started}: {log.summary.get('pair_collisions', 0):,} pair collisions, "
+                             f"{log.summary['wall_time']:.1f} s")
+        self._refresh()
+        return log.summary
+
     def _run_in_background(self):
         # The kernel stays free for the viewer's events (the engine's kernels release the GIL).
-        if not self._busy.acquire(blocking=False):
-            return
-
         def work():
             self.button.disabled = True
             try:
                 self.run()
-            except ParameterError as error:
-                self.status.value = f"<span style='color:#c00'>{error}</span>"
+            except Exception as error:  # shown where the user looks, not lost in a thread
+                self.status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
             finally:
                 self.button.disabled = False
-                self._busy.release()
 
         threading.Thread(target=work, name="gasviz-explore", daemon=True).start()
 
     def _on_event(self, event):
-        for log in self.runs:  # the viewer's events name the recording they come from
-            if log.recording_id == event.recording_id:
-                self.runs.remove(log)
-                self.runs.append(log)
-                break
+        # The viewer's events name the recording they come from: the panel follows it (if still kept).
+        log = next((log for log in self.runs if log.recording_id == event.recording_id and log.parts), None)
+        if log is None:
+            return
+        if log is not self.current:
+            self.current, self.picked, self.time = log, None, None
         if isinstance(event, rrn.SelectionChangeEvent):
             for item in event.items:
+                path = getattr(item, "entity_path", "").strip("/")
                 if isinstance(item, rrn.EntitySelectionItem) and item.instance_id is not None and \
-                        item.entity_path.rstrip("/").endswith("box/discs"):
-                    part = item.entity_path.strip("/")[: -len("box/discs")]
-                    self.select(item.instance_id, part)
+                        path.endswith("box/discs") and path[: -len("box/discs")] in log.parts:
+                    self.select(item.instance_id, path[: -len("box/discs")])
                     return
         elif isinstance(event, (rrn.TimeUpdateEvent, rrn.TimelineChangeEvent)):
-            if self.runs and self._current().parts:
-                self.at_time(self._simulated_time(event))
+            self.at_time(self._simulated_time(event))
 
     def _simulated_time(self, event):
         """The viewer's time as simulated time: sim_time comes in nanoseconds, frame as an index."""
         timeline = getattr(event, "timeline", None) or getattr(self, "_timeline", "sim_time")
         self._timeline = timeline
-        record = next(iter(self._current().parts.values()))
         if timeline == "frame":
-            return record.times[min(max(int(event.time), 0), len(record.times) - 1)]
+            times = self._panel_part().times
+            return times[min(max(int(event.time), 0), len(times) - 1)]
         return event.time * 1e-9
 
     def _show(self, name, value):
-        parameter = next((p for p in self.scene_class.PARAMETERS if p.name == name), None)
+        """Set the control of parameter `name` to `value` (checked: a bad one
+        raises, naming it; a slider widens to take one beyond its ends)."""
+        parameter = declared(self.scene_class.PARAMETERS, name)
         if parameter is None:
-            raise TypeError(f"{self.scene_class.__name__} has no parameter {name!r}")
+            names = ", ".join(p.name for p in self.scene_class.PARAMETERS)
+            raise TypeError(f"{self.scene_class.__name__} has no parameter {name!r}; it has {names}")
+        value = parameter.check(value)
         widget = self.controls[name]
         if isinstance(widget, widgets.Text):
-            widget.value = "" if value is None else ", ".join(f"{v:g}" for v in np.atleast_1d(value))
-        else:
-            widget.value = value
-
-    def _resolved(self, quality):
-        """What the controls show for `quality`: the values given, else the preset's, else the defaults
-        (as given: not what the scene derives from them, such as a frame rate from a number of frames)."""
-        cls = self.scene_class
-        return resolve(cls.PARAMETERS, cls.PRESETS[quality], self.given, cls.__name__)
+            widget.value = as_text(value)
+            return
+        if isinstance(widget, widgets.FloatLogSlider):
+            low, high = log_span(parameter, value)
+            widget.min, widget.max = min(widget.min, low), max(widget.max, high)
+        elif isinstance(widget, (widgets.FloatSlider, widgets.IntSlider)):
+            widget.min, widget.max = min(widget.min, value), max(widget.max, value)
+        widget.value = value
 
     def _preset(self, change):
-        """A new quality shows its preset's values, where none was given."""
-        for name, value in self._resolved(change["new"]).items():
-            self._show(name, value)
+        """A new quality shows its preset's values for what either preset sets, where nothing was given."""
+        cls = self.scene_class
+        shown = cls.resolved(change["new"], self.given)
+        for name in (set(cls.PRESETS[change["old"]]) | set(cls.PRESETS[change["new"]])) - set(self.given):
+            self._show(name, shown[name])
 
-    def _current(self):
-        if not self.runs:
+    def _shown(self):
+        if self.current is None:
             raise RuntimeError("nothing has run yet: press Run, or call run()")
-        return self.runs[-1]
+        return self.current
+
+    def _panel_part(self):
+        """The part whose frame numbers the panel shows: the picked disc's, else the first."""
+        log = self._shown()
+        return log.part(self.picked[0]) if self.picked is not None else next(iter(log.parts.values()))
 
     def _draw_path(self, log, part, i):
         """The picked disc's path so far at every frame, into the run's recording
         (a stream of the same recording id joins it in the viewer)."""
-        record = log.parts[part]
+        record = log.part(part)
         rec = rr.RecordingStream("gasviz", recording_id=log.recording_id)
         self.viewer.add_recording(rec)
         colour = species_colour(int(record.species[i]))
-        path = np.array([p[i] for p in record.positions])
+        frames = len(record.times)
+        path = np.array([p[i] for p in record.positions[:frames]])
         entity = f"{part}box/{STORY_ENTITY}"
         # At every frame's time: the last logged at a time wins, so a new pick replaces the one before.
-        for k, t in enumerate(record.times):
+        for k, t in enumerate(record.times[:frames]):
             rec.set_time("frame", sequence=k)
             rec.set_time("sim_time", duration=t)
             rec.log(f"{entity}/path", rr.LineStrips2D([path[: k + 1]], colors=[[255, 255, 255]], radii=[-1.5]))
@@ -371,29 +416,23 @@ class Explorer:
         rec.disconnect()
 
     def _refresh(self):
-        log = self._current()
-        first = next(iter(log.parts.values()))
-        k = first.index_at(self.time) if self.time is not None else len(first.times) - 1
-        numbers = first.numbers[k]
-        self.frame_numbers.value = (f"<b>t = {first.times[k]:.4g}</b> (frame {k}): " + ", ".join(
-            f"{name} {value:.4g}" for name, value in numbers.items()))
+        record = self._panel_part()
+        k = record.index_at(self.time)
+        where = f" of {record.prefix.strip('/')}" if record.prefix else ""
+        self.frame_numbers.value = (f"<b>t = {record.times[k]:.4g}</b> (frame {k}{where}): " + ", ".join(
+            f"{name} {value:.4g}" for name, value in record.scalars[k].items()))
         story = self.story()
         if story is None:
+            self.facts.value = "<i>Pick a disc in the viewer to read its story.</i>"
+            self.plot.value = b""
             return
         self.facts.value = (
-            f"<b>disc {story['disc']}</b>{' of ' + story['part'].strip('/') if story['part'] else ''}: "
+            f"<b>disc {story['disc']}</b>{where}: "
             f"{story['species']}, mass {story['mass']:.4g}, radius {story['radius']:.4g}; at t = "
             f"{story['time'][-1]:.4g}: speed {story['speed'][-1]:.4g}, kinetic energy "
             f"{story['kinetic_energy'][-1]:.4g}, <b>{story['collisions'][-1]}</b> collisions so far "
             f"(with discs and walls)")
         self.plot.value = story_plot(story)
-
-
-def progress_fraction(scene):
-    """Fraction of a run done, from the scene's stop rule (the command line's own rule)."""
-    from .cli import progress_of
-
-    return progress_of(scene)[0]
 
 
 def story_plot(story):
@@ -407,6 +446,13 @@ def story_plot(story):
     right.plot(story["time"], story["kinetic_energy"], ".-", ms=3, color="C1")
     right.set_xlabel("time")
     right.set_ylabel("kinetic energy")
+    return png_of(fig)
+
+
+def png_of(fig):
+    """A matplotlib figure as PNG bytes (and closed)."""
+    from .study.plots import plt
+
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=90)
     plt.close(fig)
@@ -423,51 +469,71 @@ class CraterScan:
 
         self.crater = crater
         self.vary = widgets.Dropdown(options=list(PARAMETERS), value=vary, description="vary")
-        self.values_text = widgets.Text(value=", ".join(f"{v:g}" for v in values), description="values")
+        self.values_text = widgets.Text(value=as_text(values), description="values")
         self.seeds = widgets.BoundedIntText(value=seeds, min=1, max=100, description="seeds")
         self.button = widgets.Button(description="Scan", button_style="primary", icon="play")
-        self.button.on_click(lambda _: threading.Thread(target=self.scan, daemon=True).start())
+        self.button.on_click(lambda _: self._scan_in_background())
         self.progress = widgets.IntProgress(value=0, min=0, max=1, description="runs")
+        self.status = widgets.HTML()
         self.plot = widgets.Image(format="png")
         self.rows = []
+        self._busy = threading.Lock()
 
     def scan(self):
-        """Run every (value, seed), updating the plot after each; returns the rows."""
+        """Run every (value, seed), updating the plot after each; returns the rows (as `gasviz scan crater`'s)."""
         from .study import runs
-        from .study.scan import FINISHED, check_scan
+        from .study.scan import check_scan, scan_row
 
-        values = [float(v) for v in self.values_text.value.split(",") if v.strip()]
-        name, values, crater = check_scan(self.vary.value, values, self.seeds.value, self.crater)
-        tasks = [(value, seed) for value in values for seed in range(self.seeds.value)]
-        self.rows, self.progress.max, self.progress.value = [], len(tasks), 0
-        for value, seed in tasks:
-            result = runs.crater(**{**crater, name: value, "seed": seed})
-            self.rows.append({"value": value, "seed": seed, "finished": result["stop_reason"] in FINISHED,
-                              "size": result["size"], "depth": result["depth"], "area": result["area"]})
-            self.progress.value += 1
-            self.plot.value = scan_plot(self.rows, self.vary.value)
-        return self.rows
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError("a scan is going on: wait for it to end")
+        try:
+            try:
+                values = numbers_in(self.values_text.value)
+            except ValueError as error:
+                raise ParameterError(f"{{values}} {error}", "values") from None
+            vary, seeds = self.vary.value, self.seeds.value
+            name, values, crater = check_scan(vary, values, seeds, self.crater)
+            tasks = [(value, seed) for value in values for seed in range(seeds)]
+            self.rows, self.progress.max, self.progress.value = [], len(tasks), 0
+            for value, seed in tasks:
+                self.rows.append(scan_row(vary, value, runs.crater(**{**crater, name: value, "seed": seed})))
+                self.progress.value += 1
+                self.plot.value = scan_plot(self.rows, vary)
+            return self.rows
+        finally:
+            self._busy.release()
+
+    def _scan_in_background(self):
+        def work():
+            self.button.disabled = True
+            try:
+                self.scan()
+                self.status.value = f"{len(self.rows)} runs"
+            except Exception as error:
+                self.status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
+            finally:
+                self.button.disabled = False
+
+        threading.Thread(target=work, name="gasviz-scan", daemon=True).start()
 
     def _ipython_display_(self):
         from IPython.display import display
 
         display(widgets.VBox([widgets.HBox([self.vary, self.values_text, self.seeds]),
-                              widgets.HBox([self.button, self.progress]), self.plot]))
+                              widgets.HBox([self.button, self.progress, self.status]), self.plot]))
 
 
 def scan_plot(rows, vary):
+    """Each finished run's crater size, depth and area against the value scanned, as PNG bytes."""
     from .study.plots import plt
 
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.6), constrained_layout=True)
     finished = [row for row in rows if row["finished"]]
     for ax, measure in zip(axes, ("size", "depth", "area")):
-        ax.plot([r["value"] for r in finished], [r[measure] for r in finished], "o", alpha=0.7)
+        ax.plot([r[vary] for r in finished], [r[measure] for r in finished], "o", alpha=0.7)
         ax.set_xlabel(vary)
         ax.set_ylabel(measure)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=90)
-    plt.close(fig)
-    return buffer.getvalue()
+    return png_of(fig)
 
 
 __all__ = ["CraterScan", "Explorer"]

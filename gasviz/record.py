@@ -32,6 +32,7 @@ call costs about 70 us, a column of many rows little more).
 import datetime
 import hashlib
 import json
+import math
 import subprocess
 import sys
 import time
@@ -86,6 +87,18 @@ def counted(parameters, key, value):
 def moved(last, value):
     """Whether `value` differs from the `last` one logged (None: nothing yet) beyond round-off."""
     return last is None or abs(value - last) > 1e-9 * abs(last)
+
+
+def frame_scalars(scene, species, frame, run):
+    """What is logged at every frame of `run`: the kinetic energy in all and of
+    each species in `species` (label -> name), the collisions per disc and the
+    scene's own scalars (Scene.observe)."""
+    energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(species) + 1)
+    scalars = {"energy/total": energy.sum(), "collisions_per_disc": 2.0 * frame.pair_collisions / len(frame.masses),
+               **scene.observe(frame, run)}
+    for s, name in species.items():
+        scalars[f"energy/{name}"] = energy[s]
+    return scalars
 
 
 def launch_viewer(port=VIEWER_PORT, timeout=20.0):
@@ -164,6 +177,9 @@ class Recorder:
         # a file and a spawned viewer; `name` tells the recording apart from
         # another of the same scene and parameters in it (see recording_id).
         self.viewer, self.name = viewer, name
+        if viewer is not None and (path is not None or spawn):
+            raise ValueError("a recording streamed to a notebook's viewer is neither saved nor spawned: give "
+                             "viewer alone")
         if self.path is not None:
             check_target(self.path, "the recording")  # before the run, so that a bad path costs nothing
         self.partial = None
@@ -191,8 +207,7 @@ class Recorder:
         self.rows = Rows()
         self.scalars = []
         self.styled = set()
-        self.flushed = time.perf_counter()
-        self.first_sent = False
+        self.flushed = -math.inf  # the first frame goes out at once: a live viewer shows the start without waiting
         discs = max(part.n for part in self.parts.values())
         self.pipeline = Pipeline(self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs),
                                                             PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1]))
@@ -384,18 +399,11 @@ class Recorder:
             else:
                 part.unrecorded = frame
             self.scalars.append((prefix, frame, self.frame_scalars(part, frame)))
-        # The first frame goes out at once: a live viewer shows the start without waiting a flush interval.
-        if not self.first_sent or time.perf_counter() - self.flushed >= self.flush_seconds:
-            self.first_sent = True
+        if time.perf_counter() - self.flushed >= self.flush_seconds:
             self.flush()
 
     def frame_scalars(self, part, frame):
-        energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(part.species) + 1)
-        scalars = {"energy/total": energy.sum(), "collisions_per_disc": 2.0 * frame.pair_collisions / part.n,
-                   **part.scene.observe(frame, part.run)}
-        for s, (name, _) in part.species.items():
-            scalars[f"energy/{name}"] = energy[s]
-        return scalars
+        return frame_scalars(part.scene, {s: name for s, (name, _) in part.species.items()}, frame, part.run)
 
     def snapshot(self, part, frame):
         """The discs, the collisions since the previous frame (not since the

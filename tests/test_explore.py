@@ -39,7 +39,8 @@ def test_every_parameter_gets_a_control_showing_its_value(name):
         value = wanted[p.name]
         assert (list(value) if isinstance(value, tuple) else value) == pytest.approx(shown[p.name]), p.name
         widget = app.controls[p.name]
-        assert p.name.replace("_", " ") in widget.description and p.unit in widget.description
+        assert widget.description.startswith(p.name.replace("_", " "))
+        assert not p.unit or widget.description.endswith(f"({p.unit})")
         if p.kind == "choice":
             assert isinstance(widget, widgets.Dropdown) and list(widget.options) == list(p.choices)
         elif p.kind == "flag":
@@ -49,7 +50,7 @@ def test_every_parameter_gets_a_control_showing_its_value(name):
             low, high = widget.min, widget.max
             if isinstance(widget, widgets.FloatLogSlider):
                 low, high = 10 ** low, 10 ** high
-            assert p.low <= low < value < high <= p.high or low <= value <= high, (p.name, low, value, high)
+            assert p.low <= low <= value <= high <= p.high, (p.name, low, value, high)
 
 
 def test_a_closed_range_is_a_linear_slider_over_all_of_it():
@@ -62,13 +63,18 @@ def test_a_quality_shows_its_preset_and_a_run_uses_what_is_shown():
     app.quality.value = "draft"
     assert app.values()["n"] == EquilibriumScene.PRESETS["draft"]["n"]
     assert app.values()["collisions_per_disc"] == EquilibriumScene.PRESETS["draft"]["collisions_per_disc"]
+    app.controls["seed"].value = 7  # the user's own edit: no preset sets the seed
     app.quality.value = "standard"
-    assert app.values()["n"] == 50_000
+    assert app.values()["n"] == 50_000 and app.values()["seed"] == 7
+    app.run(n=400, collisions_per_disc=2.0)
+    assert app.current.scene.n == 400 and app.current.scene.seed == 7 and app.values()["n"] == 400
 
 
 def test_bad_values_name_the_parameter():
     with pytest.raises(ValueError, match="xi"):
         explore.Explorer("crater", xi=1.5)
+    with pytest.raises(ValueError, match="xi must be from 0 to 1, got 1.5"):
+        explore.Explorer("crater").run(xi=1.5)
     app = explore.Explorer("dissipation")
     app.controls["xis"].value = "1, zero"
     with pytest.raises(ValueError, match="xis"):
@@ -99,7 +105,7 @@ def test_a_picked_disc_tells_its_story_from_the_run():
     assert app.plot.value[:4] == b"\x89PNG"
     bed = app.select(7)
     assert bed["species"] == "bed" and bed["mass"] == 1.0
-    with pytest.raises(ValueError, match="disc 9999"):
+    with pytest.raises(ValueError, match="disc must be a whole number from 0 to 300, got 9999"):
         app.select(9999)
 
 
@@ -263,7 +269,53 @@ def test_a_scene_file_is_explored_like_a_scene():
 def test_the_crater_scan_widget_adds_a_point_per_run():
     scan = explore.CraterScan(vary="mass", values=(4, 25), seeds=1, n=200)
     rows = scan.scan()
-    assert [(r["value"], r["seed"]) for r in rows] == [(4.0, 0), (25.0, 0)]
+    assert [(r["mass"], r["seed"]) for r in rows] == [(4.0, 0), (25.0, 0)]
     assert scan.progress.value == scan.progress.max == 2 and scan.plot.value[:4] == b"\x89PNG"
     assert rows[1]["depth"] > rows[0]["depth"]  # a heavier projectile digs deeper
 
+
+
+def test_a_value_beyond_a_sliders_ends_is_taken_not_clamped():
+    app = explore.Explorer("crater", n=200)
+    app.run(mass_ratio=2e5, until=0.02)
+    assert app.current.scene.mass_ratio == 2e5 and app.values()["mass_ratio"] == pytest.approx(2e5)
+
+
+def test_runs_side_by_side_each_tell_their_own_part():
+    import rerun.notebook as rrn
+
+    app = explore.Explorer("dissipation", n=400, radius=0.008, collisions_per_disc=3, xis=[1.0, 0.8])
+    app.run()
+    rid = app.current.recording_id
+    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
+        rrn.EntitySelectionItem(entity_path="/xi_0.8/box/discs", instance_id=5)]))
+    assert app.picked == ("xi_0.8/", 5) and "of xi_0.8" in app.facts.value and "of xi_0.8" in app.frame_numbers.value
+    elastic, inelastic = app.current.parts["xi_1/"], app.current.parts["xi_0.8/"]
+    t = inelastic.times[-1]
+    assert app.at_time(t)["energy/total"] == inelastic.scalars[-1]["energy/total"] < elastic.scalars[0]["energy/total"]
+    with pytest.raises(ValueError, match="part must be one of"):
+        app.select(5, "xi_0.5/")
+
+
+def test_collisions_so_far_start_from_none_at_the_first_frame():
+    app = explore.Explorer("equilibrium", n=400, radius=0.008, collisions_per_disc=4, frames=8)
+    app.run()
+    story = app.select(3)
+    assert story["collisions"][0] == 0 and story["collisions"][-1] > 0 and len(story["time"]) == 9
+
+
+def test_a_scene_files_stop_given_replaces_the_files():
+    app = explore.Explorer(ROOT / "examples" / "crater.toml", until_time=0.02)
+    assert app.values()["until_time"] == 0.02 and app.values()["energy_fraction"] is None
+    app.controls["max_events"].value = "20000"
+    assert app.values()["max_events"] == 20000
+
+
+def test_a_failed_run_in_the_background_says_why():
+    app = explore.Explorer("crater", n=200)
+    app.controls["until"].value = "-1"
+    app._run_in_background()
+    deadline = time.monotonic() + 30
+    while "until" not in app.status.value and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert "until must be" in app.status.value and not app.button.disabled

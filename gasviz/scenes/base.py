@@ -81,12 +81,17 @@ class Scene:
     frame_collisions = None
 
     def __init__(self, quality="standard", **given):
+        for name, value in self.resolved(quality, given).items():
+            setattr(self, name, value)
+        self.quality = quality
+        self.prepare()
+
+    @classmethod
+    def resolved(cls, quality, given):
+        """Every parameter's value for `quality` and the values `given`, each checked (see `resolve`)."""
         if quality not in QUALITIES:
             raise ParameterError(f"{{quality}} must be one of {', '.join(QUALITIES)}, got {quality!r}", "quality")
-        self.quality = quality
-        for name, value in resolve(self.PARAMETERS, self.PRESETS[quality], given, type(self).__name__).items():
-            setattr(self, name, value)
-        self.prepare()
+        return resolve(cls.PARAMETERS, cls.PRESETS[quality], given, cls.__name__)
 
     def prepare(self):
         """Check the parameters together, and derive what the scene needs from them."""
@@ -218,14 +223,33 @@ def frames_of(scene, simulation, events, progress):
         goal = min(goal + scene.frame_collisions, target)
         # One step: frames() yields the state it starts from (already yielded, but for the first), then the
         # step's end with the collisions since its start; its frame interval is beyond any run's length.
-        start, end = simulation.frames(FAR, events=events, frame_events=FRAME_EVENTS, progress=progress,
-                                       max_events=max(budget - simulation.events, 1), collisions_per_disc=goal)
+        steps = simulation.frames(FAR, events=events, frame_events=FRAME_EVENTS, progress=progress,
+                                  max_events=max(budget - simulation.events, 1), collisions_per_disc=goal)
+        start = next(steps)
         if index == 0:
-            yield start
+            yield start  # before the step runs: whoever looks at it sees the simulation at that frame
+        (end,) = steps
         index += 1
         yield dataclasses.replace(end, index=index)
         if simulation.stop_reason != sim.StopReason.COLLISIONS or goal >= target:
             return
+
+
+def progress_of(scene):
+    """Fraction of the run done, from the scene's stop rule."""
+    stop = scene.stop
+    if "collisions_per_disc" in stop:
+        target = stop["collisions_per_disc"]
+        return lambda s: s.collisions_per_disc / target, f"{target:g} collisions per disc"
+    if "until_time" in stop:
+        until = stop["until_time"]
+        return lambda s: s.time / until, f"t = {until:g}"
+    if "energy_fraction" not in stop:
+        most = stop["max_events"]
+        return lambda s: s.events / most, f"{most:,} events"
+    left = stop["energy_fraction"]
+    return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
+            f"{left:.0%} of the energy left")
 
 
 def run_part(scene, run, recorder, observer, prefix, progress, tally):

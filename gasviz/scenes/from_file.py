@@ -358,10 +358,11 @@ class FileScene(Scene):
     temperature = "species"  # each group its own: two gases of different temperatures side by side
     PRESETS = {quality: {} for quality in ("draft", "standard", "precise")}
 
-    def __init__(self, quality="standard", **given):
+    @classmethod
+    def resolved(cls, quality, given):
         if any(name in given for name in STOPS):  # a stop rule given replaces the file's whole
             given = {**{name: None for name in STOPS}, **given}
-        super().__init__(quality, **given)
+        return super().resolved(quality, given)
 
     def prepare(self):
         stops = {name: getattr(self, name) for name in STOPS if getattr(self, name) is not None}

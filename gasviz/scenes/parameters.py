@@ -97,6 +97,17 @@ class Parameter:
         return f"{self.help} [{extra}]" if extra else self.help
 
 
+def numbers_in(text):
+    """The numbers in `text`, separated by commas; ValueError saying what is wrong."""
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"must be numbers separated by commas, got {text!r}") from None
+    if not values:
+        raise ValueError("give at least one value")
+    return values
+
+
 def spelling(parameters):
     """name -> its command-line option (a name no parameter has: --name-with-dashes)."""
     flags = {p.name: p.flag for p in parameters}

@@ -65,10 +65,15 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
     name, values, crater = check_scan(vary, values, seeds, crater)
     tasks = [{**crater, name: value, "seed": seed} for value in values for seed in range(seeds)]
     results = run_all(runs.crater, tasks, scheduler=scheduler, workers=workers, progress=progress)
-    rows = [{vary: task[name], "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
-             **{c: result[c] for c in COLUMNS[2:]}} for task, result in zip(tasks, results)]
+    rows = [scan_row(vary, task[name], result) for task, result in zip(tasks, results)]
     fixed = {k: v for k, v in results[0]["parameters"].items() if k not in (name, "seed")}
     return rows, fixed
+
+
+def scan_row(vary, value, result):
+    """One run's row (COLUMNS after the scanned quantity) from its result (`runs.crater`)."""
+    return {vary: value, "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
+            **{c: result[c] for c in COLUMNS[2:]}}
 
 
 def statistics(rows, vary):
