@@ -15,7 +15,7 @@ from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
     EV_PAIR, EV_WALL, F_IMPULSE,
-    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, PREFETCH_FROM,
+    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, prefetching,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
@@ -142,7 +142,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events):
     logged = counts[0].logged
     window = counts[0].window
     lookahead = params[0].lookahead
-    cold = disc.shape[0] >= PREFETCH_FROM
+    cold = prefetching(disc)
     done = 0
     code = STOP_MAX_EVENTS
     while done < max_events:

@@ -10,15 +10,23 @@ import numpy as np
 from .cells import cross_time
 from .jit import inline_kernel, prefetch, unsigned
 from .queue import queue_update
-from .state import EV_NONE, EV_PAIR, EV_WALL, PREFETCH_FROM, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
+from .state import EV_NONE, EV_PAIR, EV_WALL, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP, prefetching
+
+
+@inline_kernel
+def moving(disc, i, now):
+    """Disc i's position at `now`, its velocity and its radius (its record
+    holds the position at the disc's own local time)."""
+    a = disc[unsigned(i)]
+    ta = now - a.t
+    return a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r
 
 
 @inline_kernel
 def pair_time(disc, i, j, now):
     """Time from `now` until discs i and j touch, or inf if they never do."""
-    a = disc[unsigned(i)]
-    ta = now - a.t
-    return time_to_meet(a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r, disc[unsigned(j)], now)
+    x, y, vx, vy, r = moving(disc, i, now)
+    return time_to_meet(x, y, vx, vy, r, disc[unsigned(j)], now)
 
 
 @inline_kernel
@@ -91,13 +99,11 @@ def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude)
     ncy = params[0].ncy
     best = limit
     partner = -1
-    a = disc[unsigned(i)]
-    ta = now - a.t
-    x, y, vx, vy, r = a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r
+    x, y, vx, vy, r = moving(disc, i, now)
     # Ask for each cell's first disc before scanning: walking the lists would
     # otherwise wait for one cold record after another (an empty cell's -1
     # prefetches a line that is never read, harmlessly).
-    if disc.shape[0] >= PREFETCH_FROM:
+    if prefetching(disc):
         for cy in range(max(cy0, 0), min(cy1, ncy - 1) + 1):
             for cx in range(max(cx0, 0), min(cx1, ncx - 1) + 1):
                 prefetch(disc, head[unsigned(cy * ncx + cx)])

@@ -16,6 +16,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from .jit import inline_kernel
 from .queue import tree_levels
 
 DISC = np.dtype([
@@ -46,6 +47,12 @@ EVENT = np.dtype([
 # Below it everything is in cache already, and prefetching only costs
 # instructions: 8 % of those of a collision at 4 096 discs, packing 0.7.
 PREFETCH_FROM = 16_384
+
+
+@inline_kernel
+def prefetching(disc):
+    """Whether the event loop prefetches, for a state of disc.shape[0] discs."""
+    return disc.shape[0] >= PREFETCH_FROM
 
 # A disc and its event side by side in one 128-byte block (see allocate), and
 # the two views of such blocks the kernels work on.
