@@ -60,6 +60,22 @@ STORY_ENTITY = "story"  # under a part's box: the picked disc's path
 KEPT_RUNS = 4
 
 
+def in_background(button, status, job, name):
+    """Run `job` on a thread of its own (the kernel stays free for the viewer's
+    events; the engine's kernels release the GIL) with `button` disabled; what
+    it returns, or the error it raises, goes into `status`, where the user looks."""
+    def work():
+        button.disabled = True
+        try:
+            status.value = job() or status.value
+        except Exception as error:
+            status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
+        finally:
+            button.disabled = False
+
+    threading.Thread(target=work, name=name, daemon=True).start()
+
+
 def scene_of(scene):
     """A Scene class from a class, a built-in scene's name or a scene file's path."""
     if isinstance(scene, type):
@@ -75,6 +91,9 @@ def scene_of(scene):
                      f"got {scene!r}")
 
 
+LABELLED = dict(style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
+
+
 def label_of(parameter):
     return parameter.name.replace("_", " ") + (f" ({parameter.unit})" if parameter.unit else "")
 
@@ -83,8 +102,7 @@ def control(parameter, value):
     """The widget for one declared parameter, showing `value`: a slider over the
     parameter's range for a number (logarithmic where it spans decades), a
     choice for a choice, a box for a flag, text for a list or an optional value."""
-    common = dict(description=label_of(parameter), tooltip=parameter.described(),
-                  style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
+    common = dict(description=label_of(parameter), tooltip=parameter.described(), **LABELLED)
     kind = parameter.kind
     if kind == "choice":
         return widgets.Dropdown(options=list(parameter.choices), value=value, **common)
@@ -104,17 +122,16 @@ def control(parameter, value):
         low = min(low + (0.0 if parameter.low_included else (high - low) / SLIDER_STEPS), value)
         slider = widgets.FloatSlider(min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g",
                                      **common)
-        slider.value = value  # after the ends: given with them, it is clamped to the default ends first
-        return slider
-    if value > 0 and low >= 0:
+    elif value > 0 and low >= 0:
         # Decades either side of the value, on a logarithmic scale (a mass ratio, a speed).
         low, high = log_span(parameter, value)
         slider = widgets.FloatLogSlider(base=10, min=low, max=high, step=(high - low) / SLIDER_STEPS,
                                         readout_format=".3g", **common)
-        slider.value = value  # after the ends: given with them, it is clamped to the default ends first
-        return slider
-    # A value no logarithmic scale reaches (t_c = 0: off): typed.
-    return widgets.BoundedFloatText(value=value, min=max(low, -1e300), max=min(high, 1e300), **common)
+    else:
+        # A value no logarithmic scale reaches (t_c = 0: off): typed.
+        return widgets.BoundedFloatText(value=value, min=max(low, -1e300), max=min(high, 1e300), **common)
+    slider.value = value  # after the ends: given with them, it is clamped to the default ends first
+    return slider
 
 
 def log_span(parameter, value):
@@ -204,13 +221,12 @@ class Explorer:
         sim.load_kernels()  # now, not when Run is pressed (compiled once, on the first use after installing)
         self.given = dict(parameters)
         self.quality = widgets.Dropdown(options=list(QUALITIES), value=quality, description="quality",
-                                        tooltip=self.scene_class.preset_help(),
-                                        style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
+                                        tooltip=self.scene_class.preset_help(), **LABELLED)
         shown = self.scene_class.resolved(quality, self.given)
         self.controls = {p.name: control(p, shown[p.name]) for p in self.scene_class.PARAMETERS}
         self.quality.observe(self._preset, names="value")
         self.button = widgets.Button(description="Run", button_style="primary", icon="play")
-        self.button.on_click(lambda _: self._run_in_background())
+        self.button.on_click(lambda _: in_background(self.button, self.status, self._run_for_button, "gasviz-run"))
         self.progress = widgets.FloatProgress(value=0.0, min=0.0, max=1.0, description="progress",
                                               layout=widgets.Layout(width="460px"))
         self.status = widgets.HTML()
@@ -225,6 +241,7 @@ class Explorer:
         self.picked = None  # (part prefix, disc index)
         self.time = None  # the viewer's simulated time, None: the run's end
         self.started = 0  # runs made, for their names
+        self.timeline = "sim_time"  # the viewer's, as its last TimelineChangeEvent said
         self._busy = threading.Lock()
 
     # ---- what the callbacks call ----
@@ -321,18 +338,8 @@ class Explorer:
         self._refresh()
         return log.summary
 
-    def _run_in_background(self):
-        # The kernel stays free for the viewer's events (the engine's kernels release the GIL).
-        def work():
-            self.button.disabled = True
-            try:
-                self.run()
-            except Exception as error:  # shown where the user looks, not lost in a thread
-                self.status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
-            finally:
-                self.button.disabled = False
-
-        threading.Thread(target=work, name="gasviz-explore", daemon=True).start()
+    def _run_for_button(self):
+        self.run()  # the status line says how it went
 
     def _on_event(self, event):
         # The viewer's events name the recording they come from: the panel follows it (if still kept).
@@ -353,9 +360,8 @@ class Explorer:
 
     def _simulated_time(self, event):
         """The viewer's time as simulated time: sim_time comes in nanoseconds, frame as an index."""
-        timeline = getattr(event, "timeline", None) or getattr(self, "_timeline", "sim_time")
-        self._timeline = timeline
-        if timeline == "frame":
+        self.timeline = getattr(event, "timeline", None) or self.timeline
+        if self.timeline == "frame":
             times = self._panel_part().times
             return times[min(max(int(event.time), 0), len(times) - 1)]
         return event.time * 1e-9
@@ -472,7 +478,8 @@ class CraterScan:
         self.values_text = widgets.Text(value=as_text(values), description="values")
         self.seeds = widgets.BoundedIntText(value=seeds, min=1, max=100, description="seeds")
         self.button = widgets.Button(description="Scan", button_style="primary", icon="play")
-        self.button.on_click(lambda _: self._scan_in_background())
+        self.button.on_click(lambda _: in_background(self.button, self.status,
+                                                     lambda: f"{len(self.scan())} runs", "gasviz-scan"))
         self.progress = widgets.IntProgress(value=0, min=0, max=1, description="runs")
         self.status = widgets.HTML()
         self.plot = widgets.Image(format="png")
@@ -503,19 +510,6 @@ class CraterScan:
         finally:
             self._busy.release()
 
-    def _scan_in_background(self):
-        def work():
-            self.button.disabled = True
-            try:
-                self.scan()
-                self.status.value = f"{len(self.rows)} runs"
-            except Exception as error:
-                self.status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
-            finally:
-                self.button.disabled = False
-
-        threading.Thread(target=work, name="gasviz-scan", daemon=True).start()
-
     def _ipython_display_(self):
         from IPython.display import display
 
@@ -526,10 +520,11 @@ class CraterScan:
 def scan_plot(rows, vary):
     """Each finished run's crater size, depth and area against the value scanned, as PNG bytes."""
     from .study.plots import plt
+    from .study.scan import MEASURES
 
-    fig, axes = plt.subplots(1, 3, figsize=(9, 2.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, len(MEASURES), figsize=(9, 2.6), constrained_layout=True)
     finished = [row for row in rows if row["finished"]]
-    for ax, measure in zip(axes, ("size", "depth", "area")):
+    for ax, measure in zip(axes, MEASURES):
         ax.plot([r[vary] for r in finished], [r[measure] for r in finished], "o", alpha=0.7)
         ax.set_xlabel(vary)
         ax.set_ylabel(measure)

@@ -4,10 +4,8 @@ time, the example notebook run headless, and the whole in JupyterLab in a browse
 
 import importlib.util
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -248,10 +246,7 @@ def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
             page.mouse.click(x + 1, y)
             page.get_by_text("collisions so far").wait_for(timeout=30_000)
             text = page.get_by_text("collisions so far").inner_text()
-            time.sleep(3)
-            page.screenshot(path=str(tmp_path / "after.png"))
             browser.close()
-        shutil.copy(tmp_path / "after.png", Path(tempfile.gettempdir()) / "gasviz-explore-picked.png")
         assert "projectile" in text and "mass 25" in text
     finally:
         os.killpg(lab.pid, 15)
@@ -314,7 +309,7 @@ def test_a_scene_files_stop_given_replaces_the_files():
 def test_a_failed_run_in_the_background_says_why():
     app = explore.Explorer("crater", n=200)
     app.controls["until"].value = "-1"
-    app._run_in_background()
+    app.button.click()  # as the user presses Run: the run goes on a thread of its own
     deadline = time.monotonic() + 30
     while "until" not in app.status.value and time.monotonic() < deadline:
         time.sleep(0.1)
