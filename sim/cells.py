@@ -100,25 +100,19 @@ def cross_time(disc, event, params, i):
     d = disc[i]
     cx = event[i].cx
     cy = event[i].cy
-    best = np.inf
-    side = 0
     vx = d.vx
     vy = d.vy
-    if vx > 0.0 and cx < ncx - 1:
-        best = ((cx + 1) * params[0].cell_width - d.x) / vx
-        side = 1
-    elif vx < 0.0 and cx > 0:
-        best = (cx * params[0].cell_width - d.x) / vx
-    if vy > 0.0 and cy < params[0].ncy - 1:
-        t = ((cy + 1) * params[0].cell_height - d.y) / vy
-        if t < best:
-            best = t
-            side = 3
-    elif vy < 0.0 and cy > 0:
-        t = (cy * params[0].cell_height - d.y) / vy
-        if t < best:
-            best = t
-            side = 2
+    # Selects, not branches: the signs of a disc's velocity are unpredictable.
+    right = vx > 0.0
+    up = vy > 0.0
+    tx = ((cx + right) * params[0].cell_width - d.x) / vx
+    ty = ((cy + up) * params[0].cell_height - d.y) / vy
+    tx = tx if (right & (cx < ncx - 1)) | ((vx < 0.0) & (cx > 0)) else np.inf
+    ty = ty if (up & (cy < params[0].ncy - 1)) | ((vy < 0.0) & (cy > 0)) else np.inf
+    side_x = 1 if right else 0
+    side_y = 3 if up else 2
+    side = side_y if ty < tx else side_x
+    best = min(tx, ty)
     # Round-off can leave the centre a hair past the side it is heading for.
     return d.t + max(best, 0.0), side
 
