@@ -50,16 +50,14 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, i, now):
     advance_disc(disc, i, now)
     e = event[i]
     side = e.side
-    cx = e.cx
-    cy = e.cy
-    if side == 0:
-        cx -= 1
-    elif side == 1:
-        cx += 1
-    elif side == 2:
-        cy -= 1
-    else:
-        cy += 1
+    # Arithmetic rather than branches on the side, which is unpredictable:
+    # sides 0, 1 step along x (-1, +1), sides 2, 3 along y.
+    along_x = side < 2
+    step = 2 * (side & 1) - 1
+    dx = step if along_x else 0
+    dy = 0 if along_x else step
+    cx = e.cx + dx
+    cy = e.cy + dy
     cell_remove(disc, event, head, i)
     cell_insert(disc, event, head, params, i, cx, cy)
     best = e.t
@@ -70,14 +68,9 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, i, now):
             e.kind = EV_WALL
             e.partner = wall
     # The new row or column of neighbour cells, on the side the disc moved to.
-    if side == 0:
-        x0, x1, y0, y1 = cx - 1, cx - 1, cy - 1, cy + 1
-    elif side == 1:
-        x0, x1, y0, y1 = cx + 1, cx + 1, cy - 1, cy + 1
-    elif side == 2:
-        x0, x1, y0, y1 = cx - 1, cx + 1, cy - 1, cy - 1
-    else:
-        x0, x1, y0, y1 = cx - 1, cx + 1, cy + 1, cy + 1
+    across_x = 1 - along_x
+    x0, x1 = cx + dx - across_x, cx + dx + across_x
+    y0, y1 = cy + dy - along_x, cy + dy + along_x
     dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, -1)
     if j >= 0:
         best = now + dt
