@@ -14,6 +14,7 @@ from .scenes.checks import ParameterError
 
 # What a change can set (the others heat or kick discs); the recording draws each as a step in its value.
 SETTINGS = ("restitution", "wall_restitution", "tc")
+RESIZING = ("add", "remove")  # the changes that change the discs there are
 
 
 def settings(simulation):
@@ -22,22 +23,34 @@ def settings(simulation):
     return {"restitution": xi, "wall_restitution": xi_wall, "tc": simulation.tc}
 
 
-def check(changes, species, n, source):
-    """Refuse, before anything runs, a change that names a group the scene does not have or a disc
-    beyond its `n` (`species`: {label: name}; `source`: the file, for the message)."""
+def check(changes, scene):
+    """Refuse, before anything runs, a change that names a group `scene` does not have (by then: an add
+    brings its group) or a disc beyond its number of discs by then, or a removal the scene cannot take
+    (each error names the change: its file and number). After a group's removal the number is known only as the run
+    goes: `make` checks the discs named after it."""
+    names, n = set(scene.species.values()), scene.n
     for change in changes:
-        value = change["value"]
-        if change["what"] == "heat" and value["group"] is not None and value["group"] not in species.values():
-            raise ParameterError(f"{source}: {change['where']}: heat's group = {value['group']!r}: the groups "
-                                 f"are {', '.join(repr(name) for name in species.values())}")
-        if change["what"] == "kick" and value["disc"] >= n:
-            raise ParameterError(f"{source}: {change['where']}: kick's disc = {value['disc']}: the discs are "
-                                 f"numbered from 0 to {n - 1}")
+        what, value, where = change["what"], change["value"], change["where"]
+        groups = ", ".join(repr(name) for name in sorted(names))
+        if what in ("heat", "remove") and value["group"] is not None and value["group"] not in names:
+            raise ParameterError(f"{where}: {what}'s group = {value['group']!r}: the groups are {groups}")
+        key = {"kick": "disc", "remove": "discs"}.get(what)
+        if n is not None and key is not None and value[key] is not None and max(np.atleast_1d(value[key])) >= n:
+            raise ParameterError(f"{where}: {what}'s {key} = {value[key]}: the discs are numbered from 0 to "
+                                 f"{n - 1} by then")
+        if what == "remove" and scene.no_removal:
+            raise ParameterError(f"{where}: the {scene.name} scene takes no remove: {scene.no_removal}")
+        if what == "add":
+            names.add(value["name"])
+            n = n + value["n"] if n is not None else None
+        elif what == "remove":
+            n = n - len(value["discs"]) if value["discs"] is not None and n is not None else None
 
 
-def make(change, simulation, species):
+def make(change, simulation, species, rng):
     """Make `change` to `simulation` at its current time; returns what it did, as the summary and the
-    recording give it: {time, what, from, to}."""
+    recording give it: {time, what, from, to}. `species` ({label: name}, the run's) gains the group an
+    add brings; `rng` draws an add's placement and velocities."""
     what, value = change["what"], change["value"]
     if what in SETTINGS:
         before, after = settings(simulation)[what], value
@@ -48,8 +61,7 @@ def make(change, simulation, species):
         else:
             simulation.set_restitution(simulation.restitution[0], wall=value)
     elif what == "heat":
-        labels = [s for s, name in species.items() if value["group"] in (None, name)]
-        discs = np.flatnonzero(np.isin(simulation.species, labels))
+        discs = np.flatnonzero(np.isin(simulation.species, labels_of(species, value["group"])))
 
         def energy():
             return float(kinetic_energies(simulation.velocities[discs], simulation.masses[discs]).sum())
@@ -58,10 +70,50 @@ def make(change, simulation, species):
         simulation.set_velocities(simulation.velocities[discs] * math.sqrt(value["factor"]), discs=discs)
         after = energy()
         what = f"heat {value['group'] or 'every disc'}: kinetic energy"
-    else:  # kick
-        disc = value["disc"]
+    elif what == "kick":
+        disc = in_range([value["disc"]], simulation.n, change)[0]
         before = float(np.hypot(*simulation.velocities[disc]))
         simulation.set_velocities([simulation.velocities[disc] * value["factor"]], discs=[disc])
         after = float(np.hypot(*simulation.velocities[disc]))
         what = f"kick disc {disc}: speed"
-    return {"time": simulation.time, "what": what, "from": before, "to": after}
+    elif what == "add":
+        before, after = add(value, simulation, species, rng, change["where"]), simulation.n
+        what, numbers = f"add {value['name']}: discs", list(range(before, after))
+    else:  # remove
+        discs = (in_range(value["discs"], simulation.n, change) if value["discs"] is not None else
+                 np.flatnonzero(np.isin(simulation.species, labels_of(species, value["group"]))))
+        before, numbers = simulation.n, sorted(int(k) for k in discs)
+        simulation.remove_discs(discs)
+        after = simulation.n
+        what = f"remove {value['group'] or 'discs ' + ', '.join(map(str, value['discs']))}: discs"
+    entry = {"time": simulation.time, "what": what, "from": before, "to": after}
+    if change["what"] in RESIZING:
+        entry["discs"] = numbers  # those added (numbered after the others), or those removed (numbered before)
+    return entry
+
+
+def labels_of(species, group):
+    """The species labels of `group` (a name in `species`; None: every species)."""
+    return [s for s, name in species.items() if group in (None, name)]
+
+
+def in_range(discs, n, change):
+    """`discs`, where each is below `n` (the discs now), else a ParameterError naming the change."""
+    if max(discs) >= n:
+        raise ParameterError(f"{change['where']}: disc {max(discs)}: the discs are numbered from 0 to {n - 1} now")
+    return discs
+
+
+def add(group, simulation, species, rng, where):
+    """Add a group-like table's discs to `simulation` (see make); returns the number of discs before."""
+    from .scenes.from_file import group_positions, velocities_of
+
+    label = next((s for s, name in species.items() if name == group["name"]), max(species, default=-1) + 1)
+    n = group["n"]
+    positions = group_positions(group, (simulation.positions, simulation.radii), simulation.box,
+                                simulation.periodic, rng, where, "add")
+    before = simulation.n
+    simulation.add_discs(positions, velocities_of(group, rng), np.full(n, group["radius"]),
+                         np.full(n, group["mass"]), species=np.full(n, label))
+    species[label] = group["name"]
+    return before

@@ -160,13 +160,12 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
     try:
         with notes(scene_class):
             scene = scene_class(quality=quality, **given)
-        if changes is not None:  # a file of [[change]] tables, or (the changes, where they came from)
+        if changes is not None:  # a file of [[change]] tables, or the changes a session file read
             from .changes import check
             from .scenes.from_file import read_changes
 
-            changes, source = (read_changes(changes), changes) if isinstance(changes, Path) else changes
-            scene.changes = changes
-            check(scene.changes, scene.species, scene.n, source)
+            scene.changes = read_changes(changes) if isinstance(changes, Path) else changes
+            check(scene.changes, scene)
     except ParameterError as error:
         fail_on(error, scene_class)
     save, summary, spawn = outputs.save, outputs.summary, outputs.spawn
@@ -326,7 +325,7 @@ def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn
     foreign = sorted(set(overrides) - {p.name for p in scene.PARAMETERS})
     if foreign:
         fail(f"{scene_file} replays the {scene.name} scene, which has no {', '.join(foreign)}")
-    run(scene, Quality.standard.value, {**parameters, **overrides}, outputs, (changes, scene_file))
+    run(scene, Quality.standard.value, {**parameters, **overrides}, outputs, changes)
 
 
 def file_options():

@@ -20,6 +20,8 @@ import json
 import os
 import queue
 import threading
+import time
+import types
 from pathlib import Path
 
 # rerun's notebook viewer loads its code from app.rerun.io unless told otherwise;
@@ -42,10 +44,11 @@ import rerun as rr
 
 import sim
 
+from .live import LiveControls
 from .picture import species_colour
 from .record import Recorder, frame_scalars, recording_id
 from .scenes import SCENES, run_scene
-from .scenes.base import QUALITIES, progress_of
+from .scenes.base import QUALITIES, RunInterrupted, progress_of
 from .scenes.checks import ParameterError
 from .scenes.parameters import declared, numbers_in, renamed
 
@@ -60,6 +63,7 @@ STORY_ENTITY = "story"  # under a part's box: the picked disc's path
 # study's crater, 80 MB for 50 000 discs over 100 frames); the viewer keeps
 # older recordings, their stories are gone.
 KEPT_RUNS = 4
+PROGRESS_RATE = 10.0  # progress bar updates a second, at most
 
 
 def in_background(button, status, job, name):
@@ -199,9 +203,11 @@ def toml_value(value):
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return repr(value)
+        return repr(float(value))  # a numpy float's repr names its type
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k} = {toml_value(v)}" for k, v in value.items() if v is not None) + "}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
     return json.dumps(value) if isinstance(value, str) else str(value)
 
 
@@ -216,6 +222,7 @@ class RunLog:
         self.name = name
         self.recording_id = recording_id(scene, name)  # the Recorder's, for the same scene and name
         self.parts = {}
+        self.run = None  # the Run going on (or the last), whose discs a change acts on
         self.summary = None
 
     def part(self, prefix):
@@ -261,6 +268,11 @@ class Explorer:
         self.timeline = "sim_time"  # the viewer's, as its last TimelineChangeEvent said
         self._busy = threading.Lock()
         self._live = None  # the queue of changes to the run going on (see change)
+        self._running = None  # the prefix of the part running
+        self._recorder = None  # the run's recorder, which draws a kicked disc's path from then on
+        self._going = threading.Event()  # cleared by pause: the run waits at its next frame
+        self._stopping = threading.Event()  # set by stop: the run ends at its next frame
+        self.live = LiveControls(self)
 
     # ---- what the callbacks call ----
     def values(self):
@@ -280,17 +292,65 @@ class Explorer:
     def change(self, what, value):
         """Change the run going on from its next frame: `what` one of restitution, wall_restitution
         or tc (`value`: the new setting), heat ({"factor": f, "group": a group's name, or left out
-        for every disc}) or kick ({"disc": k, "factor": f}), as a scene file's [[change]] says them.
+        for every disc}), kick ({"disc": k, "factor": f}), add (a group's table: {"name", "positions",
+        "radius", "mass", "velocity"}, say) or remove ({"discs": [k, ...]} or {"group": name}), as a
+        scene file's [[change]] says them.
         A bad value, or no run going on, is refused with a ValueError or RuntimeError saying so."""
         from .changes import check
         from .scenes.from_file import changes_of
 
+        self._live_run()
         live = self._live
-        if live is None or self.current is None:
-            raise RuntimeError("no run is going on: a change acts on a run from its next frame")
         (change,) = changes_of([{"at": 0.0, what: value}], "the change")
-        check([change], self.current.scene.species, self.current.scene.n, "the change")
-        live.put({key: change[key] for key in ("what", "value", "where")})
+        change["where"] = f"the change ({what})"
+        scene, run = self.current.scene, self.current.run
+        # Checked against the run as it stands (discs added or removed so far), not as it began.
+        check([change], types.SimpleNamespace(name=scene.name, species=dict(run.species), n=run.simulation.n,
+                                              no_removal=scene.no_removal))
+        live.put({**{key: change[key] for key in ("what", "value", "given", "where")}, "refused": self.live.failed})
+
+    def pause(self):
+        """Hold the run going on at its next frame (the changes asked for meanwhile are made when it goes on)."""
+        self._live_run()
+        self._going.clear()
+
+    def resume(self):
+        """Let a paused run go on."""
+        self._live_run()
+        self._going.set()
+
+    def stop(self):
+        """End the run going on at its next frame; its recording and summary (with "interrupted": where it
+        stopped) are kept, and `run` returns that summary."""
+        self._live_run()
+        self._stopping.set()
+        self._going.set()
+
+    def click(self, x, y, disc=None, part=""):
+        """What a click in the viewer's box at (x, y) (the box's coordinates) on `disc` (or on none) does
+        to the run going on: where the scene adds discs at a click (the crater: a projectile like the
+        first, falling from above the point) it adds them; in a gas, the disc clicked is kicked (its
+        velocity times the panel's kick factor), its path drawn from the next frame on and its story
+        told. Returns the change asked for, as `change` takes it: (what, value)."""
+        self._live_run()
+        if part != self._running:
+            raise ValueError(f"a click acts on the simulation running ({self._running.strip('/') or 'the scene'}),"
+                             f" not on {part.strip('/') or 'the scene'}")
+        table = self.current.part(part).scene.added_at(x, y)
+        if table is not None:
+            self.change("add", table)
+            return "add", table
+        if disc is None:
+            raise ValueError("a click in a gas acts on a disc: click on one")
+        kick = {"disc": int(disc), "factor": self.live.kick_factor.value}
+        self.change("kick", kick)
+        self._recorder.follow(int(disc), part)
+        self.select(int(disc), part)
+        return "kick", kick
+
+    def _live_run(self):
+        if self._live is None or self.current is None:
+            raise RuntimeError("no run is going on: a change acts on a run from its next frame")
 
     def session(self):
         """The last run as a session file (docs/scenes.md): its scene, its parameters and every change
@@ -309,7 +369,7 @@ class Explorer:
         lines += [f"{name} = {toml_value(value)}" for name, value in log.parameters.items() if value is not None]
         for change in log.made:
             lines += ["", "[[change]]", f"at = {toml_value(change['at'])}",
-                      f"{change['what']} = {toml_value(change['value'])}"]
+                      f"{change['what']} = {toml_value(change['given'])}"]
         return "\n".join(lines) + "\n"
 
     def select(self, disc, part=""):
@@ -375,7 +435,8 @@ class Explorer:
         grid = widgets.GridBox([self.quality, *self.controls.values()],
                                layout=widgets.Layout(grid_template_columns="repeat(2, 480px)"))
         title = f"<b>{self.scene_class.name}</b>: {(self.scene_class.__doc__ or '').splitlines()[0]}"
-        display(widgets.VBox([widgets.HTML(title), grid, widgets.HBox([self.button, self.progress]), self.status]))
+        display(widgets.VBox([widgets.HTML(title), grid, widgets.HBox([self.button, self.progress]), self.status,
+                              self.live.box]))
         self.viewer.display()
         display(self.panel)
 
@@ -395,25 +456,60 @@ class Explorer:
         self.status.value = f"running {scene.name} ({self.started})…"
 
         def observer(frame, run, prefix):
+            self._going.wait()  # paused: hold here
+            if self._stopping.is_set():
+                raise KeyboardInterrupt  # the run ends as an interrupted one: its recording and summary kept
             if prefix not in log.parts:
                 log.parts[prefix] = PartLog(prefix, parts[prefix], run.simulation)
                 log.made = run.made  # the changes made to it, as they are made
                 if self.current is not log:  # the panel follows the new run from its first frame
                     self.current, self.picked, self.time = log, None, None
+                self._running = prefix
+                self.live.running(run.simulation, parts[prefix], run.species)
+            log.run = run
             log.parts[prefix].add(frame, run)
 
+        shown = [-math.inf]
+
+        def progress(simulation):
+            # At most PROGRESS_RATE updates a second: each is a message to the browser, and a flood of them
+            # holds up the others (a button enabled, the viewer's data).
+            now = time.perf_counter()
+            if now - shown[0] >= 1.0 / PROGRESS_RATE:
+                shown[0] = now
+                self.progress.value = min(max(fraction(simulation), 0.0), 1.0)
+
+        self._recorder = Recorder(viewer=self.viewer, name=log.name, clickable=True)
+        self._going.set()
+        self._stopping.clear()
         self._live = scene.live
+        for widget in self._setup_widgets():
+            widget.disabled = True
+        stopped = None
         try:
-            log.summary = run_scene(scene, recorder=Recorder(viewer=self.viewer, name=log.name), observer=observer,
-                                    progress=lambda s: setattr(self.progress, "value",
-                                                               min(max(fraction(s), 0.0), 1.0)))
+            log.summary = run_scene(scene, recorder=self._recorder, observer=observer, progress=progress)
+        except RunInterrupted as interrupted:
+            if not self._stopping.is_set():
+                raise
+            log.summary, stopped = interrupted.summary, interrupted.summary["interrupted"]
         finally:
-            self._live = None
-        self.progress.value = 1.0
+            self._live = self._running = self._recorder = None
+            self.live.idle()
+            for widget in self._setup_widgets():
+                widget.disabled = False
+        self.progress.value = 1.0 if stopped is None else self.progress.value
         pairs = sum(run["pair_collisions"] for run in log.summary["runs"])
-        self.status.value = f"run {self.started}: {pairs:,} pair collisions, {log.summary['wall_time']:.1f} s"
+        ended = "" if stopped is None else f"stopped at t = {stopped['simulated_time']:.4g}, "
+        late = scene.live.qsize()  # asked for after the last frame: never made
+        ended += f"{late} change{'s' * (late > 1)} asked for after its last frame not made, " if late else ""
+        self.status.value = (f"run {self.started}: {ended}{pairs:,} pair collisions, "
+                             f"{log.summary['wall_time']:.1f} s")
         self._refresh()
         return log.summary
+
+    def _setup_widgets(self):
+        """The controls that set a run up: greyed out while one goes on (see gasviz.live)."""
+        return [self.quality, *self.controls.values()]
 
     def _run_for_button(self):
         self.run()  # the status line says how it went
@@ -428,9 +524,19 @@ class Explorer:
         if isinstance(event, rrn.SelectionChangeEvent):
             for item in event.items:
                 path = getattr(item, "entity_path", "").strip("/")
-                if isinstance(item, rrn.EntitySelectionItem) and item.instance_id is not None and \
-                        path.endswith("box/discs") and path[: -len("box/discs")] in log.parts:
-                    self.select(item.instance_id, path[: -len("box/discs")])
+                prefix, inside, _ = path.partition("box/")
+                if not (isinstance(item, rrn.EntitySelectionItem) and inside and prefix in log.parts):
+                    continue
+                disc = item.instance_id if path == f"{prefix}box/discs" else followed(log.part(prefix), path)
+                if self._live is not None and log is self.current and prefix == self._running and \
+                        item.position is not None:
+                    try:
+                        self.click(*box_point(item.position), disc=disc, part=prefix)
+                    except (ValueError, RuntimeError) as error:
+                        self.live.failed(error)
+                    return
+                if disc is not None:
+                    self.select(disc, prefix)
                     return
         elif isinstance(event, (rrn.TimeUpdateEvent, rrn.TimelineChangeEvent)):
             self.at_time(self._simulated_time(event))
@@ -516,6 +622,21 @@ class Explorer:
             f"{story['kinetic_energy'][-1]:.4g}, <b>{story['collisions'][-1]}</b> collisions so far "
             f"(with discs and walls)")
         self.plot.value = story_plot(story)
+
+
+def followed(part, path):
+    """The disc whose drawing `path` is (a followed disc's path, arrow or label: the crater's projectile,
+    or a kicked disc_<k>), if it is one."""
+    name = path[len(part.prefix):].removeprefix("box/").partition("/")[0]
+    if name in part.scene.tracked:
+        return part.scene.tracked[name]
+    number = name.removeprefix("disc_")
+    return int(number) if name.startswith("disc_") and number.isdigit() else None
+
+
+def box_point(position):
+    """A point the viewer picked (in its view's coordinates, under the box's flip of y) in the box's."""
+    return float(position[0]), -float(position[1])
 
 
 def story_plot(story):

@@ -40,15 +40,22 @@ def box_views(part):
     return views
 
 
+# The plots span the whole run so far, from its start to its last frame (rerun's own default follows the
+# time cursor with a window of its own width: a live run's start scrolls out of view).
+WHOLE_RUN = rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+                                                  end=rrb.TimeRangeBoundary.infinite()))
+
+
 def plot_views(part, scene):
-    """The energies (from 0 to just above the start's, unless a change heats the gas), the speed
-    histograms, the scene's plots; with changes, their log and the settings they change."""
+    """The energies (from 0 to just above the start's, unless a change heats the gas or adds discs: a
+    notebook's run may take any), the speed histograms, the scene's plots; with changes, their log and
+    the settings they change."""
     p, title = part.prefix, part.title
     kinds = {change["what"] for change in scene.changes}
-    top = None if "heat" in kinds or "kick" in kinds else 1.05 * part.initial_energy
+    top = None if kinds & {"heat", "kick", "add"} or part.resizable else 1.05 * part.initial_energy
     views = [rrb.TimeSeriesView(origin=f"/{p}energy", name=f"{title}kinetic energy" + (" (markers: changes)"
-                                                                                        if kinds else ""),
-                                axis_y=rrb.ScalarAxis(range=None if top is None else [0.0, top]))]
+                                                                                        if kinds or part.live else ""),
+                                axis_y=None if top is None else rrb.ScalarAxis(range=[0.0, top]), axis_x=WHOLE_RUN)]
     # No legend (it hides the peak in a narrow view): the title says which bars are which.
     speeds = [rrb.BarChartView(origin=f"/{p}speed/{name}", plot_legend=rrb.PlotLegend(visible=False),
                                name=f"{title}{name}: speeds" + (" (bars), Maxwell-Boltzmann (dark)" if scene.maxwell
@@ -56,10 +63,12 @@ def plot_views(part, scene):
               for _, name, _ in part.histograms]
     if speeds:
         views.append(rrb.Horizontal(*speeds))
-    views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}") for root, name in scene.plots.items()]
-    if kinds & set(SETTINGS):
-        views.append(rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set"))
-    if kinds:
+    views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}", axis_x=WHOLE_RUN)
+              for root, name in scene.plots.items()]
+    if kinds & set(SETTINGS):  # (a live run's settings are logged too, but its changes are not known ahead)
+        views.append(rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set",
+                                        axis_x=WHOLE_RUN))
+    if kinds or part.live:
         views.append(rrb.TextLogView(origin=f"/{p}changes", name=f"{title}changes"))
     return views
 

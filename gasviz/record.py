@@ -47,7 +47,7 @@ import gasviz
 import sim
 
 from . import picture
-from .changes import SETTINGS, settings
+from .changes import RESIZING, SETTINGS, settings
 from .columns import LATEST_TIME, Bars, Images, Rows, time_columns
 from .files import OutputError, Partial, check_target, free_bytes
 from .layout import LEGEND_DEPTH, blueprint
@@ -55,6 +55,7 @@ from .pipeline import Pipeline
 from .resources import QUEUED_BYTES
 from .scenes.parameters import declared
 
+BACKGROUND_ORDER = -100.0  # a clickable box's background: below the fields' images (rerun's default -10)
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 # Streams whose file writer died, kept from the garbage collector until the process ends.
@@ -128,17 +129,24 @@ def recording_id(scene, name=None):
 class Part:
     """What the recorder keeps of one simulation of a scene while it runs."""
 
-    def __init__(self, prefix, scene, run, color, fields, collisions, changes=()):
+    def __init__(self, prefix, scene, run, color, fields, collisions, changes=(), live=False):
         simulation = run.simulation
         self.prefix, self.scene, self.run, self.simulation = prefix, scene, run, simulation
-        # The settings the scene's changes set, at their values now (before the run), and the last frame seen.
+        # The settings the scene's changes set (a live run's: all), at their values now (before the run),
+        # and the last frame seen.
         now = settings(simulation)
-        self.settings = {change["what"]: now[change["what"]] for change in changes if change["what"] in SETTINGS}
+        self.live = live
+        self.settings = {what: now[what] for what in SETTINGS
+                         if live or what in {change["what"] for change in changes}}
         self.previous = self.last = None
         self.title = scene.title
         self.box = simulation.box
         self.labels = simulation.species
+        self.radii = simulation.radii
         self.n = simulation.n
+        # Where discs may come and go, their radii and species are logged at the frames they hold from
+        # (`restyle`: at the next snapshot), not once for all time.
+        self.resizable = self.restyle = live or any(change["what"] in RESIZING for change in changes)
         self.initial_energy = simulation.initial_kinetic_energy
         self.color = color
         self.collisions = collisions
@@ -166,6 +174,12 @@ class Part:
         self.unrecorded = None  # the last frame, if it got no snapshot
 
 
+def disc_looks(part):
+    """The discs' radii (to scale, or a few points where too small to see) and species labels."""
+    radii = part.radii if part.to_scale else rr.components.Radius.ui_points(picture.SMALL_DISC_POINTS)
+    return {"radii": radii, "class_ids": part.labels}
+
+
 class Recorder:
     """Logs a scene to `path` (and to a live viewer with `spawn`): the scalars at
     every frame, the discs, fields and histograms at every `box_every`-th frame,
@@ -175,12 +189,16 @@ class Recorder:
     The file is written beside `path` and moved there by `end()`: a run that
     fails, or whose recording cannot be written, leaves `path` as it was."""
 
-    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS, viewer=None, name=None):
+    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS, viewer=None, name=None,
+                 clickable=False):
         self.path = None if path is None else Path(path)
         # A notebook's viewer (rerun.notebook.Viewer) to stream to, in place of
         # a file and a spawned viewer; `name` tells the recording apart from
         # another of the same scene and parameters in it (see recording_id).
         self.viewer, self.name = viewer, name
+        # A box that reports a click anywhere in it (a background behind the discs), for the notebook's
+        # clicks on empty space: rerun's viewer gives a position only where something was picked.
+        self.clickable = clickable
         if viewer is not None and (path is not None or spawn):
             raise ValueError("a recording streamed to a notebook's viewer is neither saved nor spawned: give "
                              "viewer alone")
@@ -203,7 +221,8 @@ class Recorder:
         drawing = scene.drawing()
         self.every = drawing.pop("box_every")
         self.drawing = drawing
-        self.parts = {prefix: Part(prefix, part, run, changes=scene.changes, **drawing) for prefix, part, run in parts}
+        self.parts = {prefix: Part(prefix, part, run, changes=scene.changes, live=scene.live is not None, **drawing)
+                      for prefix, part, run in parts}
         if self.path is not None:
             self.partial = Partial(self.path, "the recording")
         self.rec = None
@@ -212,6 +231,7 @@ class Recorder:
         self.scalars = []
         self.styled = set()
         self.flushed = -math.inf  # the first frame goes out at once: a live viewer shows the start without waiting
+        self.urgent = False  # whether the next frame goes out at once (see log_change)
         discs = max(part.n for part in self.parts.values())
         self.pipeline = Pipeline(self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs),
                                                             PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1]))
@@ -231,9 +251,7 @@ class Recorder:
                 sinks.append(rr.GrpcSink(launch_viewer()))
             self.rec.set_sinks(*sinks, default_blueprint=layout)
         self.describe()
-        self.rec.log("/", rr.AnnotationContext([
-            rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
-            for label, name in scene.species.items()]), static=True)
+        self.annotate(scene.species)
         for part in self.parts.values():
             self.statics(part)
 
@@ -248,11 +266,23 @@ class Recorder:
         self.pipeline.put(("frame", prefix, frame))
         self.frames += 1
 
-    def change(self, entry, energy, frame, prefix=""):
-        """A change made at `frame` (gasviz.changes.make's `entry`), the kinetic energy after it `energy`:
-        logged after that frame, on the recorder's thread, as a line of the changes log, a marker on the
-        energy plot and, for a setting, a step in its value (parameters/<setting>)."""
-        self.pipeline.put(("change", prefix, (frame, entry, energy)))
+    def change(self, entry, run, frame, prefix=""):
+        """A change made to `run` at `frame` (gasviz.changes.make's `entry`): logged after that frame, on
+        the recorder's thread, as a line of the changes log, a marker on the energy plot at the kinetic
+        energy after it and, for a setting, a step in its value (parameters/<setting>). Discs added or
+        removed are drawn from the next frame on, with their radii and species as they are now."""
+        simulation = run.simulation
+        resized = None
+        if "discs" in entry:
+            resized = {"radii": simulation.radii, "species": simulation.species, "masses": simulation.masses,
+                       "names": dict(run.species),
+                       "positions": simulation.positions[entry["discs"]] if entry["to"] > entry["from"] else None}
+        self.pipeline.put(("change", prefix, (frame, entry, simulation.kinetic_energy(), resized)))
+
+    def follow(self, disc, prefix=""):
+        """Draw disc `disc`'s path and velocity from the next frame on, as the scene's followed discs
+        are (named disc_<number>); the notebook's kicked disc."""
+        self.pipeline.put(("follow", prefix, disc))
 
     def end_part(self, prefix=""):
         """A part's run is over: its last frame gets a snapshot even off the box_every grid."""
@@ -335,16 +365,17 @@ class Recorder:
         rec.log(f"{p}box", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
         strips, colours = picture.box_sides(part.box, part.simulation.periodic)
         rec.log(f"{p}box/walls", rr.LineStrips2D(strips, colors=colours), static=True)
-        radii = part.simulation.radii if part.to_scale else rr.components.Radius.ui_points(picture.SMALL_DISC_POINTS)
-        rec.log(f"{p}box/discs", rr.Points2D.from_fields(radii=radii, class_ids=part.labels), static=True)
+        if not part.resizable:
+            rec.log(f"{p}box/discs", rr.Points2D.from_fields(**disc_looks(part)), static=True)
+        if self.clickable:  # two pixels a side, under everything drawn in the box
+            rec.log(f"{p}box/background", rr.Transform3D(scale=[lx / 2.0, ly / 2.0, 1.0]), static=True)
+            rec.log(f"{p}box/background", rr.Image(np.full((2, 2, 3), picture.BOX_BACKGROUND, np.uint8),
+                                                   draw_order=BACKGROUND_ORDER), static=True)
         if part.collisions:
             rec.log(f"{p}box/collisions", rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6),
                                                                   colors=[picture.COLLISION_COLOUR]), static=True)
         for name in part.tracked:
-            rec.log(f"{p}box/{name}/path", rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR],
-                                                                       radii=rr.components.Radius.ui_points(1.0)),
-                    static=True)
-            rec.log(f"{p}box/{name}/velocity", rr.Arrows2D.from_fields(colors=[picture.ARROW_COLOUR]), static=True)
+            self.track_style(part, name)
         if part.color == "species":
             names = list(part.species.items())
             xs = [lx * (k + 0.5) / len(names) for k in range(len(names))]
@@ -374,6 +405,20 @@ class Recorder:
             if part.scene.maxwell:
                 rec.log(f"{p}speed/{name}/maxwell", self.bars.color(picture.LAW_COLOUR), static=True)
 
+    def annotate(self, species):
+        """Each species label's name and colour, for the whole recording."""
+        self.rec.log("/", rr.AnnotationContext([
+            rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
+            for label, name in species.items()]), static=True)
+
+    def track_style(self, part, name):
+        """How a tracked disc's path and velocity are drawn."""
+        p = part.prefix
+        self.rec.log(f"{p}box/{name}/path", rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR],
+                                                                        radii=rr.components.Radius.ui_points(1.0)),
+                     static=True)
+        self.rec.log(f"{p}box/{name}/velocity", rr.Arrows2D.from_fields(colors=[picture.ARROW_COLOUR]), static=True)
+
     def scale(self, entity, part, colormap, labels):
         """A colour bar under the box, labelled at its start, middle and end."""
         lx, ly = part.box
@@ -402,6 +447,12 @@ class Recorder:
         part = self.parts[prefix]
         if kind == "change":
             self.log_change(part, *frame)
+        elif kind == "follow":
+            name = f"disc_{frame}"
+            if name not in part.tracked:
+                part.tracked[name], part.paths[name] = frame, []
+                part.arrow_scale[name] = ARROW_LENGTH * part.box[0] / part.speed_range
+                self.track_style(part, name)
         elif kind == "end":
             if part.unrecorded is not None:
                 self.snapshot(part, part.unrecorded)
@@ -414,17 +465,20 @@ class Recorder:
             part.previous, part.last = part.last, frame
             for name, i in part.tracked.items():
                 part.paths[name].append(frame.positions[i])
-            if frame.index % self.every == 0:
+            if frame.index % self.every == 0 or part.restyle:
                 self.snapshot(part, frame)
                 part.unrecorded = None
             else:
                 part.unrecorded = frame
             self.scalars.append((prefix, frame, self.frame_scalars(part, frame)))
-        if time.perf_counter() - self.flushed >= self.flush_seconds:
+        if (kind == "frame" and self.urgent) or time.perf_counter() - self.flushed >= self.flush_seconds:
             self.flush()
 
-    def log_change(self, part, frame, entry, energy):
+    def log_change(self, part, frame, entry, energy, resized):
         p = part.prefix
+        self.urgent = True  # the frame after a change, which shows it, goes out at once
+        if resized is not None:
+            self.resize(part, frame, entry, resized)
         text = f"t = {entry['time']:.6g}: {entry['what']} {entry['from']:.6g} -> {entry['to']:.6g}"
         for _, indexes in time_columns([frame.index], [frame.time]):
             self.rec.send_columns(f"{p}changes", indexes=indexes, columns=rr.TextLog.columns(text=[text]))
@@ -433,6 +487,41 @@ class Recorder:
             key = f"parameters/{entry['what']}"  # (rerun's plots draw one value per moment)
             self.scalars += [(p, part.previous or frame, {key: entry["from"]}), (p, frame, {key: entry["to"]})]
             part.settings[entry["what"]] = entry["to"]
+
+    def resize(self, part, frame, entry, resized):
+        """Discs added (numbered after the others) or removed (the others numbered again) at `frame`: the
+        part's discs, where they started, the discs it follows and the species it names follow. A single
+        disc added to a group the scene follows a disc of (a second projectile) is followed too."""
+        old = part.n
+        part.labels, part.radii, part.n = resized["species"], resized["radii"], len(resized["species"])
+        if resized["positions"] is None:
+            keep = np.ones(old, bool)
+            keep[entry["discs"]] = False
+            number = np.cumsum(keep) - 1
+            part.start = part.start[keep]
+            for name, i in list(part.tracked.items()):
+                if not keep[i]:  # its path stays drawn to where it went; its arrow goes with it
+                    del part.tracked[name]
+                    self.rows.add(f"{part.prefix}box/{name}/velocity", frame, rr.Arrows2D.from_fields(
+                        origins=np.zeros((0, 2)), vectors=np.zeros((0, 2))).as_component_batches())
+                else:
+                    part.tracked[name] = int(number[i])
+        else:
+            part.start = np.vstack([part.start, resized["positions"]])
+            (added,) = entry["discs"] if len(entry["discs"]) == 1 else (None,)
+            group = resized["names"][int(part.labels[added])] if added is not None else None
+            if group is not None and group in part.scene.tracked:
+                name = f"{group}_{sum(n == group or n.startswith(group + '_') for n in part.tracked) + 1}"
+                part.tracked[name], part.paths[name] = added, []
+                part.arrow_scale[name] = part.arrow_scale[group]
+                self.track_style(part, name)
+        present = set(np.unique(part.labels).tolist())
+        named = resized["names"]
+        if set(named) - set(self.scene.species):
+            self.annotate(named)
+        part.species = {s: (name, float(resized["masses"][part.labels == s][0])) for s, name in named.items()
+                        if s in present}
+        part.restyle = True
 
     def frame_scalars(self, part, frame):
         return frame_scalars(part.scene, {s: name for s, (name, _) in part.species.items()}, frame, part.run)
@@ -445,6 +534,9 @@ class Recorder:
                                   [s for s, _, _ in part.histograms])
         moved_bins = self.move_bins(part, kT)
         discs = {"positions": frame.positions}
+        if part.restyle:  # the discs there are now (see Part.resizable)
+            discs.update(disc_looks(part))
+            part.restyle = False
         if part.color == "speed":
             tops = picture.colour_tops(part.tops, part.species, frame.kinetic_energies.mean())
             discs["colors"] = picture.colormap(picture.DISC_COLORMAP)(frame.speeds, tops[part.labels])
@@ -528,6 +620,7 @@ class Recorder:
         self.rows.send(self.rec)
         self.flush_stream()
         self.flushed = time.perf_counter()
+        self.urgent = False
 
     def flush_stream(self):
         """Flush rerun's stream. Where rerun's file writer has died (a full

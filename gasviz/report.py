@@ -85,9 +85,14 @@ def cooling_lines(c):
 def species_line(name, entry):
     """A group from its start to its end: temperature and mean speed; a single disc: speed and kinetic energy."""
     start, end = entry["start"], entry["end"]
-    if entry["discs"] == 1:
+    if not start:
+        return f"{escape(name)}: {entry['discs']:,} discs added as it ran"
+    if "speed" in start and "speed" in end:
         return (f"{escape(name)}: one disc, speed {start['speed']:.4g} -> {end['speed']:.4g}, kinetic energy "
                 f"{start['kinetic_energy']:.4g} -> {end['kinetic_energy']:.4g}")
+    # One disc at one end and a group at the other (discs added or removed): its energy is their mean.
+    start, end = ({"temperature": side.get("temperature", side.get("kinetic_energy")),
+                   "mean_speed": side.get("mean_speed", side.get("speed"))} for side in (start, end))
     who = f"{entry['discs']:,} discs" if name == "discs" else f"{escape(name)}: {entry['discs']:,} discs"
     return (f"{who}, temperature (mean kinetic energy) {start['temperature']:.4g} "
             f"-> {end['temperature']:.4g}, mean speed {start['mean_speed']:.4g} -> {end['mean_speed']:.4g}")

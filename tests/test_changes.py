@@ -206,6 +206,15 @@ def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
     ('[[change]]\nat = 0.1\ntc = -1\n', "tc = -1: must be 0 or more"),
     ('[[change]]\nat = 0.1\nrestitution = 0.5\ntc = 1e-6\n', "not restitution and tc"),
     ('[box]\nsize = [1, 1]\n', "holds [[change]] tables alone, not box"),
+    ('[[change]]\nat = 0.1\nremove = {discs = [3], group = "discs"}\n', "give discs or group (one of them)"),
+    ('[[change]]\nat = 0.1\nremove = {discs = [3, 3]}\n', "lists a disc more than once"),
+    ('[[change]]\nat = 0.1\nremove = {discs = [999]}\n[[change]]\nat = 0.2\nkick = {disc = 999, factor = 2}\n',
+     "change number 2: kick's disc = 999: the discs are numbered from 0 to 998 by then"),
+    ('[[change]]\nat = 0.1\nadd = {name = "hot", radius = 0.01}\n', "change number 1: add: give n (or positions)"),
+    ('[[change]]\nat = 0.1\nadd = {name = "hot", n = 5, radius = 0.01}\n[[change]]\nat = 0.2\n'
+     'heat = {factor = 2, group = "hoot"}\n', "the groups are 'discs', 'hot'"),
+    ('[[change]]\nat = 0.01\nadd = {name = "big", positions = [[0.5, 0.5]], radius = 0.3}\n',
+     "change number 1: add: positions[0] = [0.5, 0.5] lies on a disc already there"),
 ])
 def test_a_bad_change_is_one_line_naming_the_change_and_key(tmp_path, text, message):
     from typer.testing import CliRunner
@@ -240,3 +249,71 @@ def test_a_session_file_replays_a_built_in_scene_with_its_changes_bit_for_bit(tm
     (tmp_path / "bad.toml").write_text('scene = "equilibrium"\n\n[parameters]\nradios = 0.006\n')
     bad = runner.invoke(app, ["run", str(tmp_path / "bad.toml"), "--no-save"])
     assert bad.exit_code == 2 and "unknown key 'radios'; equilibrium's are" in bad.output
+
+
+def test_a_second_projectile_falls_where_it_was_added_and_is_followed(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from gasviz.cli import app
+    from gasviz.scenes.crater import CraterScene
+    from tests.test_recording import Recording
+
+    scene = CraterScene(n=800)
+    radius = scene.radius * scene.radius_ratio
+    (tmp_path / "second.toml").write_text(
+        f'[[change]]\nat = 0.1\nadd = {{name = "projectile", positions = [[0.3, 0.74]], radius = {radius!r}, '
+        f'mass = 25, velocity = [0, -5]}}\n')
+    summary = tmp_path / "s.json"
+    result = CliRunner().invoke(app, ["crater", "--n", "800", "--changes", str(tmp_path / "second.toml"), "--save",
+                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    run = json.loads(summary.read_text())["runs"][0]
+    (added,) = run["changes"]
+    assert added == {**added, "what": "add projectile: discs", "from": 801, "to": 802, "discs": [801]}
+    assert run["discs"] == 802 and run["species"]["projectile"]["discs"] == 2
+    rec = Recording(tmp_path / "r.rrd")
+    change_frame = int(round(added["time"] * scene.fps))
+    path = rec.rows("/box/projectile_2/path", "LineStrips2D:strips")
+    first_frame, (strip,) = path[0]
+    # Followed from the frame after the change: straight down, through the empty space above the bed.
+    assert first_frame == change_frame + 1
+    assert strip[0][0] == pytest.approx(0.3, abs=1e-6)
+    assert 0.74 - 5.0 / scene.fps - 1e-6 <= strip[0][1] <= 0.74
+    # The discs drawn at that frame are the 802 there are, with the new one's radius and species.
+    looks = dict(rec.rows("/box/discs", "Points2D:radii"))
+    assert len(looks[0]) == 801 and len(looks[first_frame]) == 802
+    assert looks[first_frame][-1] == pytest.approx(radius)
+    species = dict(rec.rows("/box/discs", "Points2D:class_ids"))
+    assert species[first_frame][-2:] == [1, 1]
+
+
+def test_discs_removed_and_added_mid_run_change_the_gas_drawn_and_counted(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from gasviz.cli import app
+    from tests.test_recording import Recording
+
+    (tmp_path / "swap.toml").write_text(
+        '[[change]]\nat = 0.02\nremove = {discs = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n'
+        '[[change]]\nat = 0.04\nadd = {name = "hot", n = 20, radius = 0.006, temperature = 4.0}\n')
+    summary = tmp_path / "s.json"
+    result = CliRunner().invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc",
+                                      "10", "--changes", str(tmp_path / "swap.toml"), "--save",
+                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    run = json.loads(summary.read_text())["runs"][0]
+    removed, added = run["changes"]
+    assert (removed["from"], removed["to"], removed["discs"]) == (1000, 990, list(range(10)))
+    assert (added["from"], added["to"], added["discs"]) == (990, 1010, list(range(990, 1010)))
+    assert run["species"]["discs"]["discs"] == 990 and run["species"]["hot"]["discs"] == 20
+    assert "start" in run["species"]["hot"] and not run["species"]["hot"]["start"]  # it was not there
+    assert "hot: 20 discs added as it ran" in result.output
+    rec = Recording(tmp_path / "r.rrd")
+    sizes = {frame: len(positions) for frame, positions in rec.rows("/box/discs", "Points2D:positions")}
+    assert {sizes[min(sizes)], sizes[max(sizes)]} == {1000, 1010} and 990 in sizes.values()
+    species = dict(rec.rows("/box/discs", "Points2D:class_ids"))
+    assert sorted(set(species[max(species)])) == [0, 1]  # the new group is a species of its own

@@ -156,6 +156,11 @@ def test_viewer_events_drive_the_panel():
     app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
         rrn.EntitySelectionItem(entity_path="/box/discs", instance_id=CRATER["n"])]))
     assert app.picked == ("", CRATER["n"]) and "projectile" in app.facts.value
+    app.select(3)
+    # A click on the projectile's label (its velocity's) picks the projectile too.
+    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
+        rrn.EntitySelectionItem(entity_path="/box/projectile/velocity", instance_id=0, position=[0.5, -0.7, 0.0])]))
+    assert app.picked == ("", CRATER["n"])
     app._on_event(rrn.TimelineChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None,
                                           timeline="sim_time", time=0.02e9))
     assert app.time == pytest.approx(0.02)
@@ -193,72 +198,102 @@ def test_the_example_notebook_runs_headless_and_reaches_the_viewers():
 BROWSER_READY = importlib.util.find_spec("playwright") is not None and os.path.exists(webview.BROWSER)
 
 
-@pytest.mark.slow  # JupyterLab and a software-rendered browser: 40-50 s
+RESULTS = """import json
+def first_after(log, n):
+    frames = log.parts[""].positions
+    k = next(k for k, p in enumerate(frames) if len(p) > n)
+    return k, frames[k][n].tolist()
+crater_log, gas_log = crater.runs[-1], gas.runs[-1]
+k, first = first_after(crater_log, crater_log.scene.n + 1)
+(heat,) = gas_log.summary["runs"][0]["changes"]
+energies = [s["energy/total"] for s in gas_log.parts[""].scalars]
+times = gas_log.parts[""].times
+h = times.index(heat["time"])
+print("RESULTS" + json.dumps({"crater": crater_log.summary["runs"][0]["changes"], "first": first, "frame": k,
+      "radius": crater_log.scene.radius * crater_log.scene.radius_ratio, "heat": heat,
+      "step": energies[h + 1] / energies[h], "before": energies[h] / energies[0],
+      "after": energies[-1] / energies[h + 1], "stopped": gas_log.summary["interrupted"]["simulated_time"]}))
+"""
+
+
+@pytest.mark.slow  # JupyterLab and a software-rendered browser: about 2 minutes
 @pytest.mark.skipif(not BROWSER_READY, reason=f"needs playwright and Chromium at {webview.BROWSER} (.ci/run)")
-def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
-    """JupyterLab on 127.0.0.1 with a token, the notebook run in headless
-    Chromium, the embedded viewer drawn, the projectile clicked in it."""
-    import nbformat
-    from PIL import Image
-    from playwright.sync_api import sync_playwright
+def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_energy(tmp_path):
+    """In JupyterLab in headless Chromium, as a user: the crater run, paused, a click in the box above
+    the bed, resumed and stopped, the projectile then picked (the panel tells its story); an equilibrium
+    run heated by 4 with the panel's controls, then stopped. With GASVIZ_FIGURES set, the two
+    screenshots go there (docs/figures holds them)."""
+    import json
 
     from gasviz.picture import species_colour
 
+    from .lab import button, click, notebook_page, run_cell, shot
     from .test_viewer import coloured, inside_walls
 
-    notebook = nbformat.v4.new_notebook()
-    notebook.cells = [nbformat.v4.new_code_cell(
-        'from gasviz.explore import Explorer\ncrater = Explorer("crater", n=400, height=520)\ncrater'),
-        nbformat.v4.new_code_cell("crater.run();")]
-    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    (tmp_path / "notebooks").mkdir()
-    nbformat.write(notebook, tmp_path / "notebooks" / "crater.ipynb")
-    port, token = webview.free_port(), "gasviz-test-token"
-    lab = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
-         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={tmp_path / 'notebooks'}",
-         "--ServerApp.allow_root=True", "--LabApp.expose_app_in_browser=True"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
-        env={**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
-             "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime")})
-    try:
-        deadline = time.monotonic() + 60
-        while not webview.port_in_use(port):
-            assert time.monotonic() < deadline and lab.poll() is None, "JupyterLab did not start"
-            time.sleep(0.2)
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=webview.BROWSER, headless=True, args=webview.BROWSER_FLAGS)
-            page = browser.new_page(viewport={"width": 1400, "height": 1700})
-            page.goto(f"http://127.0.0.1:{port}/lab/tree/crater.ipynb?token={token}")
-            page.wait_for_function("() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
-                                   " return w && w.sessionContext && w.sessionContext.session &&"
-                                   " w.sessionContext.session.kernel; }", timeout=120_000)
-            time.sleep(2)
-            page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
-            page.get_by_text("run 1:").wait_for(timeout=120_000)
-            page.get_by_text("Pick a disc in the viewer").wait_for(timeout=30_000)
-            page.mouse.move(5, 5)
-            time.sleep(20)  # software WebGL: the viewer loads and draws
-            page.screenshot(path=str(tmp_path / "before.png"))
-            image = np.asarray(Image.open(tmp_path / "before.png").convert("RGB")).astype(float)
-            box, _ = inside_walls(image)
-            projectile = coloured(image[box], species_colour(1))
-            assert projectile.sum() > 200, "the viewer drew no projectile"
-            rows, columns = np.nonzero(projectile)
-            # Its upper part (its velocity's label lies over the middle); hovered first: rerun picks what is
-            # under the pointer a frame or two after it moves there.
-            x, y = box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2))
-            for dx in (0, 1):
-                page.mouse.move(x + dx, y)
-                time.sleep(1.5)
-            page.mouse.click(x + 1, y)
-            page.get_by_text("collisions so far").wait_for(timeout=30_000)
-            text = page.get_by_text("collisions so far").inner_text()
-            browser.close()
-        assert "projectile" in text and "mass 25" in text
-    finally:
-        os.killpg(lab.pid, 15)
-        lab.wait(timeout=30)
+    cells = ['from gasviz.explore import Explorer\ncrater = Explorer("crater", until_time=30.0, height=640)\ncrater',
+             'gas = Explorer("equilibrium", n=4000, radius=0.0035, collisions_per_disc=40000.0, frames=500,\n'
+             '               fields=False, collisions=False, height=640)\ngas', RESULTS]
+    figures = Path(os.environ.get("GASVIZ_FIGURES", tmp_path))
+    with notebook_page(tmp_path, cells, run=1, height=1900) as page:
+        button(page, "Run").click()
+        button(page, "Pause").click()
+        time.sleep(12)  # software WebGL: the viewer draws the frame the run holds at
+        image = shot(page, tmp_path / "paused.png")
+        box, _ = inside_walls(image)
+        (top, bottom), (left, right) = (box[0].start - 4, box[0].stop + 3), (box[1].start - 4, box[1].stop + 3)
+        # A point above the bed (the box is 1 x 1, the bed its lower half), a quarter of the way across.
+        x, y = left + 0.27 * (right - left), bottom - 0.9 * (bottom - top)
+        clicked = (x - left) / (right - left)  # in the box's coordinates
+        click(page, x, y)
+        button(page, "Resume").click()
+        time.sleep(6)
+        button(page, "Stop").click()
+        page.get_by_text("stopped at").wait_for(timeout=120_000)
+        time.sleep(15)
+        image = shot(page, figures / "notebook-crater-click.png")
+        assert coloured(image[box], species_colour(1)).sum() > 200, "the viewer drew no projectile"
+        # A bed disc in the bed's undisturbed corner: the brightest point there is a disc's centre.
+        corner = image[box][-int(0.3 * image[box].shape[0]):, -int(0.2 * image[box].shape[1]):]
+        row, column = np.unravel_index(np.argmax(np.linalg.norm(corner, axis=-1)), corner.shape[:2])
+        click(page, float(box[1].stop - corner.shape[1] + column), float(box[0].stop - corner.shape[0] + row))
+        page.get_by_text("collisions so far").wait_for(timeout=30_000)
+        story = page.get_by_text("collisions so far").inner_text()
+
+        run_cell(page, 1)
+        buttons = page.locator("button.jupyter-button", has_text="Run")
+        buttons.nth(1).wait_for(timeout=120_000)
+        buttons.nth(1).click()
+        heat = page.locator("button.jupyter-button", has_text="Heat").nth(1)
+        page.wait_for_function("() => [...document.querySelectorAll('button.jupyter-button')].filter(b => "
+                               "b.textContent.includes('Heat'))[1].disabled === false", timeout=120_000)
+        time.sleep(2)
+        readout = page.locator(".widget-hslider", has_text="heat factor").nth(1).locator(".widget-readout")
+        readout.click()
+        page.keyboard.press("Control+A")
+        page.keyboard.type("4")
+        page.keyboard.press("Enter")
+        time.sleep(1)
+        heat.click()
+        time.sleep(5)
+        page.locator("button.jupyter-button", has_text="Stop").nth(1).click()
+        page.get_by_text("stopped at").nth(1).wait_for(timeout=120_000)
+        time.sleep(12)
+        page.locator(".jp-Cell").nth(1).screenshot(path=str(figures / "notebook-heat.png"))
+        run_cell(page, 2)
+        printed = page.locator(".jp-OutputArea-output", has_text="RESULTS{")  # not the cell's source
+        printed.wait_for(timeout=60_000)
+        results = json.loads(printed.inner_text().split("RESULTS", 1)[1])
+    (added,) = results["crater"]
+    assert added["what"] == "add projectile: discs"
+    # The new projectile's recorded position at its first frame: above the clicked point.
+    assert abs(results["first"][0] - clicked) < results["radius"] and results["first"][1] > 0.5
+    assert "bed, mass 1," in story
+    heat = results["heat"]
+    assert heat["what"] == "heat every disc: kinetic energy" and heat["to"] == pytest.approx(4 * heat["from"])
+    # An elastic gas: its energy flat, then four times higher from the frame the log names, then flat.
+    assert results["step"] == pytest.approx(4.0, rel=1e-9)
+    assert results["before"] == pytest.approx(1.0, rel=1e-9) and results["after"] == pytest.approx(1.0, rel=1e-9)
+    assert results["stopped"] > heat["time"]
 
 
 def test_a_scene_file_is_explored_like_a_scene():
@@ -336,50 +371,129 @@ def test_a_failed_run_in_the_background_says_why():
     assert "until_time must be" in app.status.value and not app.button.disabled
 
 
-def test_changes_made_as_a_run_goes_replay_from_its_session_file_bit_for_bit(tmp_path):
-    import json
+def running(app, frames=1, timeout=120):
+    """Start `app.run()` on a thread; return it once the run has shown `frames` frames."""
     import threading
+
+    worker = threading.Thread(target=app.run)
+    worker.start()
+    deadline = time.monotonic() + timeout
+    while app._live is None or app.current is None or not app.current.parts or \
+            len(next(iter(app.current.parts.values())).times) < frames:
+        assert time.monotonic() < deadline and worker.is_alive()
+        time.sleep(0.001)
+    return worker
+
+
+def test_a_live_crater_session_of_a_heat_a_restitution_and_a_click_replays_bit_for_bit(tmp_path):
+    import json
 
     from typer.testing import CliRunner
 
+    import sim
     from gasviz.cli import app as command_line
 
-    app = explore.Explorer("equilibrium", n=3000, radius=0.004, collisions_per_disc=30.0, seed=3)
+    app = explore.Explorer("crater", n=400, seed=5, fps=400.0)
     with pytest.raises(RuntimeError, match="no run is going on"):
         app.change("restitution", 0.9)
-    worker = threading.Thread(target=app.run)
-    worker.start()
-    deadline = time.monotonic() + 120
-    while app.current is None or not app.current.parts or not app.current.parts[""].times:
-        assert time.monotonic() < deadline
-        time.sleep(0.001)
-    with pytest.raises(ValueError, match="the groups are 'discs'"):
+    worker = running(app, frames=3)
+    app.pause()  # the changes wait with the run, and are made when it goes on
+    with pytest.raises(ValueError, match="the groups are 'bed', 'projectile'"):
         app.change("heat", {"factor": 2.0, "group": "heavy"})
     app.change("heat", {"factor": 4.0})  # a heat factor of 4: the kinetic energy steps by 4
-    app.change("restitution", 0.9)
+    app.change("restitution", 0.6)
+    what, table = app.click(0.2, 0.1)  # a click anywhere in the box: a projectile above the point
+    app.resume()
     worker.join()
-    live = app.runs[-1].summary["runs"][0]
-    heat, restitution = live["changes"]
-    assert heat["to"] == pytest.approx(4.0 * heat["from"], rel=1e-12) and restitution["to"] == 0.9
+    log = app.runs[-1]
+    live = log.summary["runs"][0]
+    heat, restitution, added = live["changes"]
+    assert heat["to"] == pytest.approx(4.0 * heat["from"], rel=1e-12) and restitution["to"] == 0.6
+    assert what == "add" and added["discs"] == [401] and live["discs"] == 402
+    assert table["positions"][0][0] == 0.2 and table["mass"] == log.scene.mass_ratio
+    # Its first frame after the click: straight above the clicked point, falling at the first one's speed.
+    first = log.parts[""].positions[next(k for k, p in enumerate(log.parts[""].positions) if len(p) == 402)]
+    assert first[401][0] == pytest.approx(0.2, abs=1e-6) and first[401][1] > log.scene.bed_depth
     (tmp_path / "session.toml").write_text(app.session())
     result = CliRunner().invoke(command_line, ["run", str(tmp_path / "session.toml"), "--no-save", "--summary",
-                                               str(tmp_path / "replay.json")])
+                                               str(tmp_path / "replay.json"), "--final-state",
+                                               str(tmp_path / "final.npz")])
     assert result.exit_code == 0, result.output
     replay = json.loads((tmp_path / "replay.json").read_text())["runs"][0]
     assert replay["changes"] == live["changes"]  # the same times, the same values, to the last bit
-    assert replay["energy"] == live["energy"] and replay["pair_collisions"] == live["pair_collisions"]
+    final = sim.Simulation.load(tmp_path / "final.npz")
+    assert np.array_equal(final.positions, log.run.simulation.positions)
+    assert np.array_equal(final.velocities, log.run.simulation.velocities)
+    assert replay["pair_collisions"] == live["pair_collisions"]
+
+
+def test_pause_holds_the_run_and_stop_ends_it_keeping_its_summary():
+    app = explore.Explorer("equilibrium", n=3000, radius=0.004, collisions_per_disc=40.0, seed=3)
+    assert all(w.disabled for w in app.live.widgets) and not app.controls["n"].disabled  # no run: the reverse
+    worker = running(app, frames=2)
+    app.pause()
+    time.sleep(0.3)  # the frame under way ends, then the run holds
+    held = len(app.current.parts[""].times)
+    time.sleep(0.5)
+    assert len(app.current.parts[""].times) == held and worker.is_alive()
+    # During the run: the setup greyed out, the live controls on and showing the run's settings.
+    assert app.controls["n"].disabled and app.quality.disabled and "A run is going on" in app.live.note.value
+    assert not app.live.settings["restitution"].disabled and app.live.settings["restitution"].value == 1.0
+    app.live.settings["restitution"].value = 0.7  # the slider asks for the change itself
+    app.resume()
+    while len(app.current.parts[""].times) < held + 3:
+        time.sleep(0.001)
+    app.stop()
+    worker.join()
+    summary = app.runs[-1].summary
+    run = summary["runs"][0]
+    assert summary["interrupted"]["run"] == "equilibrium" and run["stop_reason"] == "interrupted"
+    assert run["collisions_per_disc"] < 40 and [c["to"] for c in run["changes"]] == [0.7]
+    assert "stopped at t = " in app.status.value
+    assert all(w.disabled for w in app.live.widgets) and not app.controls["n"].disabled
+    with pytest.raises(RuntimeError, match="no run is going on"):
+        app.stop()
+
+
+def test_a_click_on_a_disc_in_a_gas_kicks_it_by_the_panels_factor():
+    import rerun.notebook as rrn
+
+    app = explore.Explorer("equilibrium", n=2000, radius=0.005, collisions_per_disc=20.0, seed=1)
+    worker = running(app, frames=2)
+    app.pause()
+    app.live.kick_factor.value = 5.0
+    event = rrn.SelectionChangeEvent(application_id="gasviz", recording_id=app.current.recording_id,
+                                     segment_id=None, items=[rrn.EntitySelectionItem(
+                                         entity_path="/box/discs", instance_id=17, position=[0.4, -0.6, 0.0])])
+    app._on_event(event)  # what the viewer sends on a click on disc 17
+    assert app.picked == ("", 17)
+    app.resume()
+    worker.join()
+    (kick,) = app.runs[-1].summary["runs"][0]["changes"]
+    assert kick["what"] == "kick disc 17: speed" and kick["to"] == pytest.approx(5.0 * kick["from"], rel=1e-12)
+
+
+def test_a_click_on_the_crater_box_background_drops_a_projectile_above_it():
+    import rerun.notebook as rrn
+
+    app = explore.Explorer("crater", **CRATER)
+    worker = running(app, frames=2)
+    app.pause()
+    app._on_event(rrn.SelectionChangeEvent(
+        application_id="gasviz", recording_id=app.current.recording_id, segment_id=None,
+        items=[rrn.EntitySelectionItem(entity_path="/box/background", instance_id=None, position=[0.8, -0.9, 0.0])]))
+    app.resume()
+    worker.join()
+    (added,) = app.runs[-1].summary["runs"][0]["changes"]
+    assert added["what"] == "add projectile: discs"
+    (table,) = [c["given"] for c in app.runs[-1].made]
+    radius = app.runs[-1].scene.radius * app.runs[-1].scene.radius_ratio
+    assert table["positions"] == [[0.8, 0.75]] and table["radius"] == radius
 
 
 def test_a_session_refuses_a_live_change_to_one_of_several_simulations():
-    import threading
-
     app = explore.Explorer("dissipation", n=2000, radius=0.004, collisions_per_disc=20, xis=[1.0, 0.8])
-    worker = threading.Thread(target=app.run)
-    worker.start()
-    deadline = time.monotonic() + 120
-    while app.current is None or not app.current.parts:
-        assert time.monotonic() < deadline
-        time.sleep(0.001)
+    worker = running(app)
     app.change("restitution", 0.5)
     worker.join()
     assert sum("changes" in run for run in app.runs[-1].summary["runs"]) == 1  # the one running then

@@ -147,7 +147,7 @@ BAD = [
     (GAS + '\n[[group]]\nname = "out"\nradius = 0.1\npositions = [[0.05, 0.5]]\n',
      ['group "out"', "positions[0] = [0.05, 0.5]", "outside the box"]),
     ('[[group]]\nname = "a"\nradius = 0.1\npositions = [[0.5, 0.5]]\n[[group]]\nname = "b"\nradius = 0.1\n'
-     'positions = [[0.6, 0.5]]\n[stop]\nuntil_time = 1\n', ['group "b"', "lies on a disc of an earlier group"]),
+     'positions = [[0.6, 0.5]]\n[stop]\nuntil_time = 1\n', ['group "b"', "lies on a disc already there"]),
     (GAS.replace("temperature = 1.0", "temperature = 1.0\nspeed = 2.0"), ["give one of velocity, speed, temperature"]),
     (GAS.replace("n = 200", "n = 200\nregion = [0, 0, 2, 1]"), ["region = [0.0, 0.0, 2.0, 1.0]", "in the box"]),
     (GAS + "\n[[group]]\nn = 3\nradius = 0.01\n", ['group "number 2"', "give it a name"]),

@@ -59,8 +59,7 @@ def coloured(image, rgb):
 
 @pytest.mark.parametrize("scene, options", [
     ("crater", ["--until-time", "0.02"]),  # before the impact: every frame shows the projectile in flight
-    ("equilibrium", []),
-    ("mixture", []),
+    ("mixture", []),  # (the equilibrium's one species is drawn as the mixture's are)
     ("dissipation", []),
 ])
 def test_the_box_shows_the_species_in_the_legends_colours(tmp_path, scene, options):

@@ -84,6 +84,7 @@ class Scene:
     periodic = (False, False)  # the box's kind, per axis: which kernels the run loads
     changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
+    no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
     # Frames every `fps`-th of simulated time, or, where set, every this many
     # pair collisions per disc (a gas whose clock slows as it cools still gets
     # its frames spread over its run, not piled up at its end).
@@ -173,11 +174,17 @@ class Scene:
     def track(self, frame, run):
         """Follow what the summary needs from every frame (recorded or not) in `run`'s state."""
 
+    def added_at(self, x, y):
+        """The discs a click in the box at (x, y) adds as the scene runs, as an add change's group table
+        (see docs/scenes.md); None where a click picks or kicks a disc instead (a gas)."""
+        return None
+
     def observe(self, frame, run):
         """The scene's scalars at a frame for the recording, as {name: value}.
         Called on the recorder's thread while the simulation goes on: read the
-        frame, and of the run's simulation only what never changes (n, box,
-        radii, masses, species, initial_kinetic_energy)."""
+        frame (its discs, species and masses: a change may add or remove
+        discs), and of the run's simulation only what never changes (box,
+        initial_kinetic_energy)."""
         return {}
 
     def summary(self, run):
@@ -232,10 +239,18 @@ class Run:
     def __init__(self, simulation, species, **state):
         self.simulation = simulation
         self.start = counters(simulation)
+        self.species = dict(species)  # the scene's, and the groups its changes add
         self.species_start = species_state(species, simulation)
         self.changes = []  # what the scene's changes did, in order (gasviz.changes.make)
         self.made = []  # the changes themselves, each at the time it was made: a session's [[change]] tables
+        # (frame index, kinetic energy) where the energy was last set: at the start, then after each change.
+        self.energies = [(-1, simulation.initial_kinetic_energy)]
         self.__dict__.update(state)
+
+    def energy_since(self, frame):
+        """The kinetic energy the run had after the last change made before `frame` (the first's
+        initial, if none was): what an elastic run keeps from then on."""
+        return next(energy for index, energy in reversed(self.energies) if index < frame.index)
 
 
 COUNTERS = ("events", "pair_collisions", "wall_collisions", "tc_elastic")
@@ -270,10 +285,11 @@ def species_state(species, simulation):
     return out
 
 
-def species_summary(scene, run):
+def species_summary(run):
     """Each species' discs, and its speeds and energies at the run's start and end (see species_state)."""
-    end = species_state(scene.species, run.simulation)
-    return {name: {"discs": state["discs"], "start": {k: v for k, v in run.species_start[name].items() if k != "discs"},
+    end = species_state(run.species, run.simulation)
+    return {name: {"discs": state["discs"],
+                   "start": {k: v for k, v in run.species_start.get(name, {}).items() if k != "discs"},
                    "end": {k: v for k, v in state.items() if k != "discs"}}
             for name, state in end.items()}
 
@@ -298,9 +314,12 @@ def frames_of(scene, simulation, events, progress):
                                      max_events=max(budget - simulation.events, 1), **stop)
         return
     target = stop["collisions_per_disc"]
-    goal, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
+    first, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
     while True:
-        goal = min(goal + scene.frame_collisions, target)
+        # Counted from the first, not summed step by step: a sum of steps falls short of the target by
+        # round-off, and the last frame would be one of a single collision.
+        goal = min(first + (index + 1) * scene.frame_collisions, target)
+        goal = target if target - goal <= 1e-12 * target else goal
         # One step: frames() yields the state it starts from (already yielded, but for the first), then the
         # step's end with the collisions since its start; its frame interval is beyond any run's length.
         steps = simulation.frames(FAR, events=events, frame_events=FRAME_EVENTS, progress=progress,
@@ -339,7 +358,8 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
     the frames read from it) and the seconds the scene's own measures took
     (track, observer): without a recording they are the run's time. `changes` (the whole scene's) are
     made at the first frame at or after each one's time, and those put in `live` (a queue.Queue: the
-    notebook's, as the run goes) at the first frame after they came."""
+    notebook's, as the run goes) at the first frame after they came; one of those the run cannot take
+    (an add onto a disc) is handed to its `refused` callable, and the run goes on without it."""
     from ..changes import make
 
     events = recorder is not None and recorder.wants_events(prefix)
@@ -365,10 +385,19 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
         while live is not None and not live.empty():  # asked for while the run goes on: made now
             due.append({**live.get(), "at": frame.time})
         for change in due:
-            run.changes.append(make(change, run.simulation, scene.species))
-            run.made.append(change)
+            # An add's draws: from the seed and the change's place in the run, the same on every replay.
+            rng = np.random.default_rng([getattr(scene, "seed", 0), len(run.changes)])
+            try:
+                run.changes.append(make(change, run.simulation, run.species, rng))
+            except ValueError as error:  # a ParameterError too: refused, the run as it was
+                if "refused" not in change:
+                    raise
+                change["refused"](error)  # a live change: the run goes on without it
+                continue
+            run.made.append({k: v for k, v in change.items() if k != "refused"})
+            run.energies.append((frame.index, run.simulation.kinetic_energy()))
             if recorder is not None:
-                recorder.change(run.changes[-1], run.simulation.kinetic_energy(), frame, prefix)
+                recorder.change(run.changes[-1], run, frame, prefix)
     if recorder is not None:
         recorder.end_part(prefix)
 
@@ -412,7 +441,7 @@ def part_summary(scene, part, prefix, run, tally, wall, recorded, interrupted=Fa
         "pair_collisions_per_second": done["pair_collisions"] / max(wall, 1e-12),
         "stop_reason": "interrupted" if interrupted else simulation.stop_reason.value,
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
-        "species": species_summary(part, run),
+        "species": species_summary(run),
     }
     summary.update(part.summary(run))
     if run.changes:

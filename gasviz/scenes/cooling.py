@@ -228,7 +228,7 @@ class CoolingScene(Scene):
         sim.Frame or the sim.Simulation itself (both have positions, velocities, masses, species, time
         and pair_collisions), `grid` the FieldGrid whose cells the density is counted in."""
         labels, velocities, masses = state.species, state.velocities, state.masses
-        out = {"collisions_per_disc": 2.0 * state.pair_collisions / self.n, "time": state.time,
+        out = {"collisions_per_disc": 2.0 * state.pair_collisions / len(state.masses), "time": state.time,
                "kT": analysis.granular_temperature(velocities, masses),
                "shear": analysis.shear_amplitude(state.positions, velocities, masses, (self.side, self.side)),
                "density": analysis.density_variance(grid.counts(state.positions)),

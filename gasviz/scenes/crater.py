@@ -83,6 +83,7 @@ class CraterScene(Scene):
     plots = {"crater": "bed discs displaced"}
     series = {"crater/displaced": "displaced by more than the threshold"}
     maxwell = False  # a bed struck from above is no gas in equilibrium
+    no_removal = "its crater is measured disc by disc against where the bed's discs started"
 
     def prepare(self):
         if self.xi == 1 and self.until_time is None:
@@ -128,7 +129,7 @@ class CraterScene(Scene):
 
     def initial_state(self, simulation):
         # bed: where the bed's discs start; lowest: the projectile's deepest point at a frame so far.
-        return {"bed": simulation.positions[: self.n], "lowest": simulation.positions[-1, 1]}
+        return {"bed": simulation.positions[: self.n], "lowest": simulation.positions[self.n, 1]}
 
     @property
     def stop(self):
@@ -141,12 +142,18 @@ class CraterScene(Scene):
     def tracked(self):
         return {"projectile": self.n}
 
+    def added_at(self, x, y):
+        """A projectile like the first, at the height it started from, above x (kept inside the walls)."""
+        radius = self.radius_ratio * self.radius
+        return {"name": "projectile", "radius": radius, "mass": self.mass_ratio, "velocity": [0.0, -self.speed],
+                "positions": [[min(max(float(x), radius), self.width - radius), self.bed_depth + 0.5 * ABOVE_BED]]}
+
     def displaced(self, run, positions):
         """Bed discs moved farther than the threshold from where they started."""
         return displaced(run.bed, positions[: self.n], self.threshold * self.radius)
 
     def track(self, frame, run):
-        run.lowest = min(run.lowest, frame.positions[-1, 1])
+        run.lowest = min(run.lowest, frame.positions[self.n, 1])  # the first projectile (others may follow)
 
     def observe(self, frame, run):
         return {"crater/displaced": self.displaced(run, frame.positions)}

@@ -35,7 +35,8 @@ class SceneFileError(checks.ParameterError):
 class Key(NamedTuple):
     """One key of a table. kind: "positive", "non-negative", "fraction" (0 to 1), "count" (a whole number
     from 1), "seed" (from 0), "text", "choice:<a>|<b>", "pair" ([a, b] of positive numbers), "vector" ([a, b]),
-    "region" ([x0, y0, x1, y1]), "points" ([[x, y], ...]), "flag" or "flags" (one for both axes, or [x, y]).
+    "region" ([x0, y0, x1, y1]), "points" ([[x, y], ...]), "indexes" ([k, ...], whole numbers from 0), "flag"
+    or "flags" (one for both axes, or [x, y]), "table:<name>" (a table of KEYS[name]'s keys).
     default: its value when left out (None: none, or one derived, which `said` describes)."""
 
     kind: str
@@ -111,6 +112,10 @@ KEYS = {
         "heat": Key("table:heat", None, "", "{factor, group}: every disc's kinetic energy (or the group's) times "
                     "factor"),
         "kick": Key("table:kick", None, "", "{disc, factor}: one disc's velocity times factor"),
+        "add": Key("table:group", None, "", "new discs, described as a [[group]] is (a group's name, new or "
+                   "one the scene has, and its discs), placed clear of every disc there; numbered after them"),
+        "remove": Key("table:remove", None, "", "{discs} or {group}: discs taken out; the others are numbered "
+                      "again from 0, in their order"),
     },
     "heat": {
         "factor": Key("non-negative", None, "", "what the kinetic energies are multiplied by (their speeds by its "
@@ -120,6 +125,10 @@ KEYS = {
     "kick": {
         "disc": Key("seed", None, "", "the disc, by its number (groups in order, from 0)"),
         "factor": Key("non-negative", None, "", "what its velocity is multiplied by"),
+    },
+    "remove": {
+        "discs": Key("indexes", None, "", said="those of group", help="the discs, by their numbers now"),
+        "group": Key("text", None, "", said="the discs listed", help="every disc of this group (species)"),
     },
 }
 STOPS = tuple(KEYS["stop"])
@@ -202,11 +211,22 @@ def checked(value, kind, path, where, key):
         if kind == "region" and not (value[0] < value[2] and value[1] < value[3]):
             wrong("must be [x0, y0, x1, y1] with x0 < x1 and y0 < y1")
         return [float(v) for v in value]
+    if kind == "indexes":
+        if not isinstance(value, list) or not value or not all(
+                isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in value):
+            wrong("must be a non-empty list of whole numbers of 0 or more")
+        if len(set(value)) != len(value):
+            wrong("lists a disc more than once")
+        return list(value)
     if kind.startswith("table:"):
         sub = kind.split(":")[1]
         if not isinstance(value, dict):
             wrong(f"must be a table {{{', '.join(KEYS[sub])}}}")
+        if sub == "group":
+            return group_of(value, 0, path, where=f"{where}: {key}")
         got = table(value, sub, path, where=f"{where}: {key}")
+        if sub == "remove" and (got["discs"] is None) == (got["group"] is None):
+            wrong("give discs or group (one of them)")
         missing = [k for k, spec in KEYS[sub].items() if got[k] is None and spec.default is None and not spec.said]
         if missing:
             wrong(f"give {' and '.join(missing)}")
@@ -247,7 +267,7 @@ def read(path):
     """The scene described in `path`, checked: a dict of its tables ('groups': a list), or SceneFileError."""
     path = Path(path)
     raw = load_toml(path)
-    tables = set(KEYS) - {"", "heat", "kick"}
+    tables = set(KEYS) - {"", "heat", "kick", "remove"}
     top = {key: value for key, value in raw.items() if key not in tables}
     scene = table(top, "", path)
     scene["name"] = scene["name"] or path.stem
@@ -294,7 +314,9 @@ def changes_of(raw, path):
         if len(given) != 1:
             raise SceneFileError(f"{path}: {where}: give one of {', '.join(CHANGES)}"
                                  + (f", not {' and '.join(given)}" if given else ""))
-        out.append({"at": change["at"], "what": given[0], "value": change[given[0]], "where": where})
+        # `given`: the change as written (a session file writes it back so).
+        out.append({"at": change["at"], "what": given[0], "value": change[given[0]], "given": entry[given[0]],
+                    "where": f"{path}: {where}"})
     return sorted(out, key=lambda c: c["at"])
 
 
@@ -345,11 +367,12 @@ def default_tc(scene):
     return default_contact_time(density, radius, max(mean_speed(g) for g in groups))
 
 
-def group_of(raw, k, path):
+def group_of(raw, k, path, where=None):
+    """A [[group]] table (the k-th), checked; `where` names it in messages instead (a change's add)."""
     name = raw.get("name") if isinstance(raw, dict) else None
     label = name if isinstance(name, str) and name else f"number {k + 1}"
-    group = table(raw, "group", path, label)
-    where = table_name("group", label)
+    where = where or table_name("group", label)
+    group = table(raw, "group", path, label, where=where)
     if group["name"] is None:
         raise SceneFileError(f"{path}: {where}: give it a name")
     if group["radius"] is None:
@@ -374,65 +397,71 @@ def group_of(raw, k, path):
 def place(scene, seed, path):
     """Positions, velocities, radii, masses and species labels of every group, in
     order; each group's discs inside the box and clear of every disc before them."""
-    import sim
-
-    lx, ly = scene["box"]["size"]
-    periodic = tuple(scene["box"]["periodic"])
+    box, periodic = scene["box"]["size"], tuple(scene["box"]["periodic"])
     rng = np.random.default_rng(seed)
     parts = []
     for label, group in enumerate(scene["groups"]):
-        where = table_name("group", group["name"])
-        n, r = group["n"], group["radius"]
         before = [np.concatenate([p[0] for p in parts]), np.concatenate([p[2] for p in parts])] if parts else None
-        if group["positions"] is not None:
-            positions = group["positions"]
-            # Between walls a disc must lie wholly inside; across a periodic side, its centre in [0, L).
-            outside = np.zeros(n, bool)
-            for axis, (side, flag) in enumerate(zip((lx, ly), periodic)):
-                low, high = (0.0, side) if flag else (r, side - r)
-                outside |= (positions[:, axis] < low) | (positions[:, axis] > high)
-                if flag:
-                    outside |= positions[:, axis] == side  # [0, L): L is 0 again
-            if outside.any():
-                k = int(np.flatnonzero(outside)[0])
-                raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()}: a disc of radius "
-                                     f"{r:g} there reaches outside the box [0, {lx:g}] x [0, {ly:g}]")
-            own, count = sim.overlapping_pairs(positions, np.full(n, r), (lx, ly), periodic=periodic)
-            if count:
-                a, b = own[0]
-                raise SceneFileError(f"{path}: {where}: positions[{a}] and positions[{b}] overlap (discs of radius "
-                                     f"{r:g} at {positions[a].tolist()} and {positions[b].tolist()})")
-            if before is not None:
-                clear = sim.placement.clear_of(before, r)(positions)
-                if not clear.all():
-                    k = int(np.flatnonzero(~clear)[0])
-                    raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()} lies on a disc "
-                                         f"of an earlier group")
-        else:
-            region = group["region"] or [0.0, 0.0, lx, ly]
-            if region[0] < 0 or region[1] < 0 or region[2] > lx or region[3] > ly:
-                raise SceneFileError(f"{path}: {where}: region = {region}: must lie in the box [0, {lx:g}] x "
-                                     f"[0, {ly:g}]")
-            random = group["placement"] == "random"
-            packing = n * math.pi * r**2 / ((region[2] - region[0]) * (region[3] - region[1]))
-            if random and packing > sim.placement.RSA_LIMIT:
-                raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} would fill {packing:.3g} of "
-                                     f"their region, and placement = \"random\" jams near "
-                                     f"{sim.placement.RSA_LIMIT}: give placement = \"lattice\" (up to "
-                                     f"{sim.placement.LATTICE_LIMIT}), fewer or smaller discs, or a larger region")
-            place_in = sim.random_positions if random else sim.lattice_positions
-            try:
-                positions = place_in(n, r, region=region, seed=rng, avoid=before)
-            except ValueError:
-                around = " beside the groups before it" if before is not None else ""
-                advice = ("give placement = \"lattice\", fewer or smaller discs, or a larger region" if random else
-                          "give fewer or smaller discs, or a larger region")
-                raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} (a packing of {packing:.3g} "
-                                     f"of their region) do not fit with placement = \"{group['placement']}\""
-                                     f"{around}: {advice}") from None
-        parts.append((positions, velocities_of(group, rng), np.full(n, r), np.full(n, group["mass"]),
+        n = group["n"]
+        positions = group_positions(group, before, box, periodic, rng, path, table_name("group", group["name"]))
+        parts.append((positions, velocities_of(group, rng), np.full(n, group["radius"]), np.full(n, group["mass"]),
                       np.full(n, label, np.int64)))
     return tuple(np.concatenate(column) for column in zip(*parts))
+
+
+def group_positions(group, before, box, periodic, rng, path, where):
+    """Where a group's discs go: its positions, checked, or placed in its region (drawn from `rng`); inside
+    the box and clear of the discs `before` = (positions, radii), or a SceneFileError naming `where`."""
+    import sim
+
+    lx, ly = box
+    n, r = group["n"], group["radius"]
+    if group["positions"] is not None:
+        positions = group["positions"]
+        # Between walls a disc must lie wholly inside; across a periodic side, its centre in [0, L).
+        outside = np.zeros(n, bool)
+        for axis, (side, flag) in enumerate(zip((lx, ly), periodic)):
+            low, high = (0.0, side) if flag else (r, side - r)
+            outside |= (positions[:, axis] < low) | (positions[:, axis] > high)
+            if flag:
+                outside |= positions[:, axis] == side  # [0, L): L is 0 again
+        if outside.any():
+            k = int(np.flatnonzero(outside)[0])
+            raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()}: a disc of radius "
+                                 f"{r:g} there reaches outside the box [0, {lx:g}] x [0, {ly:g}]")
+        own, count = sim.overlapping_pairs(positions, np.full(n, r), (lx, ly), periodic=periodic)
+        if count:
+            a, b = own[0]
+            raise SceneFileError(f"{path}: {where}: positions[{a}] and positions[{b}] overlap (discs of radius "
+                                 f"{r:g} at {positions[a].tolist()} and {positions[b].tolist()})")
+        if before is not None:
+            clear = sim.placement.clear_of(before, r)(positions)
+            if not clear.all():
+                k = int(np.flatnonzero(~clear)[0])
+                raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()} lies on a disc "
+                                     f"already there")
+        return positions
+    region = group["region"] or [0.0, 0.0, lx, ly]
+    if region[0] < 0 or region[1] < 0 or region[2] > lx or region[3] > ly:
+        raise SceneFileError(f"{path}: {where}: region = {region}: must lie in the box [0, {lx:g}] x "
+                             f"[0, {ly:g}]")
+    random = group["placement"] == "random"
+    packing = n * math.pi * r**2 / ((region[2] - region[0]) * (region[3] - region[1]))
+    if random and packing > sim.placement.RSA_LIMIT:
+        raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} would fill {packing:.3g} of "
+                             f"their region, and placement = \"random\" jams near "
+                             f"{sim.placement.RSA_LIMIT}: give placement = \"lattice\" (up to "
+                             f"{sim.placement.LATTICE_LIMIT}), fewer or smaller discs, or a larger region")
+    place_in = sim.random_positions if random else sim.lattice_positions
+    try:
+        return place_in(n, r, region=region, seed=rng, avoid=before)
+    except ValueError:
+        around = " beside the discs already there" if before is not None else ""
+        advice = ("give placement = \"lattice\", fewer or smaller discs, or a larger region" if random else
+                  "give fewer or smaller discs, or a larger region")
+        raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} (a packing of {packing:.3g} "
+                             f"of their region) do not fit with placement = \"{group['placement']}\""
+                             f"{around}: {advice}") from None
 
 
 def velocities_of(group, rng):
@@ -568,7 +597,7 @@ class FileScene(Scene):
         checks.frames(self.fps * self.expected_duration(), ("fps",))
         from ..changes import check
 
-        check(self.changes, self.species, self.n, self.path)
+        check(self.changes, self)
 
     start_time = 0.0
     start_collisions = 0.0

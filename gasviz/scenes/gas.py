@@ -153,7 +153,8 @@ class EquilibriumScene(Scene):
         """Watch for a collapse: collisions far faster than kinetic theory's rate."""
         if run.collapsed is None and self.contact_time() == 0.0 and run.last is not None:
             pairs, elapsed = frame.pair_collisions - run.last[1], frame.time - run.last[0]
-            expected = collision_rate(self.n, self.radius, frame.speeds.mean()) * self.n / 2.0 * elapsed
+            n = len(frame.masses)  # the discs there are now (a change may add or remove some)
+            expected = collision_rate(n, self.radius, frame.speeds.mean()) * n / 2.0 * elapsed
             if pairs > COLLAPSE_RATE * expected and pairs > 0:
                 sign = (f"pair collisions at {pairs / expected:.0f} times kinetic theory's rate" if expected > 0
                         else f"{pairs} pair collisions without the clock moving")
@@ -169,13 +170,12 @@ class EquilibriumScene(Scene):
         speeds = frame.speeds
         masses = frame.masses
         energy = frame.kinetic_energies.sum()
-        simulation = run.simulation
-        kT = energy / simulation.n
-        labels = simulation.species
+        kT = energy / len(masses)
+        labels = frame.species
         quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
-                   for s, name in self.species.items()}
-        if self.restitution() == 1.0:  # elastic: the energy must stay put
-            e0 = simulation.initial_kinetic_energy
+                   for s, name in self.species.items() if (labels == s).any()}
+        if self.restitution() == 1.0:  # elastic: the energy must stay put, from the last change it made on
+            e0 = run.energy_since(frame)
             quality["quality/energy_drift"] = (energy - e0) / e0
         return quality
 
@@ -272,7 +272,7 @@ class CoolingMixture(MixtureScene):
         return f"ξ = {self.xi:g}: "
 
     def observe(self, frame, run):
-        return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, run.simulation.species)}
+        return {"temperature/heavy_over_light": temperature_ratio(frame.kinetic_energies, frame.species)}
 
 
 class DissipationScene(Scene):
