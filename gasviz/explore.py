@@ -9,8 +9,11 @@ disc in the viewer tells its story in the panel under it (species, mass,
 radius, collisions, speed and energy against time) and draws its path into
 the recording; moving the viewer's time shows that frame's numbers. What the
 panel shows is kept from the run as it goes: nothing is simulated again.
-The methods the viewer's callbacks call (`run`, `select`, `at_time`) are
-public, so a notebook or a test drives the app without a browser.
+While a run goes on, the controls of gasviz.live change it from its next
+frame, and a click in the box acts there (docs/live.md). The methods the
+controls and the viewer's callbacks call (`run`, `select`, `at_time`,
+`change`, `click`, `pause`, `resume`, `stop`, `session`) are public, so a
+notebook or a test drives the app without a browser.
 """
 
 import html

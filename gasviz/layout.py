@@ -65,7 +65,7 @@ def plot_views(part, scene):
         views.append(rrb.Horizontal(*speeds))
     views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}", axis_x=WHOLE_RUN)
               for root, name in scene.plots.items()]
-    if kinds & set(SETTINGS):  # (a live run's settings are logged too, but its changes are not known ahead)
+    if kinds & set(SETTINGS) or part.settings:  # (a live run's: once one is changed, see Recorder.log_change)
         views.append(rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set",
                                         axis_x=WHOLE_RUN))
     if kinds or part.live:

@@ -132,13 +132,12 @@ class Part:
     def __init__(self, prefix, scene, run, color, fields, collisions, changes=(), live=False):
         simulation = run.simulation
         self.prefix, self.scene, self.run, self.simulation = prefix, scene, run, simulation
-        # The settings the scene's changes set (a live run's: all), at their values now (before the run),
-        # and the last frame seen.
+        # The settings the scene's changes set, at their values now (before the run; a live run's, from
+        # its first change of each), and the first and last frames seen.
         now = settings(simulation)
         self.live = live
-        self.settings = {what: now[what] for what in SETTINGS
-                         if live or what in {change["what"] for change in changes}}
-        self.previous = self.last = None
+        self.settings = {what: now[what] for what in SETTINGS if what in {change["what"] for change in changes}}
+        self.first = self.previous = self.last = None
         self.title = scene.title
         self.box = simulation.box
         self.labels = simulation.species
@@ -463,6 +462,7 @@ class Recorder:
             if part.last is None and part.settings:  # and start from the values they begin with
                 self.scalars.append((prefix, frame, {f"parameters/{k}": v for k, v in part.settings.items()}))
             part.previous, part.last = part.last, frame
+            part.first = part.first or frame
             for name, i in part.tracked.items():
                 part.paths[name].append(frame.positions[i])
             if frame.index % self.every == 0 or part.restyle:
@@ -485,6 +485,11 @@ class Recorder:
         self.scalars.append((p, frame, {"energy/changes": energy}))
         if entry["what"] in SETTINGS:  # a step: the old value at the frame before, the new at this one
             key = f"parameters/{entry['what']}"  # (rerun's plots draw one value per moment)
+            if entry["what"] not in part.settings:  # a live run's first change of it: its value since the start
+                self.scalars.append((p, part.first, {key: entry["from"]}))
+                if not part.settings:  # and the settings' plot, from now on in the layout
+                    part.settings[entry["what"]] = entry["from"]
+                    self.rec.send_blueprint(blueprint(self.scene, list(self.parts.values())))
             self.scalars += [(p, part.previous or frame, {key: entry["from"]}), (p, frame, {key: entry["to"]})]
             part.settings[entry["what"]] = entry["to"]
 

@@ -154,6 +154,24 @@ def test_removed_discs_leave_the_others_running_as_in_a_fresh_start(periodic):
 
 # ---- changes made by a scene as it runs ([[change]] tables, --changes) ----
 
+def run_with_changes(tmp_path, changes, *options):
+    """`gasviz <options> --changes FILE` with `changes` (TOML) in the file, recorded: (its output, its
+    summary's first run, the recording)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from gasviz.cli import app
+    from tests.test_recording import Recording
+
+    (tmp_path / "changes.toml").write_text(changes)
+    summary = tmp_path / "s.json"
+    result = CliRunner().invoke(app, [*options, "--changes", str(tmp_path / "changes.toml"), "--save",
+                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
+    assert result.exit_code == 0, result.output
+    return result.output, json.loads(summary.read_text())["runs"][0], Recording(tmp_path / "r.rrd")
+
+
 CHANGES = """
 [[change]]
 at = 0.1
@@ -166,19 +184,11 @@ heat = {factor = 4}
 
 
 def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
-    from typer.testing import CliRunner
-
-    from gasviz.cli import app
-
-    (tmp_path / "changes.toml").write_text(CHANGES)
-    summary = tmp_path / "s.json"
-    result = CliRunner().invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc",
-                                      "15", "--changes", str(tmp_path / "changes.toml"), "--save",
-                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
-    assert result.exit_code == 0, result.output
     import json
 
-    run = json.loads(summary.read_text())["runs"][0]
+    _, run, rec = run_with_changes(tmp_path, CHANGES, "equilibrium", "--n", "1000", "--radius", "0.006",
+                                   "--collisions-per-disc", "15")
+    summary = tmp_path / "s.json"
     heat, restitution = run["changes"]  # in order of their times
     fps = json.loads(summary.read_text())["parameters"]["fps"]
     assert 0.05 <= heat["time"] < 0.05 + 1.0 / fps and heat["to"] == pytest.approx(4 * heat["from"], rel=1e-12)
@@ -186,9 +196,6 @@ def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
     assert restitution == {**restitution, "what": "restitution", "from": 1.0, "to": 0.8}
     assert run["energy"]["final"] < 4 * run["energy"]["initial"]  # inelastic since
     # The recording explains itself: a log line and an energy marker per change, the restitution's step.
-    from tests.test_recording import Recording
-
-    rec = Recording(tmp_path / "r.rrd")
     log = [text for _, (text,) in rec.rows("/changes", "TextLog:text")]
     assert len(log) == 2 and "heat every disc" in log[0] and "restitution 1 -> 0.8" in log[1]
     markers = [value for _, (value,) in rec.rows("/energy/changes", "Scalars:scalars")]
@@ -252,28 +259,16 @@ def test_a_session_file_replays_a_built_in_scene_with_its_changes_bit_for_bit(tm
 
 
 def test_a_second_projectile_falls_where_it_was_added_and_is_followed(tmp_path):
-    import json
-
-    from typer.testing import CliRunner
-
-    from gasviz.cli import app
     from gasviz.scenes.crater import CraterScene
-    from tests.test_recording import Recording
 
     scene = CraterScene(n=800)
     radius = scene.radius * scene.radius_ratio
-    (tmp_path / "second.toml").write_text(
-        f'[[change]]\nat = 0.1\nadd = {{name = "projectile", positions = [[0.3, 0.74]], radius = {radius!r}, '
-        f'mass = 25, velocity = [0, -5]}}\n')
-    summary = tmp_path / "s.json"
-    result = CliRunner().invoke(app, ["crater", "--n", "800", "--changes", str(tmp_path / "second.toml"), "--save",
-                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
-    assert result.exit_code == 0, result.output
-    run = json.loads(summary.read_text())["runs"][0]
+    _, run, rec = run_with_changes(
+        tmp_path, f'[[change]]\nat = 0.1\nadd = {{name = "projectile", positions = [[0.3, 0.74]], radius = '
+        f'{radius!r}, mass = 25, velocity = [0, -5]}}\n', "crater", "--n", "800")
     (added,) = run["changes"]
     assert added == {**added, "what": "add projectile: discs", "from": 801, "to": 802, "discs": [801]}
     assert run["discs"] == 802 and run["species"]["projectile"]["discs"] == 2
-    rec = Recording(tmp_path / "r.rrd")
     change_frame = int(round(added["time"] * scene.fps))
     path = rec.rows("/box/projectile_2/path", "LineStrips2D:strips")
     first_frame, (strip,) = path[0]
@@ -290,29 +285,16 @@ def test_a_second_projectile_falls_where_it_was_added_and_is_followed(tmp_path):
 
 
 def test_discs_removed_and_added_mid_run_change_the_gas_drawn_and_counted(tmp_path):
-    import json
-
-    from typer.testing import CliRunner
-
-    from gasviz.cli import app
-    from tests.test_recording import Recording
-
-    (tmp_path / "swap.toml").write_text(
-        '[[change]]\nat = 0.02\nremove = {discs = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n'
-        '[[change]]\nat = 0.04\nadd = {name = "hot", n = 20, radius = 0.006, temperature = 4.0}\n')
-    summary = tmp_path / "s.json"
-    result = CliRunner().invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc",
-                                      "10", "--changes", str(tmp_path / "swap.toml"), "--save",
-                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
-    assert result.exit_code == 0, result.output
-    run = json.loads(summary.read_text())["runs"][0]
+    output, run, rec = run_with_changes(
+        tmp_path, '[[change]]\nat = 0.02\nremove = {discs = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n'
+        '[[change]]\nat = 0.04\nadd = {name = "hot", n = 20, radius = 0.006, temperature = 4.0}\n',
+        "equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc", "10")
     removed, added = run["changes"]
     assert (removed["from"], removed["to"], removed["discs"]) == (1000, 990, list(range(10)))
     assert (added["from"], added["to"], added["discs"]) == (990, 1010, list(range(990, 1010)))
     assert run["species"]["discs"]["discs"] == 990 and run["species"]["hot"]["discs"] == 20
     assert "start" in run["species"]["hot"] and not run["species"]["hot"]["start"]  # it was not there
-    assert "hot: 20 discs added as it ran" in result.output
-    rec = Recording(tmp_path / "r.rrd")
+    assert "hot: 20 discs added as it ran" in output
     sizes = {frame: len(positions) for frame, positions in rec.rows("/box/discs", "Points2D:positions")}
     assert {sizes[min(sizes)], sizes[max(sizes)]} == {1000, 1010} and 990 in sizes.values()
     species = dict(rec.rows("/box/discs", "Points2D:class_ids"))

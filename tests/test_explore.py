@@ -252,7 +252,8 @@ def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_ener
         time.sleep(15)
         image = shot(page, figures / "notebook-crater-click.png")
         assert coloured(image[box], species_colour(1)).sum() > 200, "the viewer drew no projectile"
-        # A bed disc in the bed's undisturbed corner: the brightest point there is a disc's centre.
+        # A disc in the bed's corner (the brightest point there is a disc's centre; the bed boils as the
+        # run goes on, and the projectile may lie there too).
         corner = image[box][-int(0.3 * image[box].shape[0]):, -int(0.2 * image[box].shape[1]):]
         row, column = np.unravel_index(np.argmax(np.linalg.norm(corner, axis=-1)), corner.shape[:2])
         click(page, float(box[1].stop - corner.shape[1] + column), float(box[0].stop - corner.shape[0] + row))
@@ -287,7 +288,7 @@ def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_ener
     assert added["what"] == "add projectile: discs"
     # The new projectile's recorded position at its first frame: above the clicked point.
     assert abs(results["first"][0] - clicked) < results["radius"] and results["first"][1] > 0.5
-    assert "bed, mass 1," in story
+    assert "bed, mass 1," in story or "projectile, mass 25," in story
     heat = results["heat"]
     assert heat["what"] == "heat every disc: kinetic energy" and heat["to"] == pytest.approx(4 * heat["from"])
     # An elastic gas: its energy flat, then four times higher from the frame the log names, then flat.
