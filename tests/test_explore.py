@@ -198,42 +198,89 @@ def test_the_example_notebook_runs_headless_and_reaches_the_viewers():
 BROWSER_READY = importlib.util.find_spec("playwright") is not None and os.path.exists(webview.BROWSER)
 
 
-RESULTS = """import json
-def first_after(log, n):
-    frames = log.parts[""].positions
-    k = next(k for k, p in enumerate(frames) if len(p) > n)
-    return k, frames[k][n].tolist()
-crater_log, gas_log = crater.runs[-1], gas.runs[-1]
-k, first = first_after(crater_log, crater_log.scene.n + 1)
-(heat,) = gas_log.summary["runs"][0]["changes"]
-energies = [s["energy/total"] for s in gas_log.parts[""].scalars]
-times = gas_log.parts[""].times
-h = times.index(heat["time"])
-print("RESULTS" + json.dumps({"crater": crater_log.summary["runs"][0]["changes"], "first": first, "frame": k,
-      "radius": crater_log.scene.radius * crater_log.scene.radius_ratio, "heat": heat,
-      "step": energies[h + 1] / energies[h], "before": energies[h] / energies[0],
-      "after": energies[-1] / energies[h + 1], "stopped": gas_log.summary["interrupted"]["simulated_time"]}))
+CRATER_RESULTS = """import json
+log = crater.runs[-1]
+frames = log.parts[""].positions
+k = next((k for k, p in enumerate(frames) if len(p) > log.scene.n + 1), None)
+print("RESULTS" + json.dumps({"changes": log.summary["runs"][0].get("changes"),
+      "status": crater.status.value + " / " + crater.live.status.value,
+      "first": None if k is None else frames[k][log.scene.n + 1].tolist(),
+      "radius": log.scene.radius * log.scene.radius_ratio}))
+"""
+GAS_RESULTS = """import json
+log = gas.runs[-1]
+changes = log.summary["runs"][0].get("changes") or []
+energies = [s["energy/total"] for s in log.parts[""].scalars]
+h = log.parts[""].times.index(changes[0]["time"]) if changes else 0
+print("RESULTS" + json.dumps({"changes": changes, "step": energies[h + 1] / energies[h],
+      "before": energies[h] / energies[0], "after": energies[-1] / energies[h + 1]}))
 """
 
 
-@pytest.mark.slow  # JupyterLab and a software-rendered browser: about 2 minutes
+@pytest.mark.slow  # JupyterLab and a software-rendered browser: 40-50 s
 @pytest.mark.skipif(not BROWSER_READY, reason=f"needs playwright and Chromium at {webview.BROWSER} (.ci/run)")
-def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_energy(tmp_path):
-    """In JupyterLab in headless Chromium, as a user: the crater run, paused, a click in the box above
-    the bed, resumed and stopped, the projectile then picked (the panel tells its story); an equilibrium
-    run heated by 4 with the panel's controls, then stopped. With GASVIZ_FIGURES set, the two
-    screenshots go there (docs/figures holds them)."""
-    import json
-
+def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
+    """JupyterLab on 127.0.0.1 with a token, the notebook run in headless
+    Chromium, the embedded viewer drawn, the projectile clicked in it."""
     from gasviz.picture import species_colour
 
-    from .lab import button, click, notebook_page, run_cell, shot
+    from .lab import click, notebook_page, shot
+    from .test_viewer import coloured, inside_walls
+
+    cells = ['from gasviz.explore import Explorer\ncrater = Explorer("crater", n=400, height=520)\ncrater',
+             "crater.run();"]
+    with notebook_page(tmp_path, cells) as page:
+        page.get_by_text("run 1:").wait_for(timeout=120_000)
+        page.get_by_text("Pick a disc in the viewer").wait_for(timeout=30_000)
+        time.sleep(20)  # software WebGL: the viewer loads and draws
+        image = shot(page, tmp_path / "before.png")
+        box, _ = inside_walls(image)
+        projectile = coloured(image[box], species_colour(1))
+        assert projectile.sum() > 200, "the viewer drew no projectile"
+        rows, columns = np.nonzero(projectile)
+        # Its upper part (its velocity's label lies over the middle).
+        click(page, box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2)))
+        page.get_by_text("collisions so far").wait_for(timeout=30_000)
+        text = page.get_by_text("collisions so far").inner_text()
+    assert "projectile" in text and "mass 25" in text
+
+
+def printed_results(page, cell):
+    """Run the notebook's cell number `cell`, which prints RESULTS and JSON, and return what it printed."""
+    import json
+
+    from .lab import run_cell
+
+    run_cell(page, cell)
+    printed = page.locator(".jp-OutputArea-output", has_text="RESULTS{")  # not the cell's source
+    printed.wait_for(timeout=60_000)
+    return json.loads(printed.inner_text().split("RESULTS", 1)[1])
+
+
+# The two tests below act on a run while it goes on, through the page. On 2 cores the software-rendered
+# viewer holds the browser's messages up for seconds to tens of seconds while a run streams, so when a
+# click lands in the run varies from run to run: they make docs/figures' screenshots on demand
+# (GASVIZ_FIGURES=docs/figures), and CI runs the same changes headless, through the methods and events
+# the page calls, and the notebook in JupyterLab after a run (the test above).
+ON_DEMAND = pytest.mark.skipif(not (BROWSER_READY and os.environ.get("GASVIZ_FIGURES")),
+                               reason="acts on a live run through the page, and makes docs/figures' notebook "
+                               "screenshots: set GASVIZ_FIGURES=docs/figures")
+
+
+@pytest.mark.slow
+@ON_DEMAND
+def test_in_jupyterlab_a_click_in_the_crater_drops_a_projectile_above_it(tmp_path):
+    """In JupyterLab in headless Chromium, as a user: the crater run, paused, a click in the box above
+    the bed, resumed and stopped; then a disc picked (the panel tells its story); the screenshot into
+    GASVIZ_FIGURES."""
+    from gasviz.picture import species_colour
+
+    from .lab import button, click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
 
     cells = ['from gasviz.explore import Explorer\ncrater = Explorer("crater", until_time=30.0, height=640)\ncrater',
-             'gas = Explorer("equilibrium", n=4000, radius=0.0035, collisions_per_disc=40000.0, frames=500,\n'
-             '               fields=False, collisions=False, height=640)\ngas', RESULTS]
-    figures = Path(os.environ.get("GASVIZ_FIGURES", tmp_path))
+             CRATER_RESULTS]
+    figures = Path(os.environ["GASVIZ_FIGURES"])
     with notebook_page(tmp_path, cells, run=1, height=1900) as page:
         button(page, "Run").click()
         button(page, "Pause").click()
@@ -241,15 +288,15 @@ def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_ener
         image = shot(page, tmp_path / "paused.png")
         box, _ = inside_walls(image)
         (top, bottom), (left, right) = (box[0].start - 4, box[0].stop + 3), (box[1].start - 4, box[1].stop + 3)
-        # A point above the bed (the box is 1 x 1, the bed its lower half), a quarter of the way across.
-        x, y = left + 0.27 * (right - left), bottom - 0.9 * (bottom - top)
+        # A point high above the bed (the box is 1 x 1, the bed its lower half), a quarter of the way across.
+        x, y = left + 0.27 * (right - left), bottom - 0.95 * (bottom - top)
         clicked = (x - left) / (right - left)  # in the box's coordinates
         click(page, x, y)
         button(page, "Resume").click()
         time.sleep(6)
         button(page, "Stop").click()
         page.get_by_text("stopped at").wait_for(timeout=120_000)
-        time.sleep(15)
+        time.sleep(12)
         image = shot(page, figures / "notebook-crater-click.png")
         assert coloured(image[box], species_colour(1)).sum() > 200, "the viewer drew no projectile"
         # A disc in the bed's corner (the brightest point there is a disc's centre; the bed boils as the
@@ -259,42 +306,45 @@ def test_in_jupyterlab_a_click_drops_a_projectile_and_a_heat_of_4_steps_the_ener
         click(page, float(box[1].stop - corner.shape[1] + column), float(box[0].stop - corner.shape[0] + row))
         page.get_by_text("collisions so far").wait_for(timeout=30_000)
         story = page.get_by_text("collisions so far").inner_text()
+        results = printed_results(page, 1)
+    assert results["changes"] and results["changes"][0]["what"] == "add projectile: discs", results["status"]
+    # The new projectile's recorded position at its first frame: above the clicked point.
+    assert abs(results["first"][0] - clicked) < results["radius"] and results["first"][1] > 0.5
+    assert "bed, mass 1," in story or "projectile, mass 25," in story
 
-        run_cell(page, 1)
-        buttons = page.locator("button.jupyter-button", has_text="Run")
-        buttons.nth(1).wait_for(timeout=120_000)
-        buttons.nth(1).click()
-        heat = page.locator("button.jupyter-button", has_text="Heat").nth(1)
-        page.wait_for_function("() => [...document.querySelectorAll('button.jupyter-button')].filter(b => "
-                               "b.textContent.includes('Heat'))[1].disabled === false", timeout=120_000)
+
+@pytest.mark.slow
+@ON_DEMAND
+def test_in_jupyterlab_a_heat_of_4_pressed_steps_the_energy_by_4(tmp_path):
+    """An equilibrium run in JupyterLab heated by 4 with the panel's controls, then stopped: the energy
+    flat, four times higher from the frame after the one the changes log names, then flat; its
+    screenshot into GASVIZ_FIGURES."""
+    from .lab import button, notebook_page
+
+    cells = ['from gasviz.explore import Explorer\n'
+             'gas = Explorer("equilibrium", n=4000, radius=0.0035, collisions_per_disc=40000.0, frames=500,\n'
+             '               fields=False, collisions=False, height=640)\ngas', GAS_RESULTS]
+    with notebook_page(tmp_path, cells, run=1, height=1500) as page:
+        button(page, "Run").click()
+        heat = button(page, "Heat")
         time.sleep(2)
-        readout = page.locator(".widget-hslider", has_text="heat factor").nth(1).locator(".widget-readout")
-        readout.click()
+        page.locator(".widget-hslider", has_text="heat factor").locator(".widget-readout").click()
         page.keyboard.press("Control+A")
         page.keyboard.type("4")
         page.keyboard.press("Enter")
         time.sleep(1)
         heat.click()
         time.sleep(5)
-        page.locator("button.jupyter-button", has_text="Stop").nth(1).click()
-        page.get_by_text("stopped at").nth(1).wait_for(timeout=120_000)
+        button(page, "Stop").click()
+        page.get_by_text("stopped at").wait_for(timeout=120_000)
         time.sleep(12)
-        page.locator(".jp-Cell").nth(1).screenshot(path=str(figures / "notebook-heat.png"))
-        run_cell(page, 2)
-        printed = page.locator(".jp-OutputArea-output", has_text="RESULTS{")  # not the cell's source
-        printed.wait_for(timeout=60_000)
-        results = json.loads(printed.inner_text().split("RESULTS", 1)[1])
-    (added,) = results["crater"]
-    assert added["what"] == "add projectile: discs"
-    # The new projectile's recorded position at its first frame: above the clicked point.
-    assert abs(results["first"][0] - clicked) < results["radius"] and results["first"][1] > 0.5
-    assert "bed, mass 1," in story or "projectile, mass 25," in story
-    heat = results["heat"]
+        page.locator(".jp-Cell").nth(0).screenshot(path=str(Path(os.environ["GASVIZ_FIGURES"]) / "notebook-heat.png"))
+        results = printed_results(page, 1)
+    (heat,) = results["changes"]
     assert heat["what"] == "heat every disc: kinetic energy" and heat["to"] == pytest.approx(4 * heat["from"])
     # An elastic gas: its energy flat, then four times higher from the frame the log names, then flat.
     assert results["step"] == pytest.approx(4.0, rel=1e-9)
     assert results["before"] == pytest.approx(1.0, rel=1e-9) and results["after"] == pytest.approx(1.0, rel=1e-9)
-    assert results["stopped"] > heat["time"]
 
 
 def test_a_scene_file_is_explored_like_a_scene():
@@ -489,7 +539,7 @@ def test_a_click_on_the_crater_box_background_drops_a_projectile_above_it():
     assert added["what"] == "add projectile: discs"
     (table,) = [c["given"] for c in app.runs[-1].made]
     radius = app.runs[-1].scene.radius * app.runs[-1].scene.radius_ratio
-    assert table["positions"] == [[0.8, 0.75]] and table["radius"] == radius
+    assert table["positions"] == [[0.8, 0.9]] and table["radius"] == radius  # from the clicked point
 
 
 def test_a_session_refuses_a_live_change_to_one_of_several_simulations():

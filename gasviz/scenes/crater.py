@@ -143,10 +143,13 @@ class CraterScene(Scene):
         return {"projectile": self.n}
 
     def added_at(self, x, y):
-        """A projectile like the first, at the height it started from, above x (kept inside the walls)."""
+        """A projectile like the first, falling from the clicked point, or from the height the first started
+        at where the click is lower (kept inside the walls)."""
         radius = self.radius_ratio * self.radius
+        top = self.box[1] - radius
         return {"name": "projectile", "radius": radius, "mass": self.mass_ratio, "velocity": [0.0, -self.speed],
-                "positions": [[min(max(float(x), radius), self.width - radius), self.bed_depth + 0.5 * ABOVE_BED]]}
+                "positions": [[min(max(float(x), radius), self.width - radius),
+                               min(max(float(y), self.bed_depth + 0.5 * ABOVE_BED), top)]]}
 
     def displaced(self, run, positions):
         """Bed discs moved farther than the threshold from where they started."""
