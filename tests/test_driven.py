@@ -11,6 +11,7 @@ from scipy import stats
 
 from sim.draws import thermal_velocity, uniform
 from sim.driven import floor_gap, vibrating_floor_time
+from sim.gravity import reach_time
 
 
 @njit(cache=True)
@@ -140,3 +141,49 @@ def test_a_disc_resting_on_a_rising_floor_meets_it_now_and_one_leaving_does_not(
     # Leaving it faster than it rises: next met on the way down.
     t = vibrating_floor_time(r - a, 1.0, 1.0, r, a, w, t0, 5.0)
     assert 1.9 < t < 2.1
+
+
+@njit(cache=True)
+def reach_times(cases):
+    out = np.empty(cases.shape[0])
+    for n in range(cases.shape[0]):
+        x, v, a, target, toward = cases[n]
+        out[n] = reach_time(x, v, a, target, toward)
+    return out
+
+
+def test_a_parabola_reaches_a_line_at_the_first_root_ahead_to_round_off():
+    """10^5 random flights (speeds and accelerations over eight decades, distances over seven): the time puts the
+    coordinate on the line to round-off of the larger of its terms, and no earlier root lies ahead."""
+    from fractions import Fraction
+
+    rng = np.random.default_rng(5)
+    n = 100_000
+    toward = np.where(rng.random(n) < 0.5, 1.0, -1.0)
+    x = rng.uniform(-1.0, 1.0, n)
+    target = x + toward * 10.0 ** rng.uniform(-6.0, 1.0, n)
+    v = rng.choice([-1.0, 1.0], n) * 10.0 ** rng.uniform(-5.0, 3.0, n)
+    a = rng.choice([-1.0, 1.0, 0.0], n) * 10.0 ** rng.uniform(-5.0, 3.0, n)
+    t = reach_times(np.column_stack([x, v, a, target, toward]))
+    h, u, b = toward * (target - x), toward * v, toward * a
+    # In exact arithmetic: reached iff the speed towards it stays real (u^2 + 2 b h >= 0) and it gets there
+    # going forwards (moving towards it, or pulled back to it).
+    reachable = (u * u + 2.0 * b * h >= 0.0) & ((u > 0.0) | (b > 0.0))
+    assert np.array_equal(np.isfinite(t), reachable)
+    hit = np.flatnonzero(reachable)
+    residual = h[hit] - u[hit] * t[hit] - 0.5 * b[hit] * t[hit] ** 2
+    size = np.abs(h[hit]) + np.abs(u[hit] * t[hit]) + np.abs(0.5 * b[hit] * t[hit] ** 2)
+    assert np.all(np.abs(residual) <= 1e-14 * size)
+    assert np.all(t[hit] >= 0.0)
+    # The first root ahead: where two roots lie ahead (decelerating towards it), the smaller, checked exactly.
+    both = hit[(u[hit] > 0.0) & (b[hit] < 0.0)][:200]
+    for k in both:
+        uk, bk = Fraction(float(u[k])), Fraction(float(b[k]))
+        tk = Fraction(float(t[k]))
+        # Before it turns back (at u / -b): the later root is on its way back, after it turned.
+        assert tk <= uk / -bk * (1 + Fraction(1, 10**12))
+    # At or a hair past it and moving on: met now.
+    assert reach_time(1.0 + 1e-17, 2.0, -1.0, 1.0, 1.0) == 0.0
+    assert reach_time(0.0, -1.0, 0.0, 0.0, -1.0) == 0.0
+    # Thrown away from it and pulled back: after 2 v / g.
+    assert reach_time(0.0, 3.0, -1.0, 0.0, -1.0) == pytest.approx(6.0, rel=1e-15)
