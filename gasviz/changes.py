@@ -12,7 +12,7 @@ from sim import kinetic_energies
 from .scenes.checks import ParameterError
 
 
-# What a change can set (the others heat or kick discs); the recording draws each as a step in its value.
+# What a change can set (the others heat, kick, add or remove discs); the recording draws each as a step in its value.
 SETTINGS = ("restitution", "wall_restitution", "tc")
 RESIZING = ("add", "remove")  # the changes that change the discs there are
 

@@ -118,7 +118,7 @@ def scene_command(scene):
     return options.command(command, options.options_of(scene.PARAMETERS) + output_options() + [
         keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN),
         keyword("changes", Optional[Path], None, "a file of [[change]] tables (docs/scenes.md): restitution, t_c, "
-                "heat or kick, each made at the first frame at or after its time", RUN)],
+                "heat, kick, add or remove discs, each made at the first frame at or after its time", RUN)],
         inspect.getdoc(scene).split("\n")[0])
 
 

@@ -59,7 +59,9 @@ def options_of(parameters):
 
 def keyword(name, annotation, default, help, panel, *names, **extra):
     """A command option that is no scene's parameter."""
-    info = typer.Option(*names, help=help, rich_help_panel=panel, **FLAG if annotation is bool else {}, **extra)
+    # escape(): brackets in the help ([[change]] tables) are text, not rich's markup.
+    info = typer.Option(*names, help=escape(help), rich_help_panel=panel, **FLAG if annotation is bool else {},
+                        **extra)
     return inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default,
                              annotation=Annotated[annotation, info])
 

@@ -79,6 +79,7 @@ def test_every_declared_parameter_is_an_option_with_its_default_and_no_other_sce
     other = "bed" if name != "crater" else "Maxwell"
     assert other not in text
     assert "Physics" in text and "Frames and recording" in text and "Output" in text
+    assert "a file of [[change]] tables" in text  # brackets in a help are text, not rich's markup
 
 
 def test_an_option_out_of_range_is_named_as_the_command_line_spells_it():
