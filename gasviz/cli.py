@@ -340,10 +340,10 @@ app.command("run", cls=options.Command)(options.command(run_file_command, file_o
 
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.
-SCHEDULER_HELP = ("address of a Dask scheduler (tcp://host:8786) to run on; needs pip install -e .\\[cluster]. "
+SCHEDULER_HELP = ("address of a Dask scheduler (tcp://host:8786) to run on; needs pip install -e .[cluster]. "
                   "Default: local processes")
 WORKERS_HELP = "local processes (default: one per core; not used with --scheduler)"
-Scheduler = Annotated[Optional[str], typer.Option(help=SCHEDULER_HELP)]
+Scheduler = Annotated[Optional[str], typer.Option(help=escape(SCHEDULER_HELP))]
 Workers = Annotated[Optional[int], typer.Option(callback=at_least(1), help=WORKERS_HELP)]
 
 
