@@ -49,7 +49,7 @@ import sim
 
 from .live import LiveControls
 from .picture import species_colour
-from .record import Recorder, frame_scalars, recording_id
+from .record import FOLLOWED, Recorder, frame_scalars, recording_id
 from .scenes import SCENES, run_scene
 from .scenes.base import QUALITIES, RunInterrupted, progress_of
 from .scenes.checks import ParameterError
@@ -629,12 +629,12 @@ class Explorer:
 
 def followed(part, path):
     """The disc whose drawing `path` is (a followed disc's path, arrow or label: the crater's projectile,
-    or a kicked disc_<k>), if it is one."""
+    or a kicked disc, record.FOLLOWED + its number), if it is one."""
     name = path[len(part.prefix):].removeprefix("box/").partition("/")[0]
     if name in part.scene.tracked:
         return part.scene.tracked[name]
-    number = name.removeprefix("disc_")
-    return int(number) if name.startswith("disc_") and number.isdigit() else None
+    number = name.removeprefix(FOLLOWED)
+    return int(number) if name.startswith(FOLLOWED) and number.isdigit() else None
 
 
 def box_point(position):

@@ -128,8 +128,7 @@ class LiveControls:
             self.failed(error)
 
     def _set(self, name, value):
-        if not self._syncing:
-            self._act(self.explorer.change, name, value)
+        self._act(self.explorer.change, name, value)
 
     def _act(self, method, *arguments):
         """Call `method`; what it refuses shows beside the buttons (the run goes on)."""

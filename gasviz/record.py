@@ -55,6 +55,7 @@ from .pipeline import Pipeline
 from .resources import QUEUED_BYTES
 from .scenes.parameters import declared
 
+FOLLOWED = "disc_"  # a disc followed from a frame on (the notebook's kicked one) is drawn as disc_<number>
 BACKGROUND_ORDER = -100.0  # a clickable box's background: below the fields' images (rerun's default -10)
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
@@ -276,11 +277,12 @@ class Recorder:
             resized = {"radii": simulation.radii, "species": simulation.species, "masses": simulation.masses,
                        "names": dict(run.species),
                        "positions": simulation.positions[entry["discs"]] if entry["to"] > entry["from"] else None}
-        self.pipeline.put(("change", prefix, (frame, entry, simulation.kinetic_energy(), resized)))
+        # The energy after it: the run's last noted (gasviz.scenes.base.Run.energies), not summed again.
+        self.pipeline.put(("change", prefix, (frame, entry, run.energies[-1][1], resized)))
 
     def follow(self, disc, prefix=""):
         """Draw disc `disc`'s path and velocity from the next frame on, as the scene's followed discs
-        are (named disc_<number>); the notebook's kicked disc."""
+        are (named FOLLOWED + its number); the notebook's kicked disc."""
         self.pipeline.put(("follow", prefix, disc))
 
     def end_part(self, prefix=""):
@@ -406,9 +408,16 @@ class Recorder:
 
     def annotate(self, species):
         """Each species label's name and colour, for the whole recording."""
+        self.annotated = set(species)
         self.rec.log("/", rr.AnnotationContext([
             rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
             for label, name in species.items()]), static=True)
+
+    def start_following(self, part, name, disc, arrow_scale):
+        """Follow disc number `disc` as `name` from the next frame on: its path and velocity (its arrow at
+        `arrow_scale`)."""
+        part.tracked[name], part.paths[name], part.arrow_scale[name] = disc, [], arrow_scale
+        self.track_style(part, name)
 
     def track_style(self, part, name):
         """How a tracked disc's path and velocity are drawn."""
@@ -447,11 +456,9 @@ class Recorder:
         if kind == "change":
             self.log_change(part, *frame)
         elif kind == "follow":
-            name = f"disc_{frame}"
+            name = f"{FOLLOWED}{frame}"
             if name not in part.tracked:
-                part.tracked[name], part.paths[name] = frame, []
-                part.arrow_scale[name] = ARROW_LENGTH * part.box[0] / part.speed_range
-                self.track_style(part, name)
+                self.start_following(part, name, frame, ARROW_LENGTH * part.box[0] / part.speed_range)
         elif kind == "end":
             if part.unrecorded is not None:
                 self.snapshot(part, part.unrecorded)
@@ -517,12 +524,10 @@ class Recorder:
             group = resized["names"][int(part.labels[added])] if added is not None else None
             if group is not None and group in part.scene.tracked:
                 name = f"{group}_{sum(n == group or n.startswith(group + '_') for n in part.tracked) + 1}"
-                part.tracked[name], part.paths[name] = added, []
-                part.arrow_scale[name] = part.arrow_scale[group]
-                self.track_style(part, name)
+                self.start_following(part, name, added, part.arrow_scale[group])
         present = set(np.unique(part.labels).tolist())
         named = resized["names"]
-        if set(named) - set(self.scene.species):
+        if set(named) - self.annotated:
             self.annotate(named)
         part.species = {s: (name, float(resized["masses"][part.labels == s][0])) for s, name in named.items()
                         if s in present}
