@@ -7,7 +7,9 @@ time, and prints the mean wall time, the recording's size and the error:
 - equilibrium: the KS distance of the final speeds from Maxwell-Boltzmann;
 - mixture: |T(heavy) / T(light) - 1| at the end (theory: 0);
 - dissipation: the spread over seeds (std) of the final T(heavy)/T(light) at xi = 0.8;
-- crater: the spread over seeds (std / mean) of the crater size.
+- crater: the spread over seeds (std / mean) of the crater size;
+- cooling: |Haff's rate / Enskog's - 1|;
+- atmosphere: the density profile's largest deviation from hydrostatic balance (Henderson).
 
     python benchmarks/presets.py                 # every scene (several minutes)
     python benchmarks/presets.py --scene crater --seeds 5
@@ -48,6 +50,9 @@ def error(scene, summaries):
     if scene == "dissipation":
         ratios = [run_named(s, "xi_0.8")["temperature_ratio"] for s in summaries]
         return "std of T ratio (xi 0.8)", float(np.std(ratios, ddof=1))
+    if scene == "atmosphere":
+        deviations = [s["runs"][0]["atmosphere"]["density_deviation"]["henderson"] for s in summaries]
+        return "density's deviation from Henderson's hydrostatics", float(np.mean(deviations))
     if scene == "cooling":
         rates = [s["runs"][0]["cooling"]["cooling_rate_over_theory"] for s in summaries]
         return "|Haff rate / Enskog's - 1|", float(np.mean(np.abs(np.array(rates) - 1.0)))

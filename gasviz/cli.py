@@ -204,7 +204,7 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
     if path is not None and path.exists():
         console.print(f"replacing {path} ({path.stat().st_size / 1e6:.3g} MB, written "
                       f"{datetime.datetime.fromtimestamp(path.stat().st_mtime):%Y-%m-%d %H:%M}) once the run ends")
-    load = load_engine(scene.periodic)
+    load = load_engine(scene.kernels())
     fraction, goal = progress_of(scene)
     with progress_line(f"{scene.name} to {goal}") as show:
         try:
@@ -247,10 +247,10 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
 COMPILING_AFTER = 1.5
 
 
-def load_engine(periodic=(False, False)):
-    """Load the engine's kernels before the run, so that its report times the
-    run alone; say so when they are being compiled (the first run after an
-    install or an update). Returns the seconds it took."""
+def load_engine(kernels):
+    """Load the engine's kernels before the run (`kernels`: sim.load_kernels' arguments, from
+    Scene.kernels), so that its report times the run alone; say so when they are being compiled (the
+    first run after an install or an update). Returns the seconds it took."""
     import threading
 
     import sim
@@ -266,7 +266,7 @@ def load_engine(periodic=(False, False)):
 
     threading.Thread(target=notice, daemon=True).start()
     try:
-        sim.load_kernels(periodic=periodic)
+        sim.load_kernels(**kernels)
     except SystemError as error:
         if interrupt(error):
             raise KeyboardInterrupt from None

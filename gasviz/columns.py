@@ -115,9 +115,12 @@ class Bars:
     def placement(self, top, fraction=1.0):
         """Abscissa and widths of bars `fraction` of a bin wide, centred in the bins of [0, top]."""
         width = top / self.bins
-        left = (np.arange(self.bins) + 0.5 * (1.0 - fraction)) * width
-        return [self.abscissa(left),
-                rr.components.LengthBatch(np.full(self.bins, fraction * width, np.float32)).described(
+        return self.bars_at((np.arange(self.bins) + 0.5 * (1.0 - fraction)) * width, fraction * width)
+
+    def bars_at(self, left, width):
+        """Abscissa and widths of bars `width` wide from each of `left`."""
+        return [self.abscissa(np.asarray(left, float)),
+                rr.components.LengthBatch(np.full(len(left), width, np.float32)).described(
                     rr.BarChart.descriptor_widths())]
 
 

@@ -245,7 +245,7 @@ class Explorer:
         self.scene_class = scene_of(scene)
         first = self.scene_class(quality, **parameters)  # bad values fail here, with the parameter's name
         # Now, not when Run is pressed (compiled once, on the first use after installing).
-        sim.load_kernels(periodic=first.periodic)
+        sim.load_kernels(**first.kernels())
         self.given = renamed(self.scene_class.PARAMETERS, parameters)
         self.quality = widgets.Dropdown(options=list(QUALITIES), value=quality, description="quality",
                                         tooltip=self.scene_class.preset_help(), **LABELLED)

@@ -65,6 +65,8 @@ def plot_views(part, scene):
         views.append(rrb.Horizontal(*speeds))
     views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}", axis_x=WHOLE_RUN)
               for root, name in scene.plots.items()]
+    views += [rrb.BarChartView(origin=f"/{p}profiles/{profile}", name=f"{title}{name}",
+                               plot_legend=rrb.PlotLegend(visible=False)) for profile, name in scene.profiles.items()]
     if kinds & set(SETTINGS) or part.settings:  # (a live run's: once one is changed, see Recorder.log_change)
         views.append(rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set",
                                         axis_x=WHOLE_RUN))

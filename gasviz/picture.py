@@ -40,6 +40,7 @@ SEAM_COLOUR = (80, 80, 100)  # a periodic side: the box goes on across it
 COLLISION_COLOUR = (255, 255, 255, 200)
 TRACK_COLOUR = (255, 255, 255)
 LAW_COLOUR = (50, 50, 50)
+LAW_COLOURS = (LAW_COLOUR, (230, 140, 30))  # a profile's laws, in turn (Recorder.profiles)
 ARROW_COLOUR = (255, 70, 70)
 
 BINS = 40

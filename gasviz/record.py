@@ -172,6 +172,8 @@ class Part:
         self.tops, self.laws = {}, {}  # last logged histogram range and law temperature per species
         self.images = None  # the fields' image builder
         self.unrecorded = None  # the last frame, if it got no snapshot
+        self.profiles = None  # the scene's profiles at the latest frame (Scene.profile_bars)
+        self.placed = set()  # the profiles whose bars' places and colours are logged
 
 
 def disc_looks(part):
@@ -258,11 +260,14 @@ class Recorder:
     def wants_events(self, prefix):
         return self.parts[prefix].collisions
 
-    def frame(self, frame, prefix=""):
-        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTHS frames behind).
+    def frame(self, frame, prefix="", profiles=None):
+        """Hand a frame over to the recorder's thread (waits while that is PIPELINE_DEPTHS frames behind),
+        with the scene's profiles as they stand at it (Scene.profile_bars), if it draws any.
         A frame past LATEST_TIME is counted in `beyond` (see columns.time_columns)."""
         if not frame.time < LATEST_TIME:
             self.beyond += 1
+        if profiles is not None:
+            self.pipeline.put(("profiles", prefix, profiles))
         self.pipeline.put(("frame", prefix, frame))
         self.frames += 1
 
@@ -455,6 +460,8 @@ class Recorder:
         part = self.parts[prefix]
         if kind == "change":
             self.log_change(part, *frame)
+        elif kind == "profiles":  # the next frame's (see frame)
+            part.profiles = frame
         elif kind == "follow":
             name = f"{FOLLOWED}{frame}"
             if name not in part.tracked:
@@ -584,6 +591,27 @@ class Recorder:
                 rows.add(f"{p}box/flow", frame, rr.Arrows2D.from_fields(origins=origins, vectors=vectors)
                          .as_component_batches())
         self.histograms(part, frame, kT, moved_bins)
+        self.profiles(part, frame)
+
+    def profiles(self, part, frame):
+        """The scene's profiles at `frame` (Scene.profile_bars) as bar charts, each law's as thin bars
+        inside them; where they are placed and their colours logged once."""
+        p, rows, bars = part.prefix, self.rows, self.bars
+        for name, profile in (part.profiles or {}).items():
+            entity = f"{p}profiles/{name}"
+            left, width = np.asarray(profile["left"]), float(profile["width"])
+            if entity not in part.placed:
+                part.placed.add(entity)
+                self.rec.log(entity, [*bars.color(picture.species_colour(0)), *bars.bars_at(left, width)],
+                             static=True)
+                for k, law in enumerate(profile["laws"]):  # each thinner than the one before, centred
+                    fraction = STEM / (1 + k)
+                    self.rec.log(f"{entity}/{law}", [*bars.color(picture.LAW_COLOURS[k % len(picture.LAW_COLOURS)]),
+                                                     *bars.bars_at(left + 0.5 * (1.0 - fraction) * width,
+                                                                   fraction * width)], static=True)
+            rows.add(entity, frame, [bars.expected(np.asarray(profile["values"], float))])
+            for law, values in profile["laws"].items():
+                rows.add(f"{entity}/{law}", frame, [bars.expected(np.asarray(values, float))])
 
     @staticmethod
     def move_bins(part, kT):

@@ -52,6 +52,8 @@ def run_lines(run, scene, name, tc_option):
         out += crater_lines(run)
     if "cooling" in run:
         out += cooling_lines(run["cooling"])
+    if "atmosphere" in run:
+        out += atmosphere_lines(run["atmosphere"])
     if "collapse" in run:
         c = run["collapse"]
         where = f"{escape(name)}: " if name else ""
@@ -79,6 +81,26 @@ def cooling_lines(c):
               if shear["growth"] is not None and shear["growth_theory"] > 0 else "")
     out.append(f"  longest shear wave up to {shear['largest']:.3g} x its noise{growth}; density variance up "
                f"{c['density_variance_rise']:.3g} x")
+    return out
+
+
+def atmosphere_lines(a):
+    """An atmosphere's profiles against theory (elastic), or where its densest layer floats (inelastic)."""
+    out = [f"  {a['layers']:.3g} layers, scale height {a['scale_height']:.3g}: packing {a['floor_packing']:.3g} at "
+           f"the floor, centre of mass at {a['height']:.4g}" + (f" (hydrostatics: {a['theory_height']:.4g})"
+                                                               if "theory_height" in a else "")
+           + f", averaged over {a['frames_averaged']} frames"]
+    if "density_deviation" in a:
+        d = a["density_deviation"]
+        low, high = a["compared_heights"]
+        out.append(f"  density from {low:.3g} to {high:.3g}: within {d['henderson']:.2%} of Henderson's hydrostatics, "
+                   f"{d['barometric']:.2%} of the barometric law (fitted scale height {a['fitted_scale_height']:.4g}); "
+                   f"temperature within {a['temperature_deviation']:.2%} of the floor's")
+    else:
+        state = "a Leidenfrost state: " if a["leidenfrost"] else ""
+        out.append(f"  {state}densest layer at {a['densest_height']:.3g} (the floor's density "
+                   f"{a['floor_over_densest']:.2f} of it), temperature {a['temperature_at_floor']:.3g} at the floor, "
+                   f"{a['temperature_at_densest']:.3g} there")
     return out
 
 

@@ -160,3 +160,63 @@ def temperature_ratio(xi, density, masses, sigmas, fractions):
     if xi == 1.0:
         return 1.0
     return math.exp(brentq(gap, -20.0, 20.0, xtol=1e-14))
+
+
+# ---- an atmosphere: discs in uniform gravity above a floor at temperature T ----
+
+def barometric_density(heights, column, scale_height, bottom, top):
+    """The dilute limit's density of centres at `heights`: n(y) = n0 exp(-(y - bottom) / H), H = kT / m g
+    the scale height, normalised to `column` centres per unit width between `bottom` and `top` (the
+    lowest and highest a centre can be: a radius above the floor and below the ceiling)."""
+    import numpy as np
+
+    depth = top - bottom
+    n0 = column / (scale_height * -math.expm1(-depth / scale_height))
+    return n0 * np.exp(-(np.asarray(heights) - bottom) / scale_height)
+
+
+def henderson_potential(packing):
+    """The chemical potential of hard discs over kT, up to a constant, in the ideal part and Henderson's
+    excess: mu / kT = ln eta + 9 / 8 (1 - eta) - 7/8 ln(1 - eta) + Z(eta). It is the integral of
+    (1 / n) d(n Z) / dn, so that hydrostatic balance, dp / dy = -m g n with p = n kT Z, reads
+    mu(eta(y)) / kT + y / H = const (H = kT / m g). Takes numpy arrays."""
+    import numpy as np
+
+    packing = np.asarray(packing)
+    return (np.log(packing) + 9.0 / (8.0 * (1.0 - packing)) - 7.0 / 8.0 * np.log1p(-packing)
+            + (1.0 + packing**2 / 8.0) / (1.0 - packing) ** 2)
+
+
+def henderson_packing(level):
+    """The packing fraction whose henderson_potential is `level` (an array): it rises from -inf at 0 to
+    +inf at 1, so bisection on ln eta finds it (to 1e-14 relative)."""
+    import numpy as np
+
+    low = np.full(np.shape(level), math.log(1e-300))
+    high = np.full(np.shape(level), math.log1p(-1e-15))
+    for _ in range(120):
+        middle = 0.5 * (low + high)
+        above = henderson_potential(np.exp(middle)) > level
+        high, low = np.where(above, middle, high), np.where(above, low, middle)
+    return np.exp(0.5 * (low + high))
+
+
+def hydrostatic_density(heights, column, scale_height, sigma, bottom, top):
+    """The density of centres at `heights` of discs of diameter sigma in hydrostatic balance in
+    gravity (scale height H = kT / m g) at one temperature, with Henderson's equation of state in each
+    layer (the local density approximation), `column` centres per unit width between `bottom` and
+    `top`: eta(y) solves mu(eta) = C - y / H (henderson_potential), C such that the column holds
+    them all. Neglects the layering a dense fluid shows within a few diameters of a wall."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    area = math.pi * sigma**2 / 4.0  # a disc's: eta = n area
+    grid = np.linspace(bottom, top, 4001)
+
+    def held(c):
+        return np.trapezoid(henderson_packing(c - grid / scale_height), grid) / area - column
+
+    # Ideal discs would hold the column at C = `dilute`; Henderson's hold fewer at any C, so C lies above.
+    dilute = math.log(column * area / scale_height) + bottom / scale_height
+    c = brentq(held, dilute - 1.0, dilute + 50.0, xtol=1e-12)
+    return henderson_packing(c - np.asarray(heights) / scale_height) / area

@@ -15,16 +15,17 @@ from .predict import predict
 
 
 @kernel
-def change_velocities(st, discs, velocities, px, py):
+def change_velocities(st, discs, velocities, px, py, g, drive):
     """Discs `discs` (engine indices) take `velocities` ((k, 2)) at the engine's
-    `now`, in a box of periods px, py (sim.boundary)."""
+    `now`, in a box of periods px, py (sim.boundary), under gravity g (sim.field),
+    between walls that drive or not (sim.driven)."""
     disc, event, head, params = st.disc, st.event, st.head, st.params
     now = st.clock[0].now
     for k in range(discs.shape[0]):
         i = discs[k]
-        advance_disc(disc, i, now)
+        advance_disc(disc, params, i, now, g)
         disc[i].vx = velocities[k, 0]
         disc[i].vy = velocities[k, 1]
         disc[i].counter += 1
     for k in range(discs.shape[0]):
-        predict(disc, event, head, st.tree_t, st.tree_i, st.tree_off, params, discs[k], now, -1, px, py)
+        predict(disc, event, head, st.tree_t, st.tree_i, st.tree_off, params, discs[k], now, -1, px, py, g, drive)

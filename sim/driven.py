@@ -5,7 +5,7 @@ along -y, or none) meets the floor when
 
     f(t) = y + vy t - g t^2 / 2 - r - A sin(w (t0 + t))
 
-falls to 0, t0 being the disc's clock. f is smooth, with |f''| <= M = g + A w^2,
+falls to 0, t0 being the disc's clock. f is smooth, with |f''| <= M = |g| + A w^2,
 so beyond any point where f > 0 it stays positive for at least the step
 
     d = 2 f / (sqrt(f'^2 + 2 M f) - f')
@@ -42,7 +42,7 @@ def floor_gap(y, vy, g, r, amplitude, omega, t0, t):
 def vibrating_floor_time(y, vy, g, r, amplitude, omega, t0, horizon):
     """Time from now (t0 on the floor's clock) to disc's first contact with the vibrating floor, if
     before `horizon`; np.inf if not. A disc already within the contact gap and approaching meets it now."""
-    bound = g + abs(amplitude) * omega * omega
+    bound = abs(g) + abs(amplitude) * omega * omega
     tolerance = CONTACT_GAP * (r + abs(amplitude) + abs(y))
     t = 0.0
     for _ in range(MOST_STEPS):

@@ -34,23 +34,24 @@ STALL_ADVANCE = 1e-12
 
 
 @kernel
-def initialize(st, px, py):
+def initialize(st, px, py, g, drive):
     """List discs in cells and predict every disc's first event (engine time 0),
-    in a box of periods px, py (sim.boundary)."""
+    in a box of periods px, py (sim.boundary), under gravity g (sim.field) and
+    between walls that drive or not (sim.driven)."""
     cells_build(st.disc, st.event, st.head, st.params)
     queue_build(st.tree_t, st.tree_i, st.tree_off, np.full(st.disc.shape[0], np.inf))
     for i in range(st.disc.shape[0]):
-        predict(st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0, -1, px, py)
+        predict(st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0, -1, px, py, g, drive)
 
 
 @inline_kernel
-def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, now, px, py):
+def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, now, px, py, g, drive):
     """Disc i's centre leaves its cell: move it to the next cell (across a
     periodic seam: to the first or last, its coordinate shifted by the period
     and its image count stepped) and look for a wall (in the outer ring) and
     partners in the row or column of cells that just came into reach, earlier
     than its scheduled event."""
-    advance_disc(disc, i, now)
+    advance_disc(disc, params, i, now, g)
     e = event[i]
     side = e.side
     # Arithmetic rather than branches on the side, which is unpredictable:
@@ -77,8 +78,9 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
     cell_remove(disc, event, head, i)
     cell_insert(disc, event, head, params, i, cx, cy)
     best = e.t
+    t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        t_wall, wall = wall_time(disc, params, i, px, py)
+        t_wall, wall = wall_time(disc, params, i, t_cross, px, py, g, drive)
         if t_wall < best:
             best = t_wall
             e.kind = EV_WALL
@@ -87,13 +89,12 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
     across_x = 1 - along_x
     x0, x1 = cx + dx - across_x, cx + dx + across_x
     y0, y1 = cy + dy - along_x, cy + dy + along_x
-    dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, -1, px, py)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, -1, px, py, g)
     if j >= 0:
         best = now + dt
         e.kind = EV_PAIR
         e.partner = j
         e.count = disc[j].counter
-    t_cross, side = cross_time(disc, event, params, i, px, py)
     e.t = best
     e.t_cross = t_cross
     e.side = side
@@ -126,13 +127,15 @@ def log_event(logf, logi, k, t, kind, i, j, contact):
 
 
 @kernel
-def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py):
+def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, g, drive):
     """Process events in time order until the first stop condition.
 
     t_stop is on the engine clock; pair_target is a total number of pair
     collisions; ke_target a kinetic energy; max_events a number of events of
     any kind in this call; px, py the box's periods (sim.boundary: None for
-    walls; each kind of box has its own compiled loop). Collisions are logged
+    walls; each kind of box has its own compiled loop), g gravity (sim.field:
+    None for none) and drive whether any wall drives (sim.driven: None for
+    none), each its own compiled loop too. Collisions are logged
     to (logf, logi) while they have room. Returns one of the STOP_ codes.
     """
     # The state's arrays, taken out once: each read of a named tuple's field
@@ -195,10 +198,10 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py):
         if e.t_cross < e.t:
             n_cross += 1
             prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
-            cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, t, px, py)
+            cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, t, px, py, g, drive)
             continue
         j = e.partner
-        advance_disc(disc, i, t)
+        advance_disc(disc, params, i, t, g)
         kind = NOT_LOGGED
         second = -1  # the partner of a pair that collides: predicted after i
         if e.kind == EV_PAIR:
@@ -208,7 +211,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py):
                 if cold:
                     prefetch_cells(head, params, event[j].cell)
                     prefetch_path(tree_t, tree_i, tree_off, j)
-                advance_disc(disc, j, t)
+                advance_disc(disc, params, j, t, g)
                 contact = collide_pair(disc, event, last_collision, params, counts, clock, i, j, t, px, py)
                 kind = LOG_PAIR
                 n_pair += 1
@@ -216,7 +219,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py):
                 disc[j].counter += 1
                 second = j
         elif e.kind == EV_WALL:
-            contact = collide_wall(disc, event, last_collision, params, counts, clock, i, j, t)
+            contact = collide_wall(disc, event, last_collision, params, counts, clock, ident, i, j, t, drive)
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1
@@ -228,7 +231,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py):
         # The two of a pair exclude each other: they can only separate.
         k, exclude = i, second
         for _ in range(2 if second >= 0 else 1):
-            predict(disc, event, head, tree_t, tree_i, tree_off, params, k, t, exclude, px, py)
+            predict(disc, event, head, tree_t, tree_i, tree_off, params, k, t, exclude, px, py, g, drive)
             k, exclude = second, i
         if kind == NOT_LOGGED:  # a stale event: nothing happened
             continue

@@ -8,44 +8,55 @@ import math
 import numpy as np
 
 from .cells import cross_time
-from .jit import inline_kernel, prefetch, unsigned
+from .driven import vibrating_floor_time
+from .field import reach_time
+from .jit import inline_kernel, kernel, prefetch, unsigned
 from .queue import queue_update
 from .state import EV_NONE, EV_PAIR, EV_WALL, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP, prefetching
 
 
 @inline_kernel
-def moving(disc, i, now):
-    """Disc i's position at `now`, its velocity and its radius (its record
-    holds the position at the disc's own local time)."""
+def moving(disc, params, i, now, g):
+    """Disc i's position at `now`, its velocity there and its radius (its
+    record holds the position and velocity at the disc's own local time; under
+    gravity, g not None, both move on along its parabola: sim.field)."""
     a = disc[unsigned(i)]
     ta = now - a.t
-    return a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy, a.r
+    x, y, vx, vy = a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy
+    if g is not None:
+        half = 0.5 * ta * ta
+        x += params[0].gx * half
+        y += params[0].gy * half
+        vx += params[0].gx * ta
+        vy += params[0].gy * ta
+    return x, y, vx, vy, a.r
 
 
 @inline_kernel
-def pair_time(disc, i, j, now):
+def pair_time(disc, params, i, j, now, g):
     """Time from `now` until discs i and j touch, or inf if they never do."""
-    x, y, vx, vy, r = moving(disc, i, now)
-    return time_to_meet(x, y, vx, vy, r, disc[unsigned(j)], now)
+    x, y, vx, vy, r = moving(disc, params, i, now, g)
+    return time_to_meet(x, y, vx, vy, r, disc, params, j, now, g)
 
 
 @inline_kernel
-def time_to_meet(x, y, vx, vy, r, o, now):
+def time_to_meet(x, y, vx, vy, r, disc, params, j, now, g):
     """Time from `now` until a disc at (x, y) at `now`, of velocity (vx, vy) and
-    radius r, touches disc record o, or inf if they never do. A scan takes the
-    first disc's position once, not again for every neighbour.
+    radius r, touches disc j, or inf if they never do. A scan takes the
+    first disc's position once, not again for every neighbour. Gravity pulls
+    both alike: their relative motion is a straight line, as without it.
 
     Uses the cancellation-free root c / (-b + sqrt(d)). A pair that overlaps by
     round-off and is approaching gets 0: it collides at once, never skipped.
     Written without branches: a mispredicted branch costs more than the root.
     """
-    to = now - o.t
-    dx = (o.x + o.vx * to) - x
-    dy = (o.y + o.vy * to) - y
-    dvx = o.vx - vx
-    dvy = o.vy - vy
+    ox, oy, ovx, ovy, o_r = moving(disc, params, j, now, g)
+    dx = ox - x
+    dy = oy - y
+    dvx = ovx - vx
+    dvy = ovy - vy
     b = dx * dvx + dy * dvy
-    contact = r + o.r
+    contact = r + o_r
     c = dx * dx + dy * dy - contact * contact
     # d = b^2 - |dv|^2 c by Lagrange's identity, without its cancellation when
     # the pair is predicted from far away (|dx| >> contact): that form errs by
@@ -58,14 +69,20 @@ def time_to_meet(x, y, vx, vy, r, o, now):
 
 
 @inline_kernel
-def wall_time(disc, params, i, px, py):
+def wall_time(disc, params, i, horizon, px, py, g, drive):
     """Time at which disc i next reaches a wall, and which wall (-1 for none).
 
     The study's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
     never for vx = 0, and likewise in y; a periodic axis (px, py: see
-    sim.boundary) has no walls.
+    sim.boundary) has no walls. Under gravity (g) a disc's coordinate is a
+    parabola that may turn back to the wall it left (sim.field), and a
+    vibrating floor (drive: sim.driven) is met where it is then, searched up
+    to `horizon` (the time the disc leaves its cell, beyond which it is
+    predicted again).
     """
     d = disc[i]
+    if g is not None:
+        return field_wall_time(d, params, horizon, px, py, drive)
     best = np.inf
     wall = -1
     walls_x, walls_y = px is None, py is None  # constants, folded into the tests (sim.boundary)
@@ -80,16 +97,61 @@ def wall_time(disc, params, i, px, py):
         if t < best:
             best = t
             wall = WALL_TOP
-    elif walls_y & (d.vy < 0.0):
+    elif walls_y & (d.vy < 0.0) & (not shaking(params, drive)):
         t = (d.r - d.y) / d.vy
         if t < best:
             best = t
             wall = WALL_BOTTOM
-    return d.t + max(best, 0.0), wall
+    best = max(best, 0.0)
+    if walls_y & shaking(params, drive):
+        t = floor_time(d, params, 0.0, horizon)
+        if t < best:
+            best = t
+            wall = WALL_BOTTOM
+    return d.t + best, wall
+
+
+@kernel
+def field_wall_time(d, params, horizon, px, py, drive):
+    """wall_time under gravity: each wall is reached at a root of a quadratic (sim.field.reach_time)."""
+    best = np.inf
+    wall = -1
+    if px is None:
+        best = reach_time(d.x, d.vx, params[0].gx, params[0].lx - d.r, 1.0)
+        wall = WALL_RIGHT if best < np.inf else -1
+        t = reach_time(d.x, d.vx, params[0].gx, d.r, -1.0)
+        if t < best:
+            best, wall = t, WALL_LEFT
+    if py is None:
+        t = reach_time(d.y, d.vy, params[0].gy, params[0].ly - d.r, 1.0)
+        if t < best:
+            best, wall = t, WALL_TOP
+        if shaking(params, drive):
+            t = floor_time(d, params, params[0].gy, horizon)
+        else:
+            t = reach_time(d.y, d.vy, params[0].gy, d.r, -1.0)
+        if t < best:
+            best, wall = t, WALL_BOTTOM
+    return d.t + best, wall
 
 
 @inline_kernel
-def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude, px, py):
+def shaking(params, drive):
+    """Whether the floor vibrates (never where the walls do not drive: a constant there)."""
+    return (drive is not None) and params[0].floor_amplitude != 0.0
+
+
+@kernel
+def floor_time(d, params, gy, horizon):
+    """Time from the disc record d's clock until it meets the floor, at rest or vibrating
+    (sim.driven), under gravity gy along y (0: none); inf if not before `horizon` (engine time)."""
+    omega = params[0].floor_omega
+    start = d.t + params[0].floor_phase / omega
+    return vibrating_floor_time(d.y, d.vy, -gy, d.r, params[0].floor_amplitude, omega, start, horizon - d.t)
+
+
+@inline_kernel
+def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude, px, py, g):
     """The earliest pair event of disc i with the discs in cells [cx0, cx1] x
     [cy0, cy1], if it comes less than `limit` after `now`: (time from now, partner),
     partner -1 if none, never `exclude`. Reads only: callers write the result once.
@@ -103,7 +165,7 @@ def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude,
     ncy = params[0].ncy
     best = limit
     partner = -1
-    x, y, vx, vy, r = moving(disc, i, now)
+    x, y, vx, vy, r = moving(disc, params, i, now, g)
     # The cells to scan: clipped to the grid between walls, across the seam on
     # a periodic axis (cx0 >= -1, cx1 <= ncx there), where `wrap` (+1 past the
     # last cell, -1 before the first, always 0 between walls) names the cell
@@ -131,7 +193,7 @@ def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude,
             qx = x if wrap_x == 0 else x - wrap_x * params[0].lx
             j = head[unsigned(cy * ncx + cx)]
             while j >= 0:
-                dt = time_to_meet(qx, qy, vx, vy, r, disc[unsigned(j)], now)
+                dt = time_to_meet(qx, qy, vx, vy, r, disc, params, j, now, g)
                 # Disc i meets itself never: their b is 0, their time inf.
                 if dt < best and j != exclude:
                     best = dt
@@ -152,26 +214,28 @@ def on_ring(params, cx, cy, px, py):
 
 
 @inline_kernel
-def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude, px, py):
+def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude, px, py, g, drive):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it (not with `exclude`, -1 for none), and the moment it leaves its
-    cell, in a box of periods px, py (sim.boundary). Disc i must be at `now`."""
+    cell, in a box of periods px, py (sim.boundary), under gravity g (sim.field)
+    and between walls that drive or not (sim.driven). Disc i must be at `now`."""
     cx = event[i].cx
     cy = event[i].cy
     best = np.inf
     kind = EV_NONE
     partner = -1
+    t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        best, partner = wall_time(disc, params, i, px, py)
+        best, partner = wall_time(disc, params, i, t_cross, px, py, g, drive)
         kind = EV_WALL if partner >= 0 else EV_NONE
-    dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py,
+                         g)
     e = event[i]
     if j >= 0:
         best = now + dt
         kind = EV_PAIR
         partner = j
         e.count = disc[j].counter
-    t_cross, side = cross_time(disc, event, params, i, px, py)
     e.t = best
     e.t_cross = t_cross
     e.kind = kind

@@ -11,6 +11,8 @@ One pass in Numba with a counting sort by cell: written with numpy's argsort
 and fancy indexing it took 4-5 % of the run time at every N.
 """
 
+import math
+
 import numpy as np
 
 from .collide import advance_disc
@@ -24,13 +26,15 @@ assert PAIR.fields["disc"][1] == 0
 
 
 @kernel
-def _rebase(disc, event, last_collision, clock):
-    """Bring every disc to the clock's time and restart the clock there; the
-    clock moves in the same kernel, so that no interrupt (a Python signal
-    handler runs between kernels) can leave discs and clock apart."""
+def _rebase(disc, event, last_collision, params, clock, g):
+    """Bring every disc to the clock's time (under gravity g, sim.field) and
+    restart the clock there, the vibrating floor's phase with it; the clock
+    moves in the same kernel, so that no interrupt (a Python signal handler
+    runs between kernels) can leave discs and clock apart."""
     now = clock[0].now
+    params[0].floor_phase = (params[0].floor_phase + params[0].floor_omega * now) % (2.0 * math.pi)
     for i in range(disc.shape[0]):
-        advance_disc(disc, i, now)
+        advance_disc(disc, params, i, now, g)
         disc[i].t = 0.0
         last_collision[i] -= now
         event[i].t -= now
@@ -93,8 +97,8 @@ def _renumber(disc, event, words, last_collision, ident, image, head, tree_t, tr
     counts[0].sorts += 1
 
 
-def rebase_and_sort(st):
-    _rebase(st.disc, st.event, st.last_collision, st.clock)
+def rebase_and_sort(st, g=None):
+    _rebase(st.disc, st.event, st.last_collision, st.params, st.clock, g)
     words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
     _renumber(st.disc, st.event, words, st.last_collision, st.ident, st.image, st.head, st.tree_t, st.tree_i,
               st.tree_off, st.counts)

@@ -25,15 +25,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import boundary
+from . import boundary, physics
 from .queue import queue_build
-from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, allocate, box_positions, caller_order, velocities_of
+from .state import (CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, PARAMS_2, allocate, box_positions, caller_order,
+                    velocities_at)
 
 FORMAT = "gasviz simulation state"
 # Version 2 adds the box's kind (`periodic`, one flag per axis) and the discs'
 # image counts (engine/image); a version 1 file is a walled box, every count 0.
-VERSION = 2
-READS = (1, 2)
+# Version 3's parameters add gravity and the driven walls (sim.physics); a
+# file of version 1 or 2 has neither.
+VERSION = 3
+READS = (1, 2, 3)
 
 # The engine's arrays stored as they are, with their record types.
 ENGINE_ARRAYS = {"pair": PAIR, "last_collision": np.dtype(np.float64), "head": np.dtype(np.int32),
@@ -126,12 +129,22 @@ def read(path):
             arrays = {name: data[name] for name in wanted}
             for name, default in ADDED.items():
                 arrays.setdefault(name, default(len(arrays["engine/pair"])))
+            if version < 3 and arrays["engine/params"].dtype == PARAMS_2:
+                arrays["engine/params"] = _with_new_fields(arrays["engine/params"])
     except Refused:
         raise
     except (OSError, EOFError, ValueError, zipfile.BadZipFile) as error:
         raise Refused(f"{path} cannot be read as a state (truncated or damaged?): {error}") from None
     check(arrays, path)
     return arrays
+
+
+def _with_new_fields(params):
+    """Parameters of an older version in today's record: no gravity, no driven walls."""
+    record = np.zeros(params.shape, PARAMS)
+    for name in PARAMS_2.names:
+        record[name] = params[name]
+    return record
 
 
 def check(arrays, path):
@@ -163,9 +176,10 @@ def check(arrays, path):
     if arrays["periodic"].dtype != bool or arrays["engine/image"].dtype != np.int64:
         refuse("periodic must be two flags and engine/image whole numbers")
     periods = boundary.periods((params[0]["lx"], params[0]["ly"]), arrays["periodic"])
+    gravity, _ = physics.kinds(params[0])
     # Read back as Simulation reads its state: equal bit for bit to what it saved.
-    agree = {"positions": caller_order(box_positions(disc, clock["now"], periods), ident),
-             "velocities": caller_order(velocities_of(disc), ident),
+    agree = {"positions": caller_order(box_positions(disc, clock["now"], periods, gravity), ident),
+             "velocities": caller_order(velocities_at(disc, clock["now"], gravity), ident),
              "radii": caller_order(disc["r"], ident), "masses": caller_order(event["m"], ident),
              "box": np.array([params[0]["lx"], params[0]["ly"]]),
              "restitution": np.array([params[0]["xi"], params[0]["xi_wall"]]), "tc": params[0]["tc"],

@@ -12,14 +12,14 @@ from enum import Enum
 
 import numpy as np
 
-from . import boundary, changes, engine, saving
+from . import boundary, changes, engine, physics, saving
 from .cells import cell_labels, grid_shape, sort_by_label
 from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
 from .rebase import rebase_and_sort
 from .state import (F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, allocate, box_positions,
-                    caller_order, empty_log, fold, nbytes, positions_at, velocities_of)
+                    caller_order, empty_log, fold, nbytes, positions_at, velocities_at)
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -179,9 +179,11 @@ def _periodic(periodic):
     return tuple(bool(f) for f in flags)
 
 
-def _validated(positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic):
+def _validated(positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic,
+               floor=0.0):
     """The inputs as arrays, or a ValueError naming what is wrong (and which discs). On a periodic
-    axis positions are folded into [0, L) and a disc may straddle the seam."""
+    axis positions are folded into [0, L) and a disc may straddle the seam. `floor`: where the
+    floor is now (a vibrating one moves)."""
     positions = _vectors(positions, "positions")
     n = len(positions)
     velocities = _vectors(velocities, "velocities")
@@ -211,9 +213,9 @@ def _validated(positions, velocities, radii, masses, box, restitution, wall_rest
     # A disc may touch a wall; round-off of a few ulps past it is tolerated.
     slack = 1e-12 * max(lx, ly)
     outside = np.zeros(n, bool)
-    for axis, (side, period) in enumerate(zip((lx, ly), periods)):
+    for axis, (side, period, low) in enumerate(zip((lx, ly), periods, (0.0, floor))):
         if period is None:
-            outside |= (positions[:, axis] < radii - slack) | (positions[:, axis] > side - radii + slack)
+            outside |= (positions[:, axis] < low + radii - slack) | (positions[:, axis] > side - radii + slack)
         else:
             positions[:, axis] = fold(positions[:, axis], period)
     if outside.any():
@@ -235,12 +237,17 @@ def _largest_contact(radii):
     return float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
 
 
-def _grid(radii, box, cell_size, periods):
+def _grid(radii, box, cell_size, periods, floor_amplitude=0.0):
     """Cells along x and y: as grid_shape makes them of the cell size asked for
     (see _cell_size), and on a periodic axis at least 3 (the nearest image of
     a neighbour is then in the 3 x 3 cells around a disc, and only there);
-    a periodic side shorter than 3 contact distances is refused."""
-    ncx, ncy = grid_shape(box, _cell_size(radii, box, cell_size))
+    a periodic side shorter than 3 contact distances is refused. Above a
+    vibrating floor of amplitude A the cells are at least A + the largest
+    radius tall: only discs of the lowest row then reach the floor."""
+    size = _cell_size(radii, box, cell_size)
+    if floor_amplitude > 0:
+        size = max(size, floor_amplitude + (float(np.max(radii)) if len(radii) else 0.0))
+    ncx, ncy = grid_shape(box, size)
     cells = [ncx, ncy]
     contact = _largest_contact(radii)
     for axis, (side, period) in enumerate(zip(box, periods)):
@@ -270,9 +277,10 @@ def _cell_size(radii, box, cell_size):
 
 
 def _state(positions, velocities, radii, masses, box, xi, xi_wall, tc, cells, sort_interval, lookahead, periods,
-           carried=None):
+           field, carried=None):
     """The engine's state for these discs (the caller's order), every first event predicted at engine
-    time 0. `carried`, for a run that goes on: each disc's counter, last collision and image counts
+    time 0. `field`: the params record's fields of gravity and driven walls (sim.physics.settings).
+    `carried`, for a run that goes on: each disc's counter, last collision and image counts
     (caller's order), and the counters and clock records to keep."""
     lx, ly = box
     ncx, ncy = cells
@@ -287,15 +295,20 @@ def _state(positions, velocities, radii, masses, box, xi, xi_wall, tc, cells, so
     st.disc["r"] = radii[order]
     st.event["m"] = masses[order]
     st.last_collision[:] = -np.inf
-    st.params[0] = (lx, ly, xi, xi_wall, tc, lx / ncx, ly / ncy, ncx, ncy, sort_interval, lookahead)  # as in PARAMS
+    for name, value in dict(lx=lx, ly=ly, xi=xi, xi_wall=xi_wall, tc=tc, cell_width=lx / ncx, cell_height=ly / ncy,
+                            ncx=ncx, ncy=ncy, sort_interval=sort_interval, lookahead=lookahead, **field).items():
+        st.params[0][name] = value
     if carried is not None:
         st.disc["counter"] = carried["counter"][order]
         st.last_collision[:] = carried["last_collision"][order]
         st.image[:] = carried["image"][order]
         st.counts[0] = carried["counts"]
         st.clock[0] = carried["clock"]
-    st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum()
-    engine.initialize(st, *periods)
+    g, drive = physics.kinds(st.params[0])
+    # The energy the collisions change and the clock carries: the kinetic, and the potential under gravity.
+    st.clock[0]["kinetic_energy"] = (kinetic_energies(velocities, masses).sum()
+                                     + physics.potential_energy(positions, masses, g))
+    engine.initialize(st, *periods, g, drive)
     return st
 
 
@@ -318,16 +331,27 @@ class Simulation:
     N = 200 000 on, below which the search costs more than it saves; 0
     switches it off). lookahead changes the speed only; cell_size and
     sort_interval change the trajectory too, by round-off.
+
+    Fields and driven walls (sim.physics), each compiled only for the runs
+    that have it: gravity, (gx, gy), bends each flight into a parabola;
+    wall_temperature, {wall: kT} ("left", "right", "bottom", "top"), makes
+    those walls thermal: a disc leaves one with a velocity drawn from the
+    flux-weighted Maxwell law at its kT, the draw keyed on `seed`, the disc
+    and its collision count (sim.draws); floor_vibration, (A, w), moves the
+    floor as y = A sin(w t) (time from the simulation's start), the discs
+    meeting it where it is (sim.driven) under the study's wall law in its frame.
     """
 
     def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
                  wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None,
-                 lookahead=None, periodic=False):
+                 lookahead=None, periodic=False, gravity=None, wall_temperature=None, floor_vibration=None,
+                 seed=0):
         periodic = _periodic(periodic)
+        field = physics.settings(gravity, wall_temperature, floor_vibration, seed, periodic)
         positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods = _validated(
             positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic)
         n = len(positions)
-        ncx, ncy = _grid(radii, (lx, ly), cell_size, periods)
+        ncx, ncy = _grid(radii, (lx, ly), cell_size, periods, field["floor_amplitude"])
         if sort_interval is None:
             sort_interval = 16 * max(n, 1024)
         sort_interval = int(sort_interval)
@@ -341,8 +365,8 @@ class Simulation:
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         st = _state(positions, velocities, radii, masses, (lx, ly), xi, xi_wall, tc, (ncx, ncy), sort_interval,
-                    lookahead, periods)
-        self._adopt(st, radii, masses, species, float(st.clock[0]["kinetic_energy"]), periodic=periodic)
+                    lookahead, periods, field)
+        self._adopt(st, radii, masses, species, float(kinetic_energies(velocities, masses).sum()), periodic=periodic)
 
     def _adopt(self, st, radii, masses, species, initial_kinetic_energy, stop_reason=None, periodic=(False, False)):
         """Take on the engine's state `st`, with the per-disc constants in the caller's order."""
@@ -351,8 +375,12 @@ class Simulation:
         self._n = len(st.disc)
         self._box = (float(params["lx"]), float(params["ly"]))
         self._periodic = tuple(periodic)
-        # What the kernels take for each axis (sim.boundary): its period, or None for walls.
+        # What the kernels take for each axis (sim.boundary): its period, or None for walls; and for
+        # gravity and driven walls (sim.physics): None where the run has none. Each combination is
+        # compiled apart.
         self._periods = boundary.periods(self._box, self._periodic)
+        self._gravity, drive = physics.kinds(params)
+        self._kinds = (*self._periods, self._gravity, drive)
         self._restitution = (float(params["xi"]), float(params["xi_wall"]))
         self._tc = float(params["tc"])
         # Per-disc constants in the caller's order, read-only: the engine never
@@ -404,8 +432,8 @@ class Simulation:
         engine_index = np.empty(self._n, np.int64)
         engine_index[self._st.ident] = np.arange(self._n)
         changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float),
-                                  *self._periods)
-        self._st.clock[0]["kinetic_energy"] = self.kinetic_energy()
+                                  *self._kinds)
+        self._st.clock[0]["kinetic_energy"] = self.kinetic_energy() + self.potential_energy()
 
     def add_discs(self, positions, velocities, radii, masses, species=0):
         """New discs at `time`, numbered after the others (n, n + 1, ...); one
@@ -419,7 +447,8 @@ class Simulation:
         together = [np.concatenate([old, new]) for old, new in zip(
             (self.positions, self.velocities, self.radii, self.masses, self.species), added)]
         try:
-            checked = _validated(*together[:4], self._box, *self._restitution, self._tc, together[4], self._periodic)
+            checked = _validated(*together[:4], self._box, *self._restitution, self._tc, together[4], self._periodic,
+                                 physics.floor_height(self._st.params[0], self.time))
         except ValueError as error:
             raise ValueError(f"the new discs (numbered from {self._n}): {error}") from None
         self._rebuild(*checked[:5])
@@ -455,15 +484,21 @@ class Simulation:
                    "image": np.concatenate([carried["image"], np.zeros((added, 2), np.int64)])}
         params = self._st.params[0]
         cells = (int(params["ncx"]), int(params["ncy"]))
-        if min(params["cell_width"], params["cell_height"]) < _largest_contact(radii):
-            cells = _grid(radii, self._box, None, self._periods)
+        floor_amplitude = float(params["floor_amplitude"])
+        if min(params["cell_width"], params["cell_height"]) < max(_largest_contact(radii),
+                                                                  floor_amplitude + np.max(radii)):
+            cells = _grid(radii, self._box, None, self._periods, floor_amplitude)
         lookahead = min(int(params["lookahead"]), len(tree_levels(len(positions))[0]) - 1)
         time = self.time
         counts, clock = self._st.counts[0].copy(), self._st.clock[0].copy()
         clock["base"], clock["now"] = time, 0.0
         carried.update(counts=counts, clock=clock)
+        field = {name: params[name] for name in ("gx", "gy", "wall_kT", "seed", "floor_amplitude", "floor_omega")}
+        # The floor's phase at the new clock's 0, as re-basing moves it.
+        field["floor_phase"] = (params["floor_phase"] + params["floor_omega"] * self._st.clock[0]["now"]) % (
+            2.0 * math.pi)
         st = _state(positions, velocities, radii, masses, self._box, *self._restitution, self._tc, cells,
-                    int(params["sort_interval"]), lookahead, self._periods, carried)
+                    int(params["sort_interval"]), lookahead, self._periods, field, carried)
         self._adopt(st, radii, masses, species, self.initial_kinetic_energy, self.stop_reason, self._periodic)
 
     def _disc_list(self, discs):
@@ -512,6 +547,33 @@ class Simulation:
         return self._periodic
 
     @property
+    def gravity(self):
+        """(gx, gy), or None for a run without gravity."""
+        return self._gravity
+
+    @property
+    def wall_temperature(self):
+        """{wall: kT} of the thermal walls ("left", "right", "bottom", "top"), {} for none."""
+        kT = self._st.params[0]["wall_kT"]
+        return {name: float(kT[k]) for name, k in physics.WALLS.items() if kT[k] > 0}
+
+    @property
+    def floor_vibration(self):
+        """(amplitude, angular frequency) of a floor at y = A sin(w t), or None for one at rest."""
+        params = self._st.params[0]
+        return (float(params["floor_amplitude"]), float(params["floor_omega"])) if params["floor_amplitude"] else None
+
+    @property
+    def floor(self):
+        """Where the floor is now: y = A sin(w t) for a vibrating floor, else 0."""
+        return physics.floor_height(self._st.params[0], self.time)
+
+    @property
+    def seed(self):
+        """The key of the thermal walls' draws."""
+        return int(self._st.params[0]["seed"])
+
+    @property
     def restitution(self):
         """(pair, wall) restitution coefficients."""
         return self._restitution
@@ -527,7 +589,7 @@ class Simulation:
     @property
     def positions(self):
         """Positions at `time` (a copy), in [0, L) on a periodic axis."""
-        return self._external(box_positions(self._st.disc, self._st.clock[0]["now"], self._periods))
+        return self._external(box_positions(self._st.disc, self._st.clock[0]["now"], self._periods, self._gravity))
 
     @property
     def unwrapped_positions(self):
@@ -535,7 +597,7 @@ class Simulation:
         each disc's position plus the periods it has crossed (`image_counts`
         times L), so that displacements and diffusion read across the seams.
         On a walled axis, the positions."""
-        raw = positions_at(self._st.disc, self._st.clock[0]["now"])
+        raw = positions_at(self._st.disc, self._st.clock[0]["now"], self._gravity)
         return self._external(raw + self._st.image * np.array(self._box))
 
     @property
@@ -550,7 +612,7 @@ class Simulation:
 
     @property
     def velocities(self):
-        return self._external(velocities_of(self._st.disc))
+        return self._external(velocities_at(self._st.disc, self._st.clock[0]["now"], self._gravity))
 
     @property
     def radii(self):
@@ -634,6 +696,10 @@ class Simulation:
             return sum_by_species(ke, self.species)
         return float(ke.sum())
 
+    def potential_energy(self):
+        """The potential energy in the gravity, -sum m g.x (0 at y = 0 for gravity along -y); 0 without."""
+        return physics.potential_energy(self.positions, self.masses, self._gravity)
+
     # ---- running ----
     def _targets(self, until_time, collisions_per_disc, energy_fraction, max_events):
         if until_time is not None:
@@ -644,6 +710,9 @@ class Simulation:
             collisions_per_disc = float(collisions_per_disc)
             if not (collisions_per_disc > 0 and math.isfinite(collisions_per_disc)):
                 raise ValueError(f"collisions_per_disc must be positive, got {collisions_per_disc!r}")
+        if energy_fraction is not None and self._gravity is not None:
+            raise ValueError("energy_fraction stops at a fraction of the kinetic energy, which gravity trades with "
+                             "height as the discs fly: give until_time, collisions_per_disc or max_events")
         if energy_fraction is not None:
             energy_fraction = float(energy_fraction)
             if not 0.0 <= energy_fraction < 1.0:
@@ -675,7 +744,7 @@ class Simulation:
             t_stop = np.inf if until_time is None else until_time - st.clock[0]["base"]
             chunk = CHUNK_EVENTS if max_events is None else min(CHUNK_EVENTS, max_events - done)
             before = st.counts[0]["events"]
-            code = engine.advance(st, *log, t_stop, pair_target, ke_target, chunk, *self._periods)
+            code = engine.advance(st, *log, t_stop, pair_target, ke_target, chunk, *self._kinds)
             done += int(st.counts[0]["events"] - before)
             if st.counts[0]["logged"]:
                 k = int(st.counts[0]["logged"])
@@ -686,7 +755,7 @@ class Simulation:
             if progress is not None:
                 progress(self)
             if code == engine.STOP_SORT:
-                rebase_and_sort(st)
+                rebase_and_sort(st, self._gravity)
                 continue
             if code == engine.STOP_LOG_FULL:
                 continue

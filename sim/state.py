@@ -85,7 +85,15 @@ PARAMS = np.dtype([
     ("ncx", "i8"), ("ncy", "i8"),  # cells along x and y
     ("sort_interval", "i8"),  # events between re-basings (0: never)
     ("lookahead", "i8"),  # tree levels searched for the next event to prefetch (0: none)
+    # Read only by the kernels compiled for them (sim.field, sim.driven):
+    ("gx", "f8"), ("gy", "f8"),  # uniform gravity
+    ("wall_kT", "f8", (4,)),  # each wall's temperature (as kT), in WALL_ order; 0: a plain wall
+    ("seed", "u8"),  # the key of a thermal wall's draws (sim.draws)
+    ("floor_amplitude", "f8"), ("floor_omega", "f8"),  # the floor at y = A sin(w t); A = 0: at rest
+    ("floor_phase", "f8"),  # w times the clock's base, modulo 2 pi: the floor's phase at engine time 0
 ])
+# The parameters' record as saving's versions 1 and 2 wrote it, before gravity and driven walls.
+PARAMS_2 = np.dtype(PARAMS.descr[:PARAMS.names.index("gx")])
 COUNTS = np.dtype([(name, "i8") for name in (
     "events", "pair", "wall", "cross", "stale",
     "tc_elastic",  # collisions the TC model made elastic
@@ -201,17 +209,22 @@ def caller_order(values, ident):
     return out
 
 
-def positions_at(disc, now):
-    """(N, 2) positions of the discs' records at engine time `now`, in the engine's order."""
+def positions_at(disc, now, gravity=None):
+    """(N, 2) positions of the discs' records at engine time `now`, in the engine's order, each
+    moved on as collide.advance_disc moves it (under `gravity`, (gx, gy), on its parabola)."""
     lag = now - disc["t"]
-    return np.column_stack([disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag])
+    x, y = disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag
+    if gravity is not None:
+        half = 0.5 * lag * lag
+        x, y = x + gravity[0] * half, y + gravity[1] * half
+    return np.column_stack([x, y])
 
 
-def box_positions(disc, now, periods):
+def box_positions(disc, now, periods, gravity=None):
     """Positions at `now` (see positions_at), folded into [0, L) on each
     periodic axis (`periods`: L, or None for walls; sim.boundary): a disc's
     coordinate wraps at the seam exactly, and round-off may leave it an ulp past."""
-    positions = positions_at(disc, now)
+    positions = positions_at(disc, now, gravity)
     for axis, period in enumerate(periods):
         if period is not None:
             positions[:, axis] = fold(positions[:, axis], period)
@@ -225,9 +238,13 @@ def fold(values, period):
     return np.where(folded >= period, 0.0, folded)
 
 
-def velocities_of(disc):
-    """(N, 2) velocities of the discs' records, in the engine's order."""
-    return np.column_stack([disc["vx"], disc["vy"]])
+def velocities_at(disc, now, gravity=None):
+    """(N, 2) velocities of the discs at engine time `now`, in the engine's order: their records',
+    turned on by `gravity` ((gx, gy), or None) since each record's time."""
+    if gravity is None:
+        return np.column_stack([disc["vx"], disc["vy"]])
+    lag = now - disc["t"]
+    return np.column_stack([disc["vx"] + gravity[0] * lag, disc["vy"] + gravity[1] * lag])
 
 
 def nbytes(state):

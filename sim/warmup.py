@@ -29,44 +29,50 @@ from .state import allocate, empty_log
 # Loading the cached event loop takes about 0.1 s: still busy after this, it is being compiled.
 COMPILING_AFTER = 1.0
 HELPER = ("import sys; sys.path.insert(0, sys.argv[1]); from sim.warmup import compile_all_but_the_event_loop; "
-          "compile_all_but_the_event_loop(tuple(flag == '1' for flag in sys.argv[2]))")
+          "flags = [flag == '1' for flag in sys.argv[2]]; compile_all_but_the_event_loop(tuple(flags[:2]), *flags[2:])")
 
 
-def tiny_gas(periodic=False):
+def tiny_gas(periodic=False, gravity=False, driven=False):
+    """A gas that calls every kernel of its kinds (sim.boundary, sim.physics) within a few events."""
     n, radius = 256, 0.01
     velocities = np.random.default_rng(0).normal(size=(n, 2))
+    flags = _periodic(periodic)
     return Simulation(random_positions(n, radius, seed=0), velocities, radius, 1.0, sort_interval=n,
-                      periodic=periodic)
+                      periodic=periodic, gravity=(0.0, -1.0) if gravity else None,
+                      wall_temperature={"left" if not flags[0] else "bottom": 1.0} if driven else None)
 
 
-def compile_the_event_loop(periodic=False):
+def compile_the_event_loop(periodic=False, gravity=False, driven=False):
     """Compile (or load) `engine.advance` alone, with the argument types a
-    Simulation passes it (the box's kind among them: sim.boundary), on an
-    empty state: it processes no event."""
-    engine.advance(allocate(1, 1), *empty_log(0), 0.0, 0, 0.0, 0, *periods((1.0, 1.0), _periodic(periodic)))
+    Simulation passes it (the box's kind among them: sim.boundary; gravity and
+    driven walls: sim.physics), on an empty state: it processes no event."""
+    engine.advance(allocate(1, 1), *empty_log(0), 0.0, 0, 0.0, 0, *periods((1.0, 1.0), _periodic(periodic)),
+                   (0.0, -1.0) if gravity else None, True if driven else None)
 
 
-def compile_all_but_the_event_loop(periodic=False):
+def compile_all_but_the_event_loop(periodic=False, gravity=False, driven=False):
     """Compile (or load) placement, validation, set-up and re-basing."""
-    rebase_and_sort(tiny_gas(periodic)._st)
+    gas = tiny_gas(periodic, gravity, driven)
+    rebase_and_sort(gas._st, gas.gravity)
 
 
-def load_kernels(periodic=False):
+def load_kernels(periodic=False, gravity=False, driven=False):
     """Compile or load every kernel a run in a walled box calls (with
     `periodic`, True or one flag per axis as Simulation takes it, in that kind
-    of box: each kind has kernels of its own, compiled only when asked for),
+    of box; with `gravity` and `driven`, under gravity and between walls that
+    drive: each kind has kernels of its own, compiled only when asked for),
     once per process and kind."""
-    _load(_periodic(periodic))
+    _load(_periodic(periodic), bool(gravity), bool(driven))
 
 
 @functools.cache
-def _load(periodic):
+def _load(periodic, gravity, driven):
     helper = []
 
     def start_helper():
         try:
             helper.append(subprocess.Popen([sys.executable, "-c", HELPER, str(Path(__file__).parent.parent),
-                                            "".join("1" if flag else "0" for flag in periodic)],
+                                            "".join("1" if flag else "0" for flag in (*periodic, gravity, driven))],
                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         except OSError:  # no second process: this one compiles everything
             pass
@@ -74,12 +80,12 @@ def _load(periodic):
     timer = threading.Timer(COMPILING_AFTER, start_helper)
     timer.start()
     try:
-        compile_the_event_loop(periodic)
+        compile_the_event_loop(periodic, gravity, driven)
         timer.cancel()
         timer.join()
         for process in helper:
             process.wait()
-        tiny_gas(periodic).run(collisions_per_disc=1)  # everything else, now from the cache
+        tiny_gas(periodic, gravity, driven).run(collisions_per_disc=1)  # everything else, now from the cache
     finally:
         timer.cancel()
         for process in helper:  # an interrupt: leave no process behind

@@ -8,11 +8,13 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import sim
 import sim.cells
 import sim.engine
 import sim.placement
+import sim.predict
 import sim.queue
 import sim.rebase
 from sim.jit import sources_digest
@@ -60,20 +62,25 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
     assert sources_digest(copy) != sources_digest(ENGINE)
 
 
-def test_after_loading_the_kernels_no_run_compiles_another(tmp_path):
+@pytest.mark.parametrize("kinds", [{}, {"periodic": (True, False), "gravity": True, "driven": True}])
+def test_after_loading_the_kernels_no_run_compiles_another(kinds):
     """load_kernels compiles the event loop on its own, from an empty state: its
-    argument types must be those of every run, or runs would compile again."""
+    argument types must be those of every run of its kinds (sim.boundary,
+    sim.physics), or runs would compile again."""
     from numba.core.registry import CPUDispatcher
 
     from tests.helpers import gas
 
-    sim.load_kernels()
+    sim.load_kernels(**kinds)
     kernels = {f"{module.__name__}.{name}": kernel for module in (sim.engine, sim.rebase, sim.placement, sim.queue,
-                                                                   sim.cells)
+                                                                   sim.cells, sim.predict)
                for name, kernel in vars(module).items() if isinstance(kernel, CPUDispatcher)}
     before = {name: len(kernel.signatures) for name, kernel in kernels.items()}
-    assert before["sim.engine.advance"] == 1 and before["sim.rebase._renumber"] == 1
-    simulation = gas(300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300)
+    assert before["sim.engine.advance"] >= 1 and before["sim.rebase._renumber"] >= 1
+    physics = {"periodic": kinds["periodic"], "gravity": (0.0, -2.0), "wall_temperature": {"bottom": 0.5},
+               "seed": 3} if kinds else {}
+    simulation = gas(300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300,
+                     **physics)
     assert sum(len(frame.events.t) for frame in simulation.frames(0.02, until_time=0.1, buffer=64)) > 64
     simulation.run(collisions_per_disc=simulation.collisions_per_disc + 2)
     assert simulation.sorts > 0

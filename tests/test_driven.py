@@ -11,7 +11,7 @@ from scipy import stats
 
 from sim.draws import thermal_velocity, uniform
 from sim.driven import floor_gap, vibrating_floor_time
-from sim.gravity import reach_time
+from sim.field import reach_time
 
 
 @njit(cache=True)

@@ -15,6 +15,7 @@ from sim.cells import cross_time
 from sim.predict import pair_time
 from sim.state import allocate
 
+NO_FIELD = allocate(1, 1).params  # parameters without gravity (pair_time reads gravity there only under one)
 R = 0.25  # radius of most discs below: a power of two, so contact distances are exact
 
 
@@ -30,7 +31,7 @@ def discs(*rows):
 
 def pair_at_zero(a, b):
     """pair_time of discs a and b, both at local time 0, predicted at time 0."""
-    return pair_time(discs(a, b), 0, 1, 0.0)
+    return pair_time(discs(a, b), NO_FIELD, 0, 1, 0.0, None)
 
 
 def quadratic_terms(a, b, number=float):
@@ -81,7 +82,7 @@ def test_the_time_counts_from_now_whatever_each_discs_local_time():
     # The pair of the first case above (touching at t = 2), the moving disc
     # recorded at t = 0.5 and the other at t = 0, predicted at now = 1.
     disc = discs((0.0, 0.0, 0.5, 0.0, R, 0.0), (2.0 - 0.25 * 0.5, 0.0, -0.25, 0.0, R, 0.5))
-    assert pair_time(disc, 0, 1, 1.0) == 1.0
+    assert pair_time(disc, NO_FIELD, 0, 1, 1.0, None) == 1.0
 
 
 @pytest.mark.parametrize("impact, hits", [
@@ -118,7 +119,7 @@ def test_a_pair_that_is_not_approaching_never_collides(a, b):
 
 def test_a_disc_never_collides_with_itself():
     disc = discs((0.5, 0.5, 1.0, -2.0, R))
-    assert pair_time(disc, 0, 0, 0.0) == np.inf
+    assert pair_time(disc, NO_FIELD, 0, 0, 0.0, None) == np.inf
 
 
 @pytest.mark.parametrize("separation", [
@@ -191,7 +192,7 @@ SIDE_LEFT, SIDE_RIGHT, SIDE_DOWN, SIDE_UP = 0, 1, 2, 3
 def test_a_disc_leaves_its_cell_when_its_centre_reaches_the_side_it_heads_for(velocity, side, boundary):
     # Cell (1, 2) spans [0.25, 0.5] x [0.5, 0.75]; the position is at local time 1.5.
     x, y, t0 = 0.375, 0.6875, 1.5
-    t, leaves_by = cross_time(*grid_with_one_disc(x, y, *velocity, cx=1, cy=2, t=t0), 0, None, None)
+    t, leaves_by = cross_time(*grid_with_one_disc(x, y, *velocity, cx=1, cy=2, t=t0), 0, None, None, None)
     assert leaves_by == side
     # Dyadic inputs: the centre is on the boundary exactly at the returned engine time.
     coordinate, speed = (x, velocity[0]) if side in (SIDE_LEFT, SIDE_RIGHT) else (y, velocity[1])
@@ -199,14 +200,14 @@ def test_a_disc_leaves_its_cell_when_its_centre_reaches_the_side_it_heads_for(ve
 
 
 def test_a_disc_at_rest_never_leaves_its_cell():
-    t, _ = cross_time(*grid_with_one_disc(0.375, 0.6875, 0.0, 0.0, cx=1, cy=2), 0, None, None)
+    t, _ = cross_time(*grid_with_one_disc(0.375, 0.6875, 0.0, 0.0, cx=1, cy=2), 0, None, None, None)
     assert t == np.inf
 
 
 @pytest.mark.parametrize("velocity", [(1.0, 0.0), (0.0, 1.0), (1.0, 1.0)])
 def test_a_disc_heading_out_of_the_box_meets_no_cell_side(velocity):
     # Corner cell (3, 3): past its outer sides is the wall, which turns the disc first.
-    t, _ = cross_time(*grid_with_one_disc(0.875, 0.875, *velocity, cx=3, cy=3), 0, None, None)
+    t, _ = cross_time(*grid_with_one_disc(0.875, 0.875, *velocity, cx=3, cy=3), 0, None, None, None)
     assert t == np.inf
 
 
@@ -220,6 +221,6 @@ def test_a_centre_a_hair_past_its_side_leaves_now_not_in_the_past(x, y, vx, vy, 
     # Still labelled cell (1, 2), as round-off can leave it after a collision.
     # Slow, so the unclamped time (1e-10 before t0) would not round back to t0.
     t0 = 2.0
-    t, leaves_by = cross_time(*grid_with_one_disc(x, y, vx, vy, cx=1, cy=2, t=t0), 0, None, None)
+    t, leaves_by = cross_time(*grid_with_one_disc(x, y, vx, vy, cx=1, cy=2, t=t0), 0, None, None, None)
     assert t == t0
     assert leaves_by == side

@@ -79,7 +79,7 @@ def test_the_file_holds_the_state_in_the_callers_order(tmp_path):
         assert float(data["tc"]) == 1e-4 and tuple(data["box"]) == (1.0, 1.0)
         counters = dict(zip(data["counter_names"].tolist(), data["counters"].tolist()))
         assert counters["pair"] == simulation.pair_collisions and counters["events"] == simulation.events
-        assert int(data["version"]) == 2 and data["periodic"].tolist() == [False, False]
+        assert int(data["version"]) == 3 and data["periodic"].tolist() == [False, False]
     assert sim.saving.species_names(tmp_path / "s.npz") == {}
     simulation.save(tmp_path / "named.npz", species_names={0: "light", 1: "heavy", 2: "tracer"})
     assert sim.saving.species_names(tmp_path / "named.npz") == {0: "light", 1: "heavy", 2: "tracer"}
@@ -106,8 +106,24 @@ def saved(tmp_path_factory):
 
 def test_a_file_of_another_version_is_refused(saved, tmp_path):
     path, _ = saved
-    with pytest.raises(ValueError, match="format version 3; this gasviz reads versions 1, 2"):
-        sim.Simulation.load(rewrite(path, tmp_path / "v3.npz", version=np.array(3)))
+    with pytest.raises(ValueError, match="format version 4; this gasviz reads versions 1, 2, 3"):
+        sim.Simulation.load(rewrite(path, tmp_path / "v4.npz", version=np.array(4)))
+
+
+def test_a_file_of_version_2_loads_without_gravity_or_driven_walls_and_continues_bit_for_bit(saved, tmp_path):
+    """Version 2 wrote the parameters' record before gravity and driven walls joined it."""
+    from sim.state import PARAMS_2
+
+    path, arrays = saved
+    old = np.zeros(1, PARAMS_2)
+    for name in PARAMS_2.names:
+        old[name] = arrays["engine/params"][name]
+    resumed = sim.Simulation.load(rewrite(path, tmp_path / "v2.npz", version=np.array(2), **{"engine/params": old}))
+    assert resumed.gravity is None and resumed.wall_temperature == {} and resumed.floor_vibration is None
+    straight = sim.Simulation.load(path)
+    for s in (resumed, straight):
+        s.run(collisions_per_disc=6)
+    assert_same(resumed, straight)
 
 
 def test_a_truncated_file_is_refused(saved, tmp_path):

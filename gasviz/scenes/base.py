@@ -75,6 +75,7 @@ class Scene:
     species = {0: "discs"}
     plots = {}  # entity root of the scene's own time series -> the title of its view
     series = {}  # scalar entity -> its name in the plot's legend (default: the entity's last part)
+    profiles = {}  # profile -> the title of its view: bars against a coordinate, drawn from profile_bars
     maxwell = True  # whether the speed histograms are drawn beside the Maxwell-Boltzmann law
     temperature = "run"  # kT of that law: the run's ("run") or each species' own ("species")
     tracked = {}  # name -> index of a disc whose path and velocity are drawn
@@ -146,6 +147,11 @@ class Scene:
         """What the run starts from, as the default file name ends (see started_from): seed0."""
         return self.started_from().replace(" ", "")
 
+    def kernels(self):
+        """What the engine's kernels are compiled for in this scene's runs (sim.load_kernels' arguments):
+        the box's kind, and whether it has gravity and walls that drive."""
+        return {"periodic": self.periodic, "gravity": False, "driven": False}
+
     def parts(self):
         """(entity prefix, scene) for each simulation the scene runs: itself, by default."""
         return [("", self)]
@@ -189,6 +195,12 @@ class Scene:
 
     def summary(self, run):
         """The scene's headline numbers at the end of `run`."""
+        return {}
+
+    def profile_bars(self, run):
+        """Each of the scene's `profiles` as it stands in `run` (called after `track`, on the run's
+        thread), as {profile: {"left": the bars' left ends, "width": their width, "values": the bars,
+        "laws": {name: values of a law, drawn as thin bars inside them}}}."""
         return {}
 
     def collapse(self, run):
@@ -377,7 +389,7 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
             observer(frame, run, prefix)
         tally["measures"] += time.perf_counter() - t
         if recorder is not None:
-            recorder.frame(frame, prefix)
+            recorder.frame(frame, prefix, scene.profile_bars(run) if scene.profiles else None)
         tally["frames"] += 1  # last: a frame an interrupt cut off is neither recorded nor counted
         due = []
         while pending and pending[0]["at"] <= frame.time:
@@ -508,7 +520,7 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
     (`state_paths` says where). The engine's kernels are loaded first, untimed."""
     import sim
 
-    sim.load_kernels(periodic=scene.periodic)
+    sim.load_kernels(**scene.kernels())
     start = time.perf_counter()
     date = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     built, summaries = [], {}

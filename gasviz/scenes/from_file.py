@@ -46,6 +46,8 @@ class Key(NamedTuple):
     said: str = ""
 
 
+WALLS = ("left", "right", "bottom", "top")  # as sim.physics names them (not imported: --help should not wait for Numba)
+
 KEYS = {
     "": {
         "name": Key("text", None, "", said="the file's name without .toml",
@@ -83,6 +85,21 @@ KEYS = {
         "tc": Key("non-negative", None, "time", "TC-model contact duration: a disc's collision within tc of its last "
                "one is elastic (0: off)", said=f"0 where every collision is elastic, else {TC_FRACTION:g} of the mean "
                "free time of a disc as fast as the fastest group's (in the box's mean density)"),
+        "gravity": Key("vector", [0.0, 0.0], "length / time^2", "uniform gravity [gx, gy]: [0, -1] pulls towards "
+                       "the floor (y = 0); none along a periodic axis"),
+    },
+    "walls": {name: Key("table:wall", None, "", said="a plain wall", help=f"what drives the {name} wall: "
+                        f"{{temperature}}" + (" or {vibration}" if name == "bottom" else ""))
+              for name in WALLS},
+    "wall": {
+        "temperature": Key("positive", None, "energy", said="not thermal", help="a thermal wall at this kT: a disc "
+                           "leaves it with a velocity drawn from the flux-weighted Maxwell law at kT"),
+        "vibration": Key("table:vibration", None, "", said="at rest", help="{amplitude, frequency}: the floor moves "
+                         "as y = amplitude sin(2 pi frequency t) (the floor alone, and under gravity towards it)"),
+    },
+    "vibration": {
+        "amplitude": Key("positive", None, "length", "how far the floor moves up and down"),
+        "frequency": Key("positive", None, "1 / time", "cycles per unit of time"),
     },
     "stop": {
         "until_time": Key("positive", None, "time", "stop at this simulated time (counted from the first run's start)"),
@@ -251,6 +268,32 @@ def table(raw, name, path, group=None, where=None):
             for key, spec in known.items()}
 
 
+def driven_walls(scene, path):
+    """The Simulation's keywords for the file's gravity and walls (gravity, wall_temperature,
+    floor_vibration), checked together with its box, or SceneFileError naming what is wrong."""
+    from sim import physics
+
+    walls = scene["walls"]
+    for name, wall in walls.items():
+        if wall is None:
+            continue
+        if (wall["temperature"] is None) == (wall["vibration"] is None):
+            raise SceneFileError(f"{path}: [walls] {name}: give temperature or vibration (one of them)")
+        if wall["vibration"] is not None and name != "bottom":
+            raise SceneFileError(f"{path}: [walls] {name}: vibration: only the floor (bottom) vibrates")
+    gravity = scene["physics"]["gravity"]
+    floor = walls["bottom"]["vibration"] if walls["bottom"] else None
+    driven = {"gravity": tuple(gravity) if any(gravity) else None,
+              "wall_temperature": {name: wall["temperature"] for name, wall in walls.items()
+                                   if wall is not None and wall["temperature"] is not None} or None,
+              "floor_vibration": (floor["amplitude"], 2.0 * math.pi * floor["frequency"]) if floor else None}
+    try:
+        physics.settings(**driven, seed=0, periodic=tuple(scene["box"]["periodic"]))
+    except ValueError as error:
+        raise SceneFileError(f"{path}: [physics] gravity, [walls]: {error}") from None
+    return driven
+
+
 def load_toml(path):
     """The TOML file at `path` as a dict, or a SceneFileError saying why not."""
     try:
@@ -267,12 +310,13 @@ def read(path):
     """The scene described in `path`, checked: a dict of its tables ('groups': a list), or SceneFileError."""
     path = Path(path)
     raw = load_toml(path)
-    tables = set(KEYS) - {"", "heat", "kick", "remove"}
+    tables = set(KEYS) - {"", "heat", "kick", "remove", "wall", "vibration"}
     top = {key: value for key, value in raw.items() if key not in tables}
     scene = table(top, "", path)
     scene["name"] = scene["name"] or path.stem
-    for name in ("box", "physics", "stop", "record"):
+    for name in ("box", "physics", "walls", "stop", "record"):
         scene[name] = table(raw.get(name, {}), name, path)
+    scene["driven"] = driven_walls(scene, path)
     groups = raw.get("group", [])
     if not isinstance(groups, list):
         raise SceneFileError(f"{path}: group must be an array of tables ([[group]]), got {groups!r}")
@@ -290,9 +334,9 @@ def read(path):
         if scene["groups"]:
             raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} starts from a saved state: "
                                  f"leave out the groups (or initial_state)")
-        if any(raw.get(name) for name in ("box", "physics")):
+        if any(raw.get(name) for name in ("box", "physics", "walls")):
             raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} brings its own box and "
-                                 f"physics: leave out [box] and [physics]")
+                                 f"physics: leave out [box], [physics] and [walls]")
         scene["state_file"] = str(state)
     elif not scene["groups"]:
         raise SceneFileError(f"{path}: no discs: give at least one [[group]], or initial_state")
@@ -576,6 +620,9 @@ class FileScene(Scene):
         self.maxwell = self.description["record"]["maxwell"]
         self.effective = self.as_given()
         self.periodic = tuple(self.effective["box"]["periodic"])
+        driven = self.description["driven"]
+        self.engine_kinds = {"periodic": self.periodic, "gravity": driven["gravity"] is not None,
+                             "driven": bool(driven["wall_temperature"] or driven["floor_vibration"])}
         self.changes = self.description["changes"]
         if self.description["initial_state"] is None:
             groups = self.effective["groups"]
@@ -626,6 +673,8 @@ class FileScene(Scene):
         self.species = {int(s): named.get(int(s), f"species_{s}") for s in np.unique(initial.species)}
         self.n = initial.n
         self.periodic = initial.periodic
+        self.engine_kinds = {"periodic": self.periodic, "gravity": initial.gravity is not None,
+                             "driven": bool(initial.wall_temperature) or initial.floor_vibration is not None}
         self.tracked = {}
         self.start_time, self.start_collisions = initial.time, initial.collisions_per_disc
 
@@ -650,7 +699,11 @@ class FileScene(Scene):
         physics = self.effective["physics"]
         return sim.Simulation(positions, velocities, radii, masses, box=self.effective["box"]["size"],
                               periodic=tuple(self.effective["box"]["periodic"]), restitution=physics["restitution"],
-                              wall_restitution=physics["wall_restitution"], tc=physics["tc"], species=labels)
+                              wall_restitution=physics["wall_restitution"], tc=physics["tc"], species=labels,
+                              **self.description["driven"], seed=self.seed)
+
+    def kernels(self):
+        return self.engine_kinds
 
     @property
     def stop(self):

@@ -1,0 +1,103 @@
+"""What a run's physics is besides discs in a box: gravity and walls that drive.
+
+The settings live in the params record (sim.state.PARAMS: gx, gy, wall_kT,
+seed, floor_amplitude, floor_omega, floor_phase), where the kernels read
+them. Whether a run has each kind at all is handed to the kernels apart, as
+the box's periods are (sim.boundary): `g` is None without gravity, else the
+gravity vector, and `drive` None where no wall drives, else True. None and a
+value are different types to Numba, so each combination is compiled apart and
+a weightless run between plain walls runs the kernels it ran before either
+existed, with no test of either in its event loop.
+"""
+
+import math
+
+import numpy as np
+
+from .state import WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
+
+WALLS = {"left": WALL_LEFT, "right": WALL_RIGHT, "bottom": WALL_BOTTOM, "top": WALL_TOP}
+
+
+def settings(gravity, wall_temperature, floor_vibration, seed, periodic):
+    """The params record's fields for this physics ({name: value}), or a ValueError naming what is wrong.
+
+    gravity: (gx, gy) or None; wall_temperature: {wall name: kT} for thermal walls (None: none);
+    floor_vibration: (amplitude, angular frequency) of a floor at y = A sin(w t), or None; seed: the
+    thermal walls' draws' key; periodic: (x, y) flags (no wall, so no driven wall, on a periodic axis)."""
+    gx, gy = _gravity(gravity)
+    if (gx != 0.0 and periodic[0]) or (gy != 0.0 and periodic[1]):
+        raise ValueError(f"gravity must be across the periodic axes only (along one a disc would fall for "
+                         f"ever): got gravity {gravity!r} with periodic {tuple(periodic)!r}")
+    kT = np.zeros(4)
+    for name, value in (wall_temperature or {}).items():
+        if name not in WALLS:
+            raise ValueError(f"wall_temperature names walls {', '.join(WALLS)}, got {name!r}")
+        value = float(value)
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"wall_temperature of the {name} wall must be positive and finite, got {value!r}")
+        if periodic[0 if name in ("left", "right") else 1]:
+            raise ValueError(f"the {name} wall cannot be thermal: that axis is periodic")
+        kT[WALLS[name]] = value
+    amplitude, omega = 0.0, 0.0
+    if floor_vibration is not None:
+        try:
+            amplitude, omega = (float(v) for v in floor_vibration)
+        except (TypeError, ValueError):
+            raise ValueError(f"floor_vibration must be (amplitude, angular frequency), got {floor_vibration!r}") \
+                from None
+        if not (math.isfinite(amplitude) and amplitude > 0 and math.isfinite(omega) and omega > 0):
+            raise ValueError(f"floor_vibration's amplitude and angular frequency must be positive and finite, "
+                             f"got {floor_vibration!r}")
+        if periodic[1]:
+            raise ValueError("the floor cannot vibrate: the y axis is periodic")
+        if not gy < 0.0:
+            # Without a pull to the floor, a disc hovering over it would be searched for a contact for ever.
+            raise ValueError(f"a vibrating floor needs gravity towards it (gy < 0), got gravity {gravity!r}")
+        if kT[WALL_BOTTOM] > 0:
+            raise ValueError("the floor is either thermal or vibrating, not both")
+    if isinstance(seed, (bool, np.bool_)) or int(seed) != seed or not 0 <= seed < 2 ** 63:
+        raise ValueError(f"seed must be a whole number from 0 to 2^63 - 1, got {seed!r}")
+    return {"gx": gx, "gy": gy, "wall_kT": kT, "seed": int(seed), "floor_amplitude": amplitude,
+            "floor_omega": omega, "floor_phase": 0.0}
+
+
+def _gravity(gravity):
+    if gravity is None:
+        return 0.0, 0.0
+    try:
+        gx, gy = (float(v) for v in gravity)
+    except (TypeError, ValueError):
+        raise ValueError(f"gravity must be (gx, gy), got {gravity!r}") from None
+    if not (math.isfinite(gx) and math.isfinite(gy)):
+        raise ValueError(f"gravity must be finite, got {gravity!r}")
+    return gx, gy
+
+
+def kinds(params):
+    """(g, drive), the kernels' compile-time arguments for the physics in the params record `params`."""
+    g = (float(params["gx"]), float(params["gy"])) if params["gx"] != 0.0 or params["gy"] != 0.0 else None
+    drive = True if (np.any(params["wall_kT"] > 0.0) or params["floor_amplitude"] != 0.0) else None
+    return g, drive
+
+
+def floor_height(params, time):
+    """Where the floor is at absolute `time` (0 for one at rest)."""
+    return float(params["floor_amplitude"]) * math.sin(float(params["floor_omega"]) * time)
+
+
+def potential_energy(positions, masses, gravity):
+    """-sum m g.x: the potential energy of uniform gravity (0 at the origin), 0 without it."""
+    if gravity is None:
+        return 0.0
+    return float(-(masses * (positions @ np.asarray(gravity))).sum())
+
+
+def describe(params):
+    """{name: value} of the physics in `params` a reader wants: gravity, each thermal wall's kT, the
+    floor's vibration (amplitude, angular frequency)."""
+    g, _ = kinds(params)
+    thermal = {name: float(params["wall_kT"][k]) for name, k in WALLS.items() if params["wall_kT"][k] > 0}
+    vibration = ((float(params["floor_amplitude"]), float(params["floor_omega"]))
+                 if params["floor_amplitude"] > 0 else None)
+    return {"gravity": g, "wall_temperature": thermal, "floor_vibration": vibration}
