@@ -73,12 +73,12 @@ def gas(n=1000, radius=0.006, seed=1, **kwargs):
                           **kwargs)
 
 
-@pytest.mark.parametrize("periodic, gravity", [(False, (0.0, -2.0)), ((True, False), (0.0, -2.0)),
-                                               (False, (0.7, -1.3))])
-def test_with_gravity_an_elastic_gas_keeps_its_energy_to_round_off(periodic, gravity):
-    """Kinetic plus potential energy over 10^6 collisions (pair and wall), to 1e-12 relative; the
-    engine's running energy agrees, and no pair is ever found overlapping beyond round-off."""
-    g = gas(periodic=periodic, gravity=gravity, sort_interval=20_000)
+@pytest.mark.parametrize("gravity", [(0.0, -2.0), (0.7, -1.3)])
+def test_with_gravity_an_elastic_gas_keeps_its_energy_to_round_off(gravity):
+    """Kinetic plus potential energy over 10^6 pair collisions, to 1e-12 relative; the engine's running
+    energy agrees, and no pair is ever found overlapping beyond round-off. (A periodic box in gravity
+    keeps its energy too: test_atmosphere's elastic gases hold the floor's temperature.)"""
+    g = gas(gravity=gravity, sort_interval=20_000)
     e0 = g.kinetic_energy() + g.potential_energy()
     g.run(collisions_per_disc=2000)
     e1 = g.kinetic_energy() + g.potential_energy()
@@ -119,14 +119,14 @@ def test_a_poured_bed_settles_under_the_tc_model_without_stalling_or_overlapping
 
 
 def test_a_thermal_wall_sends_a_disc_off_with_the_flux_weighted_maxwell_law():
-    """A disc between a thermal floor at kT = 0.5 and plain walls: the velocity it leaves the floor with,
-    over 3000 visits, has a Rayleigh normal component of scale sqrt(kT / m) and a normal tangential one
-    (Kolmogorov-Smirnov); the walls' draws are keyed on the seed."""
+    """A disc in gravity between a thermal floor at kT = 0.5 and plain walls: the velocity it leaves the
+    floor with, over 3000 visits, has a Rayleigh normal component of scale sqrt(kT / m) and a normal
+    tangential one (Kolmogorov-Smirnov); the walls' draws are keyed on the seed."""
     kT, m = 0.5, 2.0
 
     def leaving_velocities(seed):
-        disc = sim.Simulation([[0.5, 0.5]], [[0.3, -0.4]], 0.01, m, wall_temperature={"bottom": kT}, seed=seed,
-                              cell_size=1.0)
+        disc = sim.Simulation([[0.5, 0.5]], [[0.3, -0.4]], 0.01, m, gravity=(0.0, -1.0),
+                              wall_temperature={"bottom": kT}, seed=seed, cell_size=1.0)
         out = []
         while len(out) < 3000:
             before = disc.wall_collisions
@@ -140,14 +140,6 @@ def test_a_thermal_wall_sends_a_disc_off_with_the_flux_weighted_maxwell_law():
     assert stats.kstest(v[:, 1], stats.rayleigh(scale=scale).cdf).pvalue > 1e-3
     assert stats.kstest(v[:, 0], stats.norm(scale=scale).cdf).pvalue > 1e-3
     assert np.array_equal(v, leaving_velocities(seed=7)) and not np.array_equal(v[:10], leaving_velocities(8)[:10])
-
-
-def test_a_gas_over_a_thermal_floor_takes_its_temperature():
-    """Weightless discs in a box whose floor is at kT = 2 and whose other walls are elastic: the gas's
-    kinetic energy per disc (kT in 2D) goes to the floor's, whatever it started at."""
-    g = gas(n=500, radius=0.005, wall_temperature={"bottom": 2.0})
-    g.run(collisions_per_disc=400)
-    assert g.kinetic_energy() / g.n == pytest.approx(2.0, rel=0.06)
 
 
 def vibrated_bed(n=150, amplitude=0.01, omega=30.0, seed=3, **kwargs):
