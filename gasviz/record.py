@@ -266,9 +266,7 @@ class Recorder:
         A frame past LATEST_TIME is counted in `beyond` (see columns.time_columns)."""
         if not frame.time < LATEST_TIME:
             self.beyond += 1
-        if profiles is not None:
-            self.pipeline.put(("profiles", prefix, profiles))
-        self.pipeline.put(("frame", prefix, frame))
+        self.pipeline.put(("frame", prefix, (frame, profiles)))
         self.frames += 1
 
     def change(self, entry, run, frame, prefix=""):
@@ -460,8 +458,6 @@ class Recorder:
         part = self.parts[prefix]
         if kind == "change":
             self.log_change(part, *frame)
-        elif kind == "profiles":  # the next frame's (see frame)
-            part.profiles = frame
         elif kind == "follow":
             name = f"{FOLLOWED}{frame}"
             if name not in part.tracked:
@@ -473,6 +469,7 @@ class Recorder:
             if part.settings and part.last is not None:  # the settings' steps run on to the end
                 self.scalars.append((prefix, part.last, {f"parameters/{k}": v for k, v in part.settings.items()}))
         else:
+            frame, part.profiles = frame  # a frame, and the scene's profiles at it (see frame)
             if part.last is None and part.settings:  # and start from the values they begin with
                 self.scalars.append((prefix, frame, {f"parameters/{k}": v for k, v in part.settings.items()}))
             part.previous, part.last = part.last, frame

@@ -211,12 +211,19 @@ def hydrostatic_density(heights, column, scale_height, sigma, bottom, top):
     from scipy.optimize import brentq
 
     area = math.pi * sigma**2 / 4.0  # a disc's: eta = n area
-    grid = np.linspace(bottom, top, 4001)
+    # The column's integral, over where the discs are: at most a packing of 0.5's height of them and 40
+    # scale heights above (beyond, exp(-40) of the gas), 200 points to the scale height.
+    span = min(top - bottom, column * area / 0.5 + 40.0 * scale_height)
+    grid = np.linspace(bottom, bottom + span, min(max(4001, int(200 * span / scale_height) + 1), 400_001))
 
     def held(c):
         return np.trapezoid(henderson_packing(c - grid / scale_height), grid) / area - column
 
-    # Ideal discs would hold the column at C = `dilute`; Henderson's hold fewer at any C, so C lies above.
+    # Ideal discs would hold the column at C = `dilute`; Henderson's hold fewer at any C, so C lies above,
+    # and (held rising with C) below the first of `dilute` + 2^k that holds too many.
     dilute = math.log(column * area / scale_height) + bottom / scale_height
-    c = brentq(held, dilute - 1.0, dilute + 50.0, xtol=1e-12)
+    high = dilute + 1.0
+    while held(high) < 0.0:
+        high = dilute + 2.0 * (high - dilute)
+    c = brentq(held, dilute - 1.0, high, xtol=1e-12)
     return henderson_packing(c - np.asarray(heights) / scale_height) / area

@@ -10,7 +10,7 @@ bits by SplitMix64's finaliser (Steele, Lea and Flood, OOPSLA 2014; their
 generator, this finaliser applied to a counter stepped by GOLDEN, passes
 BigCrush), applied three times with the key's parts folded in between, so
 that keys differing in one part alone give unrelated bits
-(tests/test_draws.py checks the draws' laws and their independence).
+(tests/test_driven.py checks the draws' laws and their independence).
 """
 
 import math

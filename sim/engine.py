@@ -80,7 +80,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
     best = e.t
     t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        t_wall, wall = wall_time(disc, params, i, t_cross, px, py, g, drive)
+        t_wall, wall = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, drive)
         if t_wall < best:
             best = t_wall
             e.kind = EV_WALL

@@ -74,6 +74,33 @@ def _gravity(gravity):
     return gx, gy
 
 
+def check_rest(positions, velocities, radii, box, periodic, xi_wall, params):
+    """A ValueError where gravity would hold a disc against a plain wall for ever at one instant: a disc
+    touching a wall gravity pulls it into, at zero speed across it (the wall is met again at once, the
+    law leaves it at zero, and the clock never moves), or a wall restitution of 0, which leaves every
+    disc that lands so. Thermal and vibrating walls send the disc off, and are left out."""
+    gravity, _ = kinds(params)
+    if gravity is None:
+        return
+    slack = 1e-9 * max(box)
+    for axis, (side, g, flag) in enumerate(zip(box, gravity, periodic)):
+        if g == 0.0 or flag:
+            continue
+        name = ("left" if g < 0 else "right") if axis == 0 else ("bottom" if g < 0 else "top")
+        if params["wall_kT"][WALLS[name]] > 0 or (name == "bottom" and params["floor_amplitude"] > 0):
+            continue
+        if xi_wall == 0.0:
+            raise ValueError(f"a wall restitution of 0 under gravity leaves a disc landing on the {name} wall at "
+                             f"rest against it, met again at once for ever: give it one above 0")
+        gap = positions[:, axis] - radii if g < 0 else side - radii - positions[:, axis]
+        stuck = np.flatnonzero((gap <= slack) & (velocities[:, axis] == 0.0))
+        if len(stuck):
+            shown = ", ".join(str(i) for i in stuck[:10]) + (", ..." if len(stuck) > 10 else "")
+            raise ValueError(f"disc(s) {shown} rest on the {name} wall at zero speed across it: under gravity the "
+                             f"engine would meet that wall again at once for ever; start them a little above it, "
+                             f"or moving")
+
+
 def kinds(params):
     """(g, drive), the kernels' compile-time arguments for the physics in the params record `params`."""
     g = (float(params["gx"]), float(params["gy"])) if params["gx"] != 0.0 or params["gy"] != 0.0 else None
@@ -81,9 +108,10 @@ def kinds(params):
     return g, drive
 
 
-def floor_height(params, time):
-    """Where the floor is at absolute `time` (0 for one at rest)."""
-    return float(params["floor_amplitude"]) * math.sin(float(params["floor_omega"]) * time)
+def floor_height(params, now):
+    """Where the floor is at engine time `now` (0 for one at rest), as collide.floor_height has it:
+    from its phase at the clock's base, which re-basing keeps modulo 2 pi."""
+    return float(params["floor_amplitude"]) * math.sin(float(params["floor_phase"] + params["floor_omega"] * now))
 
 
 def potential_energy(positions, masses, gravity):
@@ -91,13 +119,3 @@ def potential_energy(positions, masses, gravity):
     if gravity is None:
         return 0.0
     return float(-(masses * (positions @ np.asarray(gravity))).sum())
-
-
-def describe(params):
-    """{name: value} of the physics in `params` a reader wants: gravity, each thermal wall's kT, the
-    floor's vibration (amplitude, angular frequency)."""
-    g, _ = kinds(params)
-    thermal = {name: float(params["wall_kT"][k]) for name, k in WALLS.items() if params["wall_kT"][k] > 0}
-    vibration = ((float(params["floor_amplitude"]), float(params["floor_omega"]))
-                 if params["floor_amplitude"] > 0 else None)
-    return {"gravity": g, "wall_temperature": thermal, "floor_vibration": vibration}

@@ -69,20 +69,20 @@ def time_to_meet(x, y, vx, vy, r, disc, params, j, now, g):
 
 
 @inline_kernel
-def wall_time(disc, params, i, horizon, px, py, g, drive):
+def wall_time(disc, params, i, lowest_row, horizon, px, py, g, drive):
     """Time at which disc i next reaches a wall, and which wall (-1 for none).
 
     The study's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
     never for vx = 0, and likewise in y; a periodic axis (px, py: see
     sim.boundary) has no walls. Under gravity (g) a disc's coordinate is a
     parabola that may turn back to the wall it left (sim.field), and a
-    vibrating floor (drive: sim.driven) is met where it is then, searched up
-    to `horizon` (the time the disc leaves its cell, beyond which it is
-    predicted again).
+    vibrating floor (drive: sim.driven; it needs gravity) is met where it is
+    then by a disc of the lowest row of cells, searched up to `horizon` (the
+    time the disc leaves its cell, beyond which it is predicted again).
     """
     d = disc[i]
     if g is not None:
-        return field_wall_time(d, params, horizon, px, py, drive)
+        return field_wall_time(d, params, lowest_row, horizon, px, py, drive)
     best = np.inf
     wall = -1
     walls_x, walls_y = px is None, py is None  # constants, folded into the tests (sim.boundary)
@@ -97,22 +97,16 @@ def wall_time(disc, params, i, horizon, px, py, g, drive):
         if t < best:
             best = t
             wall = WALL_TOP
-    elif walls_y & (d.vy < 0.0) & (not shaking(params, drive)):
+    elif walls_y & (d.vy < 0.0):
         t = (d.r - d.y) / d.vy
         if t < best:
             best = t
             wall = WALL_BOTTOM
-    best = max(best, 0.0)
-    if walls_y & shaking(params, drive):
-        t = floor_time(d, params, 0.0, horizon)
-        if t < best:
-            best = t
-            wall = WALL_BOTTOM
-    return d.t + best, wall
+    return d.t + max(best, 0.0), wall
 
 
 @kernel
-def field_wall_time(d, params, horizon, px, py, drive):
+def field_wall_time(d, params, lowest_row, horizon, px, py, drive):
     """wall_time under gravity: each wall is reached at a root of a quadratic (sim.field.reach_time)."""
     best = np.inf
     wall = -1
@@ -126,10 +120,12 @@ def field_wall_time(d, params, horizon, px, py, drive):
         t = reach_time(d.y, d.vy, params[0].gy, params[0].ly - d.r, 1.0)
         if t < best:
             best, wall = t, WALL_TOP
-        if shaking(params, drive):
+        if not shaking(params, drive):
+            t = reach_time(d.y, d.vy, params[0].gy, d.r, -1.0)
+        elif lowest_row:
             t = floor_time(d, params, params[0].gy, horizon)
         else:
-            t = reach_time(d.y, d.vy, params[0].gy, d.r, -1.0)
+            t = np.inf  # cells are taller than the floor's reach: only the lowest row meets it
         if t < best:
             best, wall = t, WALL_BOTTOM
     return d.t + best, wall
@@ -143,8 +139,8 @@ def shaking(params, drive):
 
 @kernel
 def floor_time(d, params, gy, horizon):
-    """Time from the disc record d's clock until it meets the floor, at rest or vibrating
-    (sim.driven), under gravity gy along y (0: none); inf if not before `horizon` (engine time)."""
+    """Time from the disc record d's clock until it meets the vibrating floor (sim.driven), under
+    gravity gy (< 0) along y; inf if not before `horizon` (engine time)."""
     omega = params[0].floor_omega
     start = d.t + params[0].floor_phase / omega
     return vibrating_floor_time(d.y, d.vy, -gy, d.r, params[0].floor_amplitude, omega, start, horizon - d.t)
@@ -226,7 +222,7 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude
     partner = -1
     t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        best, partner = wall_time(disc, params, i, t_cross, px, py, g, drive)
+        best, partner = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, drive)
         kind = EV_WALL if partner >= 0 else EV_NONE
     dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py,
                          g)

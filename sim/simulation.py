@@ -18,8 +18,8 @@ from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import (F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, allocate, box_positions,
-                    caller_order, empty_log, fold, nbytes, positions_at, velocities_at)
+from .state import (F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, PARAMS, allocate,
+                    box_positions, caller_order, empty_log, fold, nbytes, positions_at, velocities_at)
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -364,6 +364,10 @@ class Simulation:
                 isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
+        record = np.zeros((), PARAMS)
+        for name, value in field.items():
+            record[name] = value
+        physics.check_rest(positions, velocities, radii, (lx, ly), periodic, xi_wall, record)
         st = _state(positions, velocities, radii, masses, (lx, ly), xi, xi_wall, tc, (ncx, ncy), sort_interval,
                     lookahead, periods, field)
         self._adopt(st, radii, masses, species, float(kinetic_energies(velocities, masses).sum()), periodic=periodic)
@@ -429,6 +433,10 @@ class Simulation:
         if len(velocities) != len(chosen):
             raise ValueError(f"velocities has {len(velocities)} rows for {len(chosen)} disc(s)")
         _check_finite(velocities, "velocities")
+        after = self.velocities
+        after[chosen] = velocities
+        physics.check_rest(self.positions, after, self.radii, self._box, self._periodic, self._restitution[1],
+                           self._st.params[0])
         engine_index = np.empty(self._n, np.int64)
         engine_index[self._st.ident] = np.arange(self._n)
         changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float),
@@ -448,7 +456,9 @@ class Simulation:
             (self.positions, self.velocities, self.radii, self.masses, self.species), added)]
         try:
             checked = _validated(*together[:4], self._box, *self._restitution, self._tc, together[4], self._periodic,
-                                 physics.floor_height(self._st.params[0], self.time))
+                                 physics.floor_height(self._st.params[0], self._st.clock[0]["now"]))
+            physics.check_rest(*checked[:2], checked[2], self._box, self._periodic, self._restitution[1],
+                               self._st.params[0])
         except ValueError as error:
             raise ValueError(f"the new discs (numbered from {self._n}): {error}") from None
         self._rebuild(*checked[:5])
@@ -493,7 +503,7 @@ class Simulation:
         counts, clock = self._st.counts[0].copy(), self._st.clock[0].copy()
         clock["base"], clock["now"] = time, 0.0
         carried.update(counts=counts, clock=clock)
-        field = {name: params[name] for name in ("gx", "gy", "wall_kT", "seed", "floor_amplitude", "floor_omega")}
+        field = {name: params[name] for name in PARAMS.names[PARAMS.names.index("gx"):]}
         # The floor's phase at the new clock's 0, as re-basing moves it.
         field["floor_phase"] = (params["floor_phase"] + params["floor_omega"] * self._st.clock[0]["now"]) % (
             2.0 * math.pi)
@@ -520,6 +530,8 @@ class Simulation:
         walls' (None: the walls keep theirs)."""
         xi = _check_fraction(xi, "restitution")
         xi_wall = self._restitution[1] if wall is None else _check_fraction(wall, "wall restitution")
+        physics.check_rest(self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall,
+                           self._st.params[0])
         self._st.params[0]["xi"], self._st.params[0]["xi_wall"] = xi, xi_wall
         self._restitution = (xi, xi_wall)
 
@@ -566,7 +578,7 @@ class Simulation:
     @property
     def floor(self):
         """Where the floor is now: y = A sin(w t) for a vibrating floor, else 0."""
-        return physics.floor_height(self._st.params[0], self.time)
+        return physics.floor_height(self._st.params[0], self._st.clock[0]["now"])
 
     @property
     def seed(self):

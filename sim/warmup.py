@@ -36,10 +36,11 @@ def tiny_gas(periodic=False, gravity=False, driven=False):
     """A gas that calls every kernel of its kinds (sim.boundary, sim.physics) within a few events."""
     n, radius = 256, 0.01
     velocities = np.random.default_rng(0).normal(size=(n, 2))
-    flags = _periodic(periodic)
+    periodic_x, periodic_y = _periodic(periodic)
+    # Gravity and a thermal wall across a walled axis (there is none along a periodic one).
     return Simulation(random_positions(n, radius, seed=0), velocities, radius, 1.0, sort_interval=n,
-                      periodic=periodic, gravity=(0.0, -1.0) if gravity else None,
-                      wall_temperature={"left" if not flags[0] else "bottom": 1.0} if driven else None)
+                      periodic=periodic, gravity=((-1.0, 0.0) if periodic_y else (0.0, -1.0)) if gravity else None,
+                      wall_temperature={"bottom" if periodic_x else "left": 1.0} if driven else None)
 
 
 def compile_the_event_loop(periodic=False, gravity=False, driven=False):

@@ -37,6 +37,10 @@ def test_the_theory_reduces_to_the_barometric_law_when_dilute_and_holds_its_colu
     # Hydrostatic balance: d(n Z) / dy = -n / H, Z from Henderson's equation of state.
     pressure = dense * np.array([theory.compressibility(eta) for eta in dense * math.pi / 4])
     assert np.gradient(pressure, y)[10:1000] == pytest.approx(-dense[10:1000] / 10.0, rel=1e-3)
+    # A hundred layers over a scale height of one diameter: packed near Henderson's limit at the floor.
+    y = np.linspace(0.5, 300.0, 30001)
+    packed = theory.hydrostatic_density(y, 100.0, 1.0, 1.0, 0.5, 300.0)
+    assert np.trapezoid(packed, y) == pytest.approx(100.0, rel=1e-3) and 0.85 < packed[0] * math.pi / 4 < 1.0
 
 
 def test_an_elastic_atmosphere_at_finite_density_follows_henderson_and_the_floors_temperature():
@@ -89,6 +93,12 @@ def test_the_atmosphere_command_records_its_profiles_beside_theory(tmp_path):
         assert entity in paths, entity
 
 
+def test_a_run_stopped_before_it_settled_sums_up_what_it_has():
+    scene = AtmosphereScene(width=50.0, until_time=100.0)
+    a = scene.summary(scene.start())["atmosphere"]
+    assert a == {"frames_averaged": 0, "layers": 2.0, "scale_height": 10.0}
+
+
 @pytest.mark.parametrize("args, option", [
     (["--n", "300", "--layers", "3"], "--layers"),
     (["--settle", "500", "--until-time", "100"], "--settle"),
@@ -120,8 +130,10 @@ def test_a_scene_file_sets_gravity_and_drives_its_walls(tmp_path):
     for walls, message in (("[walls]\nleft = {temperature = 1.0}", "the left wall cannot be thermal"),
                            ("[walls]\ntop = {vibration = {amplitude = 0.1, frequency = 1.0}}", "only the floor"),
                            ("[walls]\nbottom = {}", "give temperature or vibration"),
-                           ("[walls]\nbottom = {vibration = {amplitude = 0.1}}", "give frequency")):
+                           ("[walls]\nbottom = {vibration = {amplitude = 0.1}}", "give frequency"),
+                           ("[stop]\nenergy_fraction = 0.5", "gravity trades with height")):
         bad = tmp_path / "bad.toml"
-        bad.write_text(body.format(walls=walls))
+        bad.write_text(body.format(walls=walls).replace("[stop]\nuntil_time = 20.0\n", "")
+                       if walls.startswith("[stop]") else body.format(walls=walls))
         result = runner.invoke(app, ["run", str(bad), "--no-save"])
         assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output

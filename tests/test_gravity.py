@@ -214,6 +214,36 @@ def test_bad_physics_is_refused_with_a_message_naming_it(settings, message):
         sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], 0.01, 1.0, **settings)
 
 
+def test_a_disc_at_rest_against_a_wall_gravity_pulls_it_into_is_refused():
+    """Met again at once, left at rest by the law, and again, the clock never moving: refused before the
+    run, as is a wall restitution of 0, which leaves every disc that lands so. A disc a little above the
+    floor, or on a thermal floor, runs."""
+    r = 0.01
+    with pytest.raises(ValueError, match=r"disc\(s\) 0 rest on the bottom wall at zero speed"):
+        sim.Simulation([[0.5, r]], [[0.3, 0.0]], r, 1.0, gravity=(0.0, -1.0))
+    with pytest.raises(ValueError, match="a wall restitution of 0 under gravity"):
+        sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_restitution=0.0)
+    with pytest.raises(ValueError, match="rest on the left wall"):
+        sim.Simulation([[r, 0.5]], [[0.0, 0.0]], r, 1.0, gravity=(-1.0, 0.0), periodic=(False, True))
+    above = sim.Simulation([[0.5, r + 1e-6]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_restitution=0.5,
+                           tc=1e-4)
+    assert above.run(until_time=1.0) == sim.StopReason.TIME
+    leaving = sim.Simulation([[0.5, r]], [[0.0, 0.1]], r, 1.0, gravity=(0.0, -1.0))
+    with pytest.raises(ValueError, match="rest on the bottom wall"):
+        leaving.set_velocities([[0.3, 0.0]])
+    with pytest.raises(ValueError, match="wall restitution of 0"):
+        leaving.set_restitution(1.0, wall=0.0)
+    thermal = sim.Simulation([[0.5, r]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_temperature={"bottom": 1.0})
+    assert thermal.run(until_time=1.0) == sim.StopReason.TIME and thermal.wall_collisions > 0
+
+
+def test_load_kernels_takes_gravity_across_whichever_axis_has_walls():
+    from sim.warmup import tiny_gas
+
+    assert tiny_gas((False, True), gravity=True, driven=True).gravity == (-1.0, 0.0)
+    assert tiny_gas((True, False), gravity=True, driven=True).wall_temperature == {"bottom": 1.0}
+
+
 def test_energy_fraction_is_refused_under_gravity_which_trades_kinetic_energy_with_height():
     s = sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], 0.01, 1.0, gravity=(0.0, -1.0))
     with pytest.raises(ValueError, match="energy_fraction stops at a fraction of the kinetic energy"):

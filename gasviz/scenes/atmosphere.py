@@ -48,6 +48,10 @@ FLOATING = 0.8
 HEADROOM = 12.0
 # The packing the discs are placed at, in the lower part of the box.
 PLACED_PACKING = 0.3
+LAYERS = 2.0  # where neither n nor layers is given
+# The theory's profiles are averaged over each bin from this many points in it (a bin of a scale
+# height's tenth or more: the exponential's curvature over it is not negligible below H of a few).
+POINTS_PER_BIN = 16
 
 
 class AtmosphereScene(Scene):
@@ -59,12 +63,13 @@ class AtmosphereScene(Scene):
               "the two)"), SEED,
         Parameter("width", 400.0, "the box's width, periodic from side to side", unit="disc diameters", low=3.0,
                   high=1e5),
-        Parameter("layers", 2.0, "rows of discs the gas would make resting on the floor (n = layers x width)",
-                  unit="rows", high=1e4, group=PHYSICS),
+        Parameter("layers", None, f"rows of discs the gas would make resting on the floor (n = layers x width; "
+                  f"default {LAYERS:g}, where --n is not given)", unit="rows", optional=True, high=1e4, group=PHYSICS),
         Parameter("scale_height", 10.0, "the scale height kT / m g at the floor's temperature: gravity is "
                   "1 / scale_height", unit="disc diameters", low=0.01, high=1e5, group=PHYSICS),
         Parameter("height", None, f"the box's height (default: {HEADROOM:g} scale heights above 2 x the resting "
-                  "layers)", unit="disc diameters", optional=True, low=2.0, high=1e6),
+                  "layers, and at least twice the height the discs are placed in)", unit="disc diameters",
+                  optional=True, low=2.0, high=1e6),
         XI.but(help="restitution coefficient of pair collisions (the floor is thermal, the ceiling elastic)"),
         TC.but(default=1e-4, help=TC.help.replace("(0: off)", "(0: off; an inelastic gas in gravity then collapses "
                "onto the floor)")),
@@ -90,20 +95,22 @@ class AtmosphereScene(Scene):
                 "temperature": "temperature by height: averaged (bars), the floor's (dark)"}
 
     def prepare(self):
-        if self.n is not None and self.layers != 2.0:
+        if self.n is not None and self.layers is not None:
             raise ParameterError("{n} and {layers} both set the discs' number: give one of them", "n", "layers")
         if self.n is None:
-            self.n = max(1, round(self.layers * self.width))
+            self.n = max(1, round((LAYERS if self.layers is None else self.layers) * self.width))
         self.layers = self.n / self.width
         if not self.n <= checks.MOST_DISCS:
             raise ParameterError(f"{{layers}} x {{width}} makes {self.n:,} discs, more than {checks.MOST_DISCS:,}",
                                  "layers", "width")
-        if self.height is None:
-            self.height = HEADROOM * self.scale_height + 2.0 * self.layers
         self.placed_height = math.pi / 4.0 * self.layers / PLACED_PACKING + DIAMETER
+        if self.height is None:
+            self.height = max(HEADROOM * self.scale_height + 2.0 * self.layers, 2.0 * self.placed_height)
         if self.placed_height > self.height:
             raise ParameterError(f"{{height}} {self.height:g} is lower than the {self.placed_height:.3g} the discs "
                                  f"are placed in", "height", "layers")
+        if self.xi < 1.0:  # no law to draw beside the density: the gas is not in equilibrium
+            self.profiles = {**type(self).profiles, "density": "density by height: averaged (bars)"}
         if self.settle is None:
             self.settle = 0.25 * self.until_time
         if not self.settle < self.until_time:
@@ -139,9 +146,10 @@ class AtmosphereScene(Scene):
         return {"until_time": self.until_time}
 
     def initial_state(self, simulation):
-        # counts, energies: per bin of height, summed over the frames from `settle` on; frames: how many.
+        # counts, energies: per bin of height, summed over the frames from `settle` on; frames: how many;
+        # heights: the discs' mean heights summed over them.
         bins = len(self.edges) - 1
-        return {"counts": np.zeros(bins), "energies": np.zeros(bins), "frames": 0}
+        return {"counts": np.zeros(bins), "energies": np.zeros(bins), "frames": 0, "heights": 0.0}
 
     def track(self, frame, run):
         if frame.time < self.settle:
@@ -149,6 +157,7 @@ class AtmosphereScene(Scene):
         heights = frame.positions[:, 1]
         run.counts += np.histogram(heights, self.edges)[0]
         run.energies += np.histogram(heights, self.edges, weights=frame.kinetic_energies)[0]
+        run.heights += heights.mean()
         run.frames += 1
 
     # ---- theory ----
@@ -159,10 +168,17 @@ class AtmosphereScene(Scene):
     def barometric_density(self, heights):
         return theory.barometric_density(heights, self.layers, self.scale_height, self.bottom, self.top)
 
+    def binned(self, law, left):
+        """`law` (a density against height) averaged over the bins starting at `left`, as the measured
+        profile is."""
+        offsets = (np.arange(POINTS_PER_BIN) + 0.5) / POINTS_PER_BIN * self.bin
+        return law((np.asarray(left)[:, None] + offsets).ravel()).reshape(len(left), POINTS_PER_BIN).mean(axis=1)
+
     def theory_height(self):
         """The centre of mass's height in hydrostatic balance (elastic)."""
         if not hasattr(self, "_theory_height"):
-            y = np.linspace(self.bottom, self.top, 4001)
+            points = min(max(4001, int(200 * (self.top - self.bottom) / self.scale_height)), 400_001)
+            y = np.linspace(self.bottom, self.top, points)
             n = self.theory_density(y)
             self._theory_height = float(np.trapezoid(n * y, y) / np.trapezoid(n, y))
         return self._theory_height
@@ -192,7 +208,8 @@ class AtmosphereScene(Scene):
         if not hasattr(self, "_laws"):  # they hold at every frame: computed once
             self._laws = {"floor": np.full(len(left), KT_FLOOR)}
             if self.xi == 1.0:
-                self._laws.update(barometric=self.barometric_density(heights), henderson=self.theory_density(heights))
+                self._laws.update(barometric=self.binned(self.barometric_density, left),
+                                  henderson=self.binned(self.theory_density, left))
         density_laws = {k: v for k, v in self._laws.items() if k != "floor"}
         return {"density": {"left": left, "width": self.bin, "values": density, "laws": density_laws},
                 "temperature": {"left": left, "width": self.bin, "values": np.nan_to_num(temperature),
@@ -205,20 +222,22 @@ class AtmosphereScene(Scene):
         dense the floor's is beside it (the Leidenfrost state), and the temperature at the floor and at
         the densest layer."""
         heights, density, temperature, counts = self.profile(run)
+        out = {"frames_averaged": run.frames, "layers": self.layers, "scale_height": self.scale_height}
+        if run.frames == 0:  # stopped before `settle`: nothing averaged
+            return {"atmosphere": out}
         peak = int(np.argmax(density))
         compared = (heights > self.bottom + WALL_LAYERS * DIAMETER) & (density > FEW * density.max())
-        out = {"frames_averaged": run.frames, "layers": self.layers, "scale_height": self.scale_height,
-               "floor_packing": float(density[0] * math.pi / 4.0), "densest_height": float(heights[peak]),
-               "floor_over_densest": float(density[0] / density[peak]),
-               "height": float(np.sum(heights * counts) / np.sum(counts))}
+        out.update({"floor_packing": float(density[0] * math.pi / 4.0), "densest_height": float(heights[peak]),
+                    "floor_over_densest": float(density[0] / density[peak]), "height": run.heights / run.frames})
         out["leidenfrost"] = bool(out["densest_height"] - self.bottom > LIFTED * DIAMETER
                                   and out["floor_over_densest"] < FLOATING)
         warm = counts > 0
         out["temperature_at_floor"] = float(temperature[0])
         out["temperature_at_densest"] = float(temperature[peak])
-        if self.xi == 1.0:
-            hydrostatic = self.theory_density(heights)
-            barometric = self.barometric_density(heights)
+        if self.xi == 1.0 and compared.sum() >= 2:
+            left = self.edges[:-1]
+            hydrostatic = self.binned(self.theory_density, left)
+            barometric = self.binned(self.barometric_density, left)
             out["theory_height"] = self.theory_height()
             out["density_deviation"] = {
                 "henderson": float(np.max(np.abs(density[compared] / hydrostatic[compared] - 1.0))),

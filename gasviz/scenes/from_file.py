@@ -291,6 +291,10 @@ def driven_walls(scene, path):
         physics.settings(**driven, seed=0, periodic=tuple(scene["box"]["periodic"]))
     except ValueError as error:
         raise SceneFileError(f"{path}: [physics] gravity, [walls]: {error}") from None
+    if driven["gravity"] is not None and scene["stop"]["energy_fraction"] is not None:
+        raise SceneFileError(f"{path}: [stop] energy_fraction stops at a fraction of the kinetic energy, which "
+                             f"[physics] gravity trades with height: give until_time, collisions_per_disc or "
+                             f"max_events")
     return driven
 
 
