@@ -52,7 +52,7 @@ def plot_views(part, scene):
     the settings they change."""
     p, title = part.prefix, part.title
     kinds = {change["what"] for change in scene.changes}
-    top = None if kinds & {"heat", "kick", "add"} or part.resizable else 1.05 * part.initial_energy
+    top = None if kinds & {"heat", "kick", "add"} or part.resizable or scene.driven else 1.05 * part.initial_energy
     views = [rrb.TimeSeriesView(origin=f"/{p}energy", name=f"{title}kinetic energy" + (" (markers: changes)"
                                                                                         if kinds or part.live else ""),
                                 axis_y=None if top is None else rrb.ScalarAxis(range=[0.0, top]), axis_x=WHOLE_RUN)]

@@ -54,6 +54,11 @@ def run_lines(run, scene, name, tc_option):
         out += cooling_lines(run["cooling"])
     if "atmosphere" in run:
         out += atmosphere_lines(run["atmosphere"])
+    if "brazil_nut" in run:
+        b = run["brazil_nut"]
+        out.append(f"  the intruder reached the surface at t = {b['rise_time']:.4g} ({b['rise_cycles']:.3g} cycles of "
+                   f"the floor) and stayed at {b['height_after_rise']:.2f} of its height on average" if b["risen"]
+                   else f"  the intruder did not reach the surface: it ended at {b['final_height']:.2f} of its height")
     if "collapse" in run:
         c = run["collapse"]
         where = f"{escape(name)}: " if name else ""

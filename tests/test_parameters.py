@@ -76,7 +76,7 @@ def test_every_declared_parameter_is_an_option_with_its_default_and_no_other_sce
     for parameter in SCENES[name].PARAMETERS:
         assert parameter.flag in text
         assert parameter.help.split(";")[0] in text
-    other = "bed" if name != "crater" else "Maxwell"
+    other = "Maxwell" if name in ("crater", "brazil-nut") else "bed"  # a bed's scenes, and the gases
     assert other not in text
     assert "Physics" in text and "Frames and recording" in text and "Output" in text
     assert "a file of [[change]] tables" in text  # brackets in a help are text, not rich's markup

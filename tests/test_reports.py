@@ -22,6 +22,7 @@ COMMANDS = {
     "dissipation, one xi": ["dissipation", *GAS, "--xi", "0.8"],
     "dissipation, two": ["dissipation", *GAS, "--xi", "1", "--xi", "0.8"],
     "crater": ["crater", "--n", "300"],
+    "brazil nut": ["brazil-nut", "--quality", "draft"],
     "atmosphere": ["atmosphere", "--width", "100", "--until-time", "100", "--fps", "1"],
     "cooling, a mixture": ["cooling", "--n", "300", "--packing", "0.05", "--fraction", "0.5", "--mass-ratio", "4",
                            "--collisions-per-disc", "40"],

@@ -87,6 +87,7 @@ class AtmosphereScene(Scene):
     species = {0: "discs"}
     maxwell = True  # at each height the velocities are Maxwell's at T_w, elastic
     periodic = (True, False)
+    driven = True
     plots = {"height": "centre of mass height: measured, and theory's (elastic)",
              "temperature": "temperature: the gas's, and the floor's"}
     series = {"height/measured": "measured", "height/theory": "hydrostatic, Henderson",

@@ -83,6 +83,7 @@ class Scene:
     flow = False  # whether --fields also draws the flow, as arrows
     timeline = "sim_time"  # the timeline the viewer opens on: sim_time, or frame (a cooling gas's clock runs away)
     periodic = (False, False)  # the box's kind, per axis: which kernels the run loads
+    driven = False  # whether its walls put energy in (the energy plot is then not capped at the start's)
     changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
