@@ -93,14 +93,20 @@ def test_a_run_that_succeeds_replaces_it_whole_with_the_usual_permissions(tmp_pa
     assert oct(save.stat().st_mode & 0o777) == oct(0o666 & ~mask)
 
 
-def stop_midway(tmp_path, signum, delay=3.0, *extra):
-    """`gasviz equilibrium` (half a minute) stopped by `signum` after `delay` seconds."""
+def stop_midway(tmp_path, signum, delay=1.0, *extra):
+    """`gasviz equilibrium` (half a minute) stopped by `signum` `delay` seconds after its recording has
+    frames in it (its first flushes: the run is going; on a loaded machine starting Python and loading
+    the engine took over 3 s, and a signal before the run has no run to sum up)."""
     save, summary = tmp_path / "r.rrd", tmp_path / "s.json"
     save.write_bytes(EARLIER)
     run = subprocess.Popen([sys.executable, "-m", "gasviz", "equilibrium", "--n", "20000", "--radius", "0.001",
                             "--collisions-per-disc", "500",
                             "--save", str(save), "--summary", str(summary), *extra],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    waited = time.perf_counter()
+    while time.perf_counter() - waited < 30.0 and not any(
+            p.stat().st_size > 1_000_000 for p in tmp_path.glob("r.partial-*")):
+        time.sleep(0.05)
     time.sleep(delay)
     run.send_signal(signum)
     output = run.communicate(timeout=60)[0]
@@ -128,7 +134,7 @@ def test_a_signal_closes_the_recording_keeps_the_run_so_far_and_says_where(tmp_p
 
 def test_an_interrupted_run_saves_its_state_to_go_on_from(tmp_path):
     state = tmp_path / "state.npz"
-    returncode, output, save, summary = stop_midway(tmp_path, signal.SIGINT, 3.0, "--final-state", str(state))
+    returncode, output, save, summary = stop_midway(tmp_path, signal.SIGINT, 1.0, "--final-state", str(state))
     assert returncode == 130 and f"final state: {state}" in output, output
     run = run_of(json.loads(summary.read_text()))
     simulation = sim.Simulation.load(state)
