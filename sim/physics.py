@@ -79,7 +79,7 @@ def check_rest(positions, velocities, radii, box, periodic, xi_wall, params):
     touching a wall gravity pulls it into, at zero speed across it (the wall is met again at once, the
     law leaves it at zero, and the clock never moves), or a wall restitution of 0, which leaves every
     disc that lands so. Thermal and vibrating walls send the disc off, and are left out."""
-    gravity, _ = kinds(params)
+    gravity, _ = kinds(params)  # params: the params record, or sim.physics.settings' fields
     if gravity is None:
         return
     slack = 1e-9 * max(box)
@@ -108,10 +108,14 @@ def kinds(params):
     return g, drive
 
 
+def floor_phase(params, now):
+    """The vibrating floor's phase at engine time `now`, modulo 2 pi, as re-basing moves it (rebase._rebase)."""
+    return float(params["floor_phase"] + params["floor_omega"] * now) % (2.0 * math.pi)
+
+
 def floor_height(params, now):
-    """Where the floor is at engine time `now` (0 for one at rest), as collide.floor_height has it:
-    from its phase at the clock's base, which re-basing keeps modulo 2 pi."""
-    return float(params["floor_amplitude"]) * math.sin(float(params["floor_phase"] + params["floor_omega"] * now))
+    """Where the floor is at engine time `now` (0 for one at rest), as collide.floor_height has it."""
+    return float(params["floor_amplitude"]) * math.sin(floor_phase(params, now))
 
 
 def potential_energy(positions, masses, gravity):

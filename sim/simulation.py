@@ -364,10 +364,7 @@ class Simulation:
                 isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
-        record = np.zeros((), PARAMS)
-        for name, value in field.items():
-            record[name] = value
-        physics.check_rest(positions, velocities, radii, (lx, ly), periodic, xi_wall, record)
+        physics.check_rest(positions, velocities, radii, (lx, ly), periodic, xi_wall, field)
         st = _state(positions, velocities, radii, masses, (lx, ly), xi, xi_wall, tc, (ncx, ncy), sort_interval,
                     lookahead, periods, field)
         self._adopt(st, radii, masses, species, float(kinetic_energies(velocities, masses).sum()), periodic=periodic)
@@ -433,10 +430,11 @@ class Simulation:
         if len(velocities) != len(chosen):
             raise ValueError(f"velocities has {len(velocities)} rows for {len(chosen)} disc(s)")
         _check_finite(velocities, "velocities")
-        after = self.velocities
-        after[chosen] = velocities
-        physics.check_rest(self.positions, after, self.radii, self._box, self._periodic, self._restitution[1],
-                           self._st.params[0])
+        if self._gravity is not None:
+            after = self.velocities
+            after[chosen] = velocities
+            physics.check_rest(self.positions, after, self.radii, self._box, self._periodic, self._restitution[1],
+                               self._st.params[0])
         engine_index = np.empty(self._n, np.int64)
         engine_index[self._st.ident] = np.arange(self._n)
         changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float),
@@ -504,9 +502,7 @@ class Simulation:
         clock["base"], clock["now"] = time, 0.0
         carried.update(counts=counts, clock=clock)
         field = {name: params[name] for name in PARAMS.names[PARAMS.names.index("gx"):]}
-        # The floor's phase at the new clock's 0, as re-basing moves it.
-        field["floor_phase"] = (params["floor_phase"] + params["floor_omega"] * self._st.clock[0]["now"]) % (
-            2.0 * math.pi)
+        field["floor_phase"] = physics.floor_phase(params, self._st.clock[0]["now"])  # at the new clock's 0
         st = _state(positions, velocities, radii, masses, self._box, *self._restitution, self._tc, cells,
                     int(params["sort_interval"]), lookahead, self._periods, field, carried)
         self._adopt(st, radii, masses, species, self.initial_kinetic_energy, self.stop_reason, self._periodic)
@@ -530,8 +526,9 @@ class Simulation:
         walls' (None: the walls keep theirs)."""
         xi = _check_fraction(xi, "restitution")
         xi_wall = self._restitution[1] if wall is None else _check_fraction(wall, "wall restitution")
-        physics.check_rest(self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall,
-                           self._st.params[0])
+        if self._gravity is not None:
+            physics.check_rest(self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall,
+                               self._st.params[0])
         self._st.params[0]["xi"], self._st.params[0]["xi_wall"] = xi, xi_wall
         self._restitution = (xi, xi_wall)
 

@@ -87,6 +87,7 @@ class AtmosphereScene(Scene):
     species = {0: "discs"}
     maxwell = True  # at each height the velocities are Maxwell's at T_w, elastic
     periodic = (True, False)
+    in_gravity = True
     driven = True
     plots = {"height": "centre of mass height: measured, and theory's (elastic)",
              "temperature": "temperature: the gas's, and the floor's"}
@@ -96,14 +97,8 @@ class AtmosphereScene(Scene):
                 "temperature": "temperature by height: averaged (bars), the floor's (dark)"}
 
     def prepare(self):
-        if self.n is not None and self.layers is not None:
-            raise ParameterError("{n} and {layers} both set the discs' number: give one of them", "n", "layers")
-        if self.n is None:
-            self.n = max(1, round((LAYERS if self.layers is None else self.layers) * self.width))
+        self.n = checks.discs_in_rows(self.n, self.layers, LAYERS, self.width)
         self.layers = self.n / self.width
-        if not self.n <= checks.MOST_DISCS:
-            raise ParameterError(f"{{layers}} x {{width}} makes {self.n:,} discs, more than {checks.MOST_DISCS:,}",
-                                 "layers", "width")
         self.placed_height = math.pi / 4.0 * self.layers / PLACED_PACKING + DIAMETER
         if self.height is None:
             self.height = max(HEADROOM * self.scale_height + 2.0 * self.layers, 2.0 * self.placed_height)
@@ -125,9 +120,6 @@ class AtmosphereScene(Scene):
 
     def parameters(self):
         return {**super().parameters(), "gravity": self.gravity}
-
-    def kernels(self):
-        return {**super().kernels(), "gravity": True, "driven": True}
 
     def expected_duration(self):
         return self.until_time

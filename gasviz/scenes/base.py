@@ -83,7 +83,8 @@ class Scene:
     flow = False  # whether --fields also draws the flow, as arrows
     timeline = "sim_time"  # the timeline the viewer opens on: sim_time, or frame (a cooling gas's clock runs away)
     periodic = (False, False)  # the box's kind, per axis: which kernels the run loads
-    driven = False  # whether its walls put energy in (the energy plot is then not capped at the start's)
+    in_gravity = False  # whether its discs fall: which kernels the run loads
+    driven = False  # whether its walls put energy in (which kernels; the energy plot is then not capped)
     changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
@@ -151,7 +152,7 @@ class Scene:
     def kernels(self):
         """What the engine's kernels are compiled for in this scene's runs (sim.load_kernels' arguments):
         the box's kind, and whether it has gravity and walls that drive."""
-        return {"periodic": self.periodic, "gravity": False, "driven": False}
+        return {"periodic": self.periodic, "gravity": self.in_gravity, "driven": self.driven}
 
     def parts(self):
         """(entity prefix, scene) for each simulation the scene runs: itself, by default."""

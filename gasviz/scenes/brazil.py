@@ -61,24 +61,19 @@ class BrazilNutScene(Scene):
     PRESETS = {"draft": {"until_time": 100.0}, "standard": {}, "precise": {"until_time": 1000.0}}
     species = {SMALL: "small", INTRUDER: "intruder"}
     maxwell = False  # a shaken bed is no gas in equilibrium
+    in_gravity = True
     driven = True
     plots = {"height": "heights: the intruder's, the bed's surface, the floor"}
     series = {"height/intruder": "intruder (centre)", "height/surface": "bed surface", "height/floor": "floor"}
     no_removal = "its intruder is followed by its number"
 
     def prepare(self):
-        if self.n is not None and self.layers is not None:
-            raise ParameterError("{n} and {layers} both set the small discs' number: give one of them", "n", "layers")
         self.intruder_radius = self.size_ratio * RADIUS
         if 2.0 * self.intruder_radius >= self.width:
             raise ParameterError(f"the intruder ({{size_ratio}} {self.size_ratio:g}) is as wide as the box "
                                  f"({{width}} {self.width:g})", "size_ratio", "width")
-        if self.n is None:
-            self.n = max(1, round((LAYERS if self.layers is None else self.layers) * self.width))
+        self.n = checks.discs_in_rows(self.n, self.layers, LAYERS, self.width, "small discs")
         self.layers = self.n / self.width
-        if not self.n <= checks.MOST_DISCS:
-            raise ParameterError(f"{{layers}} x {{width}} makes {self.n:,} discs, more than {checks.MOST_DISCS:,}",
-                                 "layers", "width")
         if self.mass_ratio is None:
             self.mass_ratio = self.size_ratio ** 2
         self.omega = math.sqrt(self.gamma / self.amplitude)  # Gamma = A w^2 / g, g = 1
@@ -89,9 +84,6 @@ class BrazilNutScene(Scene):
 
     def parameters(self):
         return {**super().parameters(), "omega": self.omega}
-
-    def kernels(self):
-        return {**super().kernels(), "gravity": True, "driven": True}
 
     def expected_duration(self):
         return self.until_time

@@ -84,3 +84,16 @@ def placement(n, radius, area, names):
         fields, _ = listed(names)
         raise ParameterError(f"{fields}: {n} discs of radius {radius:g} would fill {packing:.3g} of the box; random "
                              f"placement jams near 0.547, so at most {RANDOM_PACKING}", *names)
+
+
+def discs_in_rows(n, layers, default, width, what="discs"):
+    """The number of `what`: `n`, or `layers` (by default `default`) rows of them across `width`
+    diameters, where a scene takes either (giving both is an error, as are more than MOST_DISCS)."""
+    if n is not None and layers is not None:
+        raise ParameterError(f"{{n}} and {{layers}} both set the {what}' number: give one of them", "n", "layers")
+    if n is None:
+        n = max(1, round((default if layers is None else layers) * width))
+    if not n <= MOST_DISCS:
+        raise ParameterError(f"{{layers}} x {{width}} makes {n:,} discs, more than {MOST_DISCS:,}", "layers", "width")
+    return n
+
