@@ -28,6 +28,7 @@ from . import options, report
 from .options import given, keyword
 from .scenes import SCENES
 from .scenes.base import PICTURE_NAMES, QUALITIES, progress_of
+from .scenes.brazil import SCANNED as RISE_SCANNED
 from .scenes.crater import FLOOR_RADII, SCANNED
 from .scenes.parameters import RUN, Renamed, declared, numbers_in, spelling
 
@@ -418,11 +419,11 @@ def values_list(text):
         raise typer.BadParameter(str(error)) from None
 
 
-def scan_options():
-    """The crater's parameters a scan can hold fixed: all but the seed (the scan's own) and the picture."""
-    crater = SCENES["crater"]
-    held = [p.but(help=p.help + "; a scan in xi: 0.3 where not given") if p.name == "until_time" else p
-            for p in crater.PARAMETERS if p.name != "seed" and p.name not in PICTURE_NAMES]
+def scan_options(scene, **helps):
+    """A scene's parameters a scan can hold fixed: all but the seed (the scan's own) and the picture; `helps`
+    adds to some their help's words for a scan."""
+    held = [p.but(help=p.help + helps[p.name]) if p.name in helps else p
+            for p in scene.PARAMETERS if p.name != "seed" and p.name not in PICTURE_NAMES]
     return options.options_of(held)
 
 
@@ -478,17 +479,62 @@ def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **cra
 
 
 SCAN = "Scan"
-scan.command("crater", cls=options.Command)(options.command(scan_crater_command, [
-    keyword("vary", str, ..., "the crater parameter to scan, by its option's name: "
-            f"{', '.join(SCANNED)}", SCAN, metavar="|".join(SCANNED)),
-    keyword("values", str, ..., "comma-separated values, e.g. 5,10,20", SCAN, callback=values_list),
-    keyword("seeds", int, 3, "runs per value, seeds 0 to K-1 (the same beds for every value)", SCAN,
-            callback=at_least(1)),
-    keyword("out", Path, Path("scan"), "directory for crater-<vary>.csv, .json, .png and .pdf", OUTPUT),
-    *scan_options(),
-    keyword("scheduler", Optional[str], None, SCHEDULER_HELP, RUN),
-    keyword("workers", Optional[int], None, WORKERS_HELP, RUN, callback=at_least(1)),
-], scan_crater_command.__doc__))
+
+
+def scan_keywords(scene, scanned, example, **helps):
+    """A scan command's options: what it varies (one of `scanned`, by option name) and over which values and
+    seeds, where it writes, the scene's parameters it holds fixed (see scan_options) and where it runs."""
+    return [
+        keyword("vary", str, ..., f"the {scene.name} parameter to scan, by its option's name: {', '.join(scanned)}",
+                SCAN, metavar="|".join(scanned)),
+        keyword("values", str, ..., f"comma-separated values, e.g. {example}", SCAN, callback=values_list),
+        keyword("seeds", int, 3, "runs per value, seeds 0 to K-1 (the same beds for every value)", SCAN,
+                callback=at_least(1)),
+        keyword("out", Path, Path("scan"), f"directory for {scene.name}-<vary>.csv, .json, .png and .pdf", OUTPUT),
+        *scan_options(scene, **helps),
+        keyword("scheduler", Optional[str], None, SCHEDULER_HELP, RUN),
+        keyword("workers", Optional[int], None, WORKERS_HELP, RUN, callback=at_least(1)),
+    ]
+
+
+scan.command("crater", cls=options.Command)(options.command(scan_crater_command, scan_keywords(
+    SCENES["crater"], SCANNED, "5,10,20", until_time="; a scan in xi: 0.3 where not given"),
+    scan_crater_command.__doc__))
+
+
+def scan_rise_command(ctx, vary, values, seeds, out, scheduler, workers, **bed):
+    """The Brazil nut's rise time against one parameter of the shaken bed, mean and spread over seeds."""
+    from .scenes.checks import ParameterError
+    from .study.rise import check_rise_scan, scan_rise, write_rise_scan
+
+    scene = SCENES["brazil-nut"]
+    bed = given(ctx, bed)
+    try:
+        with notes(scene):
+            vary = check_rise_scan(vary, values, seeds, bed)[0]  # before the output directory is made
+    except ParameterError as error:
+        fail_on(error, scene)
+
+    def job(progress):
+        rows, fixed = scan_rise(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress, **bed)
+        return write_rise_scan(rows, fixed, out, vary)
+
+    result = run_ensemble(f"Brazil-nut scan in --{vary}", out, job)
+    unit = f" {result['unit']}" if result["unit"] else ""
+    for entry in result["statistics"]:
+        at = f"--{vary} {entry['value']:g}{unit}: rose in {entry['risen']} of {entry['runs']} runs"
+        rise = entry["rise_cycles"]
+        if not entry["risen"]:
+            console.print(at)
+            continue
+        spread = f" ± {rise['std']:.1f}" if entry["risen"] > 1 else ""
+        console.print(f"{at}, after {rise['mean']:.1f}{spread} floor cycles (t = "
+                      f"{entry['rise_time']['mean']:.3g})")
+    console.print(f"written: {out}/brazil-nut-{vary}.csv, .json, .png, .pdf")
+
+
+scan.command("brazil-nut", cls=options.Command)(options.command(scan_rise_command, scan_keywords(
+    SCENES["brazil-nut"], RISE_SCANNED, "2,3,4"), scan_rise_command.__doc__))
 
 
 @app.command(cls=options.Command)

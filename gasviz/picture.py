@@ -37,6 +37,7 @@ TOTAL_COLOUR = (170, 170, 170)  # the sum over species: a neutral grey
 BOX_BACKGROUND = (24, 24, 32)  # dark: viridis and the species' colours stand out on it
 WALL_COLOUR = (200, 200, 200)
 SEAM_COLOUR = (80, 80, 100)  # a periodic side: the box goes on across it
+FLOOR_COLOUR = (240, 190, 60)  # a vibrating floor: warm, apart from the still walls
 COLLISION_COLOUR = (255, 255, 255, 200)
 TRACK_COLOUR = (255, 255, 255)
 LAW_COLOUR = (50, 50, 50)

@@ -4,10 +4,12 @@ Entity paths (a scene made of several simulations logs each under its own
 prefix, e.g. `xi_0.8/box/discs`):
 - box                    the box's frame, drawn with y up (rerun's 2D views put y down)
 - box/walls              the box outline (static): walls light, periodic seams dim
+- box/floor              a vibrating floor where it is, at each snapshot
 - box/discs              disc positions at each snapshot, and their colours unless
                          coloured by species; radii and species (class ids) static
 - box/legend/...         what the disc colours mean, under the box (static)
-- box/collisions         contact points of the pair collisions since the previous frame
+- box/collisions         contact points of the pair collisions since the previous frame (at
+                         most COLLISION_POINTS, evenly spread over them)
 - box/<disc>/path, box/<disc>/velocity   a tracked disc's path so far and its
                          velocity (the crater's projectile)
 - box/fields/<field>     coarse-grained fields as images (density, energy or
@@ -58,6 +60,7 @@ from .scenes.parameters import declared
 FOLLOWED = "disc_"  # a disc followed from a frame on (the notebook's kicked one) is drawn as disc_<number>
 BACKGROUND_ORDER = -100.0  # a clickable box's background: below the fields' images (rerun's default -10)
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
+COLLISION_POINTS = 50_000  # the most collision points a frame draws (the study's scenes make under 15 000)
 MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 # Streams whose file writer died, kept from the garbage collector until the process ends.
 ABANDONED = []
@@ -141,6 +144,7 @@ class Part:
         self.first = self.previous = self.last = None
         self.title = scene.title
         self.box = simulation.box
+        self.floor = simulation.floor_vibration  # (A, w) of a vibrating floor, drawn where it is; else None
         self.labels = simulation.species
         self.radii = simulation.radii
         self.n = simulation.n
@@ -375,6 +379,9 @@ class Recorder:
             rec.log(f"{p}box/background", rr.Transform3D(scale=[lx / 2.0, ly / 2.0, 1.0]), static=True)
             rec.log(f"{p}box/background", rr.Image(np.full((2, 2, 3), picture.BOX_BACKGROUND, np.uint8),
                                                    draw_order=BACKGROUND_ORDER), static=True)
+        if part.floor is not None:
+            rec.log(f"{p}box/floor", rr.LineStrips2D.from_fields(colors=[picture.FLOOR_COLOUR],
+                                                               radii=rr.components.Radius.ui_points(2.0)), static=True)
         if part.collisions:
             rec.log(f"{p}box/collisions", rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6),
                                                                   colors=[picture.COLLISION_COLOUR]), static=True)
@@ -564,7 +571,13 @@ class Recorder:
         points = None
         if part.collisions:
             points = frame.events.point[frame.events.kind == sim.Events.PAIR]
-            rows.add(f"{p}box/collisions", frame, rr.Points2D.from_fields(positions=points).as_component_batches())
+            drawn = points[:: -(-len(points) // COLLISION_POINTS) or 1]  # a bed at rest makes millions a frame
+            rows.add(f"{p}box/collisions", frame, rr.Points2D.from_fields(positions=drawn).as_component_batches())
+        if part.floor is not None:
+            amplitude, omega = part.floor
+            y = amplitude * math.sin(omega * frame.time)
+            rows.add(f"{p}box/floor", frame, rr.LineStrips2D.from_fields(strips=[[[0.0, y], [part.box[0], y]]])
+                     .as_component_batches())
         for name, i in part.tracked.items():
             rows.add(f"{p}box/{name}/path", frame,
                      rr.LineStrips2D.from_fields(strips=[np.array(part.paths[name])]).as_component_batches())

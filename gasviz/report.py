@@ -141,6 +141,9 @@ def crater_lines(run):
     out = [f"crater: {c['size']:,} bed discs displaced by more than {p['threshold']:g} bed {radii}, depth "
            f"{c['depth']:.3g}, excavated area {c['area']:.3g}; {run['tc_elastic']:,} collisions made elastic by "
            f"the TC model"]
+    if c.get("impact"):
+        out.append(f"impact on the settled bed at speed {c['impact']['speed']:.3g}: Froude number v^2 / (g D) "
+                   f"{c['impact']['froude']:.3g}")
     if c["reached_floor"]:
         out.append(f"{WARNING}the projectile came within {max(c['floor_clearance'], 0.0):.2g} of its radii of the "
                    f"box's floor: the floor, not only the bed, stopped it. A deeper bed keeps the crater the bed's: "

@@ -234,6 +234,22 @@ def test_every_scene_records_its_collisions(recordings, scene):
         assert f"/{prefix}box/fields/collisions" in rec.entities
 
 
+def test_a_frame_draws_at_most_so_many_collisions_spread_over_all_of_them(tmp_path, monkeypatch):
+    import sim
+    from gasviz import record as recording
+    from gasviz.scenes import CraterScene, run_scene
+
+    monkeypatch.setattr(recording, "COLLISION_POINTS", 40)
+    made = []
+    run_scene(CraterScene(n=300), recording.Recorder(tmp_path / "c.rrd"), observer=lambda frame, run, prefix:
+              made.append(frame.events.point[frame.events.kind == sim.Events.PAIR]))
+    drawn = [np.asarray(p) for _, p in Recording(tmp_path / "c.rrd").rows("/box/collisions", "Points2D:positions")]
+    assert len(drawn) == len(made) and max(len(m) for m in made) > 400
+    for points, all_of_them in zip(drawn, made):
+        step = max(1, -(-len(all_of_them) // 40))  # every step-th: at most 40, from first to last
+        assert len(points) <= 40 and np.allclose(points.reshape(-1, 2), all_of_them[::step], atol=1e-6)
+
+
 @pytest.mark.parametrize("scene", ["equilibrium", "dissipation"])
 def test_gas_scenes_record_fields_as_images_over_the_box(recordings, scene):
     path, summary = recordings[scene]

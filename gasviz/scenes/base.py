@@ -42,8 +42,9 @@ COLOR = Parameter("color", "species", "what the discs' colours show: their speci
                   "has moved (0 to 10 radii)", kind="choice", choices=COLORINGS, group=RECORDING)
 FIELDS = Parameter("fields", False, "record coarse-grained fields as images: density, kinetic energy per disc and "
                    "collision rate, each over the box's mean", kind="flag", group=RECORDING)
-COLLISIONS = Parameter("collisions", True, "record the pair collisions of each frame as points (and a "
-                       "collision-rate field)", kind="flag", group=RECORDING)
+COLLISIONS = Parameter("collisions", True, "record the pair collisions of each frame as points (at most 50 000, "
+                       "evenly spread over them) and a collision-rate field",
+                       kind="flag", group=RECORDING)
 PICTURE = (BOX_EVERY, COLOR, FIELDS, COLLISIONS)
 
 

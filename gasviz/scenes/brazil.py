@@ -20,10 +20,10 @@ import math
 import numpy as np
 
 from . import checks
-from .base import N, SEED, Scene, picture
+from .base import FPS, N, SEED, Scene, picture
 from .checks import ParameterError
 from .gas import TC, XI
-from .parameters import Parameter
+from .parameters import Parameter, scannable
 
 SMALL, INTRUDER = 0, 1
 RADIUS = 0.5  # a small disc's
@@ -55,8 +55,7 @@ class BrazilNutScene(Scene):
         TC.but(default=1e-4, help=TC.help.replace("(0: off)", "(0: off; a bed in gravity then collapses onto "
                "the floor)")),
         Parameter("until_time", 300.0, "simulated time of the run", unit="(small diameter / g)^1/2", low=0.0),
-        Parameter("fps", 2.0, "frames per unit of simulated time (recorded, and where the heights are sampled)",
-                  unit="1 / time"),
+        FPS.but(default=2.0, help="frames per unit of simulated time (recorded, and where the heights are sampled)"),
         *picture(color="species"))
     PRESETS = {"draft": {"until_time": 100.0}, "standard": {}, "precise": {"until_time": 1000.0}}
     species = {SMALL: "small", INTRUDER: "intruder"}
@@ -144,3 +143,6 @@ class BrazilNutScene(Scene):
         return {"brazil_nut": {"risen": run.risen is not None, "rise_time": run.risen, "rise_cycles": cycles,
                                "final_height": intruder / surface, "height_after_rise": float(np.mean(after))
                                if after else None, "surface": surface, "omega": self.omega}}
+
+
+SCANNED = scannable(BrazilNutScene.PARAMETERS)  # what a Brazil-nut scan may vary

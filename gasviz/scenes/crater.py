@@ -18,6 +18,22 @@ collisions with 60 % of the energy left). Measured on the default bed: t_c from
 1e-7 to 1e-4 all finish, after 29 000 - 51 000 pair collisions, with 721 - 867
 discs displaced; 1e-6 changes the crater by under 2 % against 1e-7 and turns
 3 % of the collisions elastic; 1e-3 doubles the crater (1 580 discs): too long.
+
+With `gravity` g > 0 the bed has weight: its discs are first dropped from
+where they were placed and settle for SETTLE_FALLS times the time a disc takes
+to fall the bed's depth (kept on disk: see gasviz.scenes.beds), on a floor held
+at `bed_temperature` (in units of a bed disc's weight times its diameter, m g d),
+under a TC time of its own (SETTLE_TC).
+A bed at rest on a plain floor cools for ever through its surface, and a packed
+bed of hard discs collides the faster the colder it is: the warm floor keeps
+the settling's cost per unit time bounded (docs/study.md, "Beds at rest"). The
+run itself has the scene's t_c, under which the bed's inside is inelastic
+again and slowly cools: its cost per unit time doubled over the 0.32 of the
+default run at g = 10, which is why the run is kept that short. The projectile
+then starts one of its radii above the settled bed's top, and the run stops at
+`until_time` (the energy stop does not hold where energy goes into height). The
+Froude number of the impact, Fr = v^2 / (g D) with v the speed at impact and D
+the projectile's diameter, is in the summary.
 """
 
 import math
@@ -25,15 +41,22 @@ import math
 import numpy as np
 
 from ..analysis import crater_depth, displaced, excavated_area
-from . import checks
+from . import beds, checks
 from .base import FPS, N, SEED, Scene, picture
 from .checks import ParameterError
 from .gas import TC, XI
-from .parameters import PHYSICS, Parameter
+from .parameters import Parameter, scannable
 
 BED, PROJECTILE = 0, 1
 ABOVE_BED = 0.5  # the box's height above the bed; the projectile starts half way up it
 FLOOR_RADII = 3.0  # a gap under the projectile's lowest point of fewer of its radii: it reached the floor
+ENERGY_FRACTION = 0.1  # the study's stop: a tenth of the kinetic energy left
+SETTLE_FALLS = 6.0  # a bed in gravity settles for this many times sqrt(2 depth / g) (its surface stops by 2)
+# ... with t_c this many times sqrt(d / g), d a disc's diameter: long beside the time between a resting disc's
+# collisions, so that inside the bed they are elastic and the warm floor holds it at its temperature (at the
+# run's t_c of 1e-6 the bed's inside loses what the floor gives within a few rows: at g = 1 it cooled to
+# 4e-5 m g d, colliding faster and faster, 1e8 pair collisions per unit time and rising).
+SETTLE_TC = 0.02
 
 
 def impact_time(speed, until_time):
@@ -61,10 +84,18 @@ class CraterScene(Scene):
                   low_included=True),
         Parameter("speed", 5.0, "projectile speed, straight down", unit="length / time", low=checks.SPEEDS[0],
                   high=checks.SPEEDS[1], low_included=True),
+        Parameter("gravity", 0.0, "gravity's strength, straight down (0: the study's bed, without weight). Above 0 "
+                  "the bed is first poured and settled under it, paid once per bed (kept in $GASVIZ_CACHE, else "
+                  "~/.cache/gasviz), and the projectile starts one of its radii above the settled bed; a bed at "
+                  "rest collides often: a run costs minutes", unit="length / time^2", low=0.0, low_included=True,
+                  high=1e6),
+        Parameter("bed_temperature", 1e-3, "with --gravity, the floor's temperature, which keeps the bed at rest from "
+                  "cooling for ever (and colliding ever faster)", unit="bed disc weight x diameter", low=0.0,
+                  high=1.0),
         XI.but(default=0.5),
         TC.but(default=1e-6, help=TC.help.replace("(0: off)", "(0: off, and the bed collapses)")),
-        Parameter("energy_fraction", 0.1, "stop when this fraction of the initial kinetic energy is left", high=1.0,
-                  high_included=False, aliases=("energy_left",)),
+        Parameter("energy_fraction", ENERGY_FRACTION, "stop when this fraction of the initial kinetic energy is "
+                  "left (not in gravity)", high=1.0, high_included=False, aliases=("energy_left",)),
         Parameter("until_time", None, "stop at this simulated time instead of at --energy-fraction (needed with "
                   "--xi 1)", unit="time", optional=True, aliases=("until",)),
         Parameter("threshold", 1.0, "a bed disc counts as displaced beyond this many radii", unit="bed disc radii",
@@ -86,11 +117,16 @@ class CraterScene(Scene):
     no_removal = "its crater is measured disc by disc against where the bed's discs started"
 
     def prepare(self):
-        if self.xi == 1 and self.until_time is None:
+        self.in_gravity = self.driven = self.gravity > 0  # its floor is held at the bed's temperature
+        if self.in_gravity and self.energy_fraction != ENERGY_FRACTION:
+            raise ParameterError("{energy_fraction} does not hold with {gravity}: the bed's energy goes into height "
+                                 "and back; the run stops at {until_time}", "energy_fraction", "gravity",
+                                 "until_time")
+        if self.xi == 1 and self.until_time is None and not self.in_gravity:
             raise ParameterError("with {xi} = 1 the bed never loses energy, so the {energy_fraction} stop never "
                                  "comes: give {until_time}", "xi", "energy_fraction", "until_time")
         checks.energy(0.5 * self.mass_ratio * self.speed**2, ("speed", "mass_ratio"))
-        checks.frames(self.fps * impact_time(self.speed, self.until_time),
+        checks.frames(self.fps * self.expected_duration(),
                       ("fps",) + (("until_time",) if self.until_time else ()))
         self.radius = math.sqrt(self.packing * self.width * self.bed_depth / (self.n * math.pi))
         if 2.0 * self.radius > min(self.width, self.bed_depth):
@@ -105,8 +141,13 @@ class CraterScene(Scene):
 
     def parameters(self):
         return {**super().parameters(),
-                "energy_fraction": self.energy_fraction if self.until_time is None else None,  # unused with a stop time
+                "energy_fraction": None if self.stopped_in_time else self.energy_fraction,  # unused with a stop time
                 "bed_radius": self.radius}
+
+    @property
+    def stopped_in_time(self):
+        """Whether the run stops at a time: one given, or, in gravity, the default one."""
+        return self.until_time is not None or self.in_gravity
 
     def build(self):
         import sim
@@ -114,14 +155,37 @@ class CraterScene(Scene):
         r = self.radius
         rp = self.radius_ratio * r
         bed = sim.random_positions(self.n, r, region=(0.0, 0.0, self.width, self.bed_depth), seed=self.seed)
-        positions = np.vstack([bed, [[0.5 * self.width, self.bed_depth + 0.5 * ABOVE_BED]]])
         velocities = np.zeros((self.n + 1, 2))
+        if self.in_gravity:
+            settle_time = SETTLE_FALLS * math.sqrt(2.0 * self.bed_depth / self.gravity)
+            bed, velocities[: self.n] = beds.settled(bed, r, settle_time, restitution=self.xi,
+                                                     tc=SETTLE_TC * math.sqrt(2.0 * r / self.gravity), **self.physics)
+            start = bed[:, 1].max() + r + 2.0 * rp  # one projectile radius above the settled bed
+        else:
+            start = self.bed_depth + 0.5 * ABOVE_BED
+        positions = np.vstack([bed, [[0.5 * self.width, start]]])
         velocities[-1] = (0.0, -self.speed)
         radii = np.r_[np.full(self.n, r), rp]
         masses = np.r_[np.ones(self.n), self.mass_ratio]
         species = np.r_[np.full(self.n, BED), PROJECTILE]
-        return sim.Simulation(positions, velocities, radii, masses, box=self.box, restitution=self.xi, tc=self.tc,
-                              species=species)
+        return sim.Simulation(positions, velocities, radii, masses, restitution=self.xi, tc=self.tc,
+                              species=species, **self.physics)
+
+    @property
+    def physics(self):
+        """The box, and in gravity the gravity, the floor's temperature and the seed its draws are keyed on."""
+        if not self.in_gravity:
+            return {"box": self.box}
+        return {"box": self.box, "gravity": (0.0, -self.gravity), "seed": self.seed,
+                "wall_temperature": {"bottom": self.bed_temperature * self.gravity * 2.0 * self.radius}}
+
+    def impact(self):
+        """In gravity, the projectile's speed when it reaches the settled bed (one of its radii below where it
+        starts) and the impact's Froude number v^2 / (g D); None without gravity."""
+        if not self.in_gravity:
+            return None
+        speed = math.sqrt(self.speed**2 + 2.0 * self.gravity * self.radius_ratio * self.radius)
+        return {"speed": speed, "froude": speed**2 / (self.gravity * 2.0 * self.radius_ratio * self.radius)}
 
     @property
     def box(self):
@@ -133,7 +197,8 @@ class CraterScene(Scene):
 
     @property
     def stop(self):
-        return {"energy_fraction": self.energy_fraction} if self.until_time is None else {"until_time": self.until_time}
+        return {"until_time": self.expected_duration()} if self.stopped_in_time else \
+            {"energy_fraction": self.energy_fraction}
 
     def expected_duration(self):
         return impact_time(self.speed, self.until_time)
@@ -172,11 +237,15 @@ class CraterScene(Scene):
         return {"crater": {
             "size": self.displaced(run, positions),
             "depth": crater_depth(run.bed, self.radius, run.lowest - self.radius_ratio * self.radius),
-            "area": excavated_area(run.bed, positions[: self.n], self.radius, self.width, self.bed_depth),
+            "area": excavated_area(run.bed, positions[: self.n], self.radius, self.width, self.surface(run)),
             "floor_clearance": clearance,
             "reached_floor": bool(clearance < FLOOR_RADII),
+            "impact": self.impact(),
         }}
 
+    def surface(self, run):
+        """The bed's surface at the start: where it was placed, or, settled in gravity, its highest disc's top."""
+        return run.bed[:, 1].max() + self.radius if self.in_gravity else self.bed_depth
 
-# The parameters a crater scan can vary, by their option names (mass-ratio): the physics' numbers.
-SCANNED = {p.flag[2:]: p for p in CraterScene.PARAMETERS if p.group == PHYSICS and p.kind in ("number", "count")}
+
+SCANNED = scannable(CraterScene.PARAMETERS)  # what a crater scan may vary

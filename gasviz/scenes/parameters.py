@@ -118,6 +118,11 @@ def numbers_in(text):
     return values
 
 
+def scannable(parameters):
+    """The parameters a scan may vary, by their option names (mass-ratio): the physics' numbers and counts."""
+    return {p.flag[2:]: p for p in parameters if p.group == PHYSICS and p.kind in ("number", "count")}
+
+
 def spelling(parameters):
     """name -> its command-line option (an old name: its own; a name no parameter has: --name-with-dashes)."""
     flags = {p.name: p.flag for p in parameters}

@@ -11,7 +11,7 @@ import numpy as np
 import sim
 
 from ..analysis import displacements, kde_deviation, maxwell_ks
-from ..scenes import CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
+from ..scenes import BrazilNutScene, CraterScene, DissipationScene, EquilibriumScene, MixtureScene, run_scene
 
 GASES = {"equilibrium": EquilibriumScene, "mixture": MixtureScene}
 
@@ -147,3 +147,14 @@ def crater_recorded(seed, fps, box_every=None, **parameters):
             "recording_time": recording["added_time"] + recording["opening_time"] + recording["closing_time"],
             "depth": crater["depth"], "size": crater["size"],
             "energy_curve": np.array(frames.energy_curve)}
+
+
+def brazil_nut(seed, **parameters):
+    """The Brazil-nut scene to its end: when the intruder rose (see BrazilNutScene.summary) and run figures."""
+    scene = BrazilNutScene(seed=seed, **parameters)
+    summary = run_scene(scene)
+    (run,) = summary["runs"]
+    return {"seed": seed, "parameters": scene.parameters(), "risen": run["brazil_nut"]["risen"],
+            "rise_time": run["brazil_nut"]["rise_time"], "rise_cycles": run["brazil_nut"]["rise_cycles"],
+            "final_height": run["brazil_nut"]["final_height"], "pair_collisions": run["pair_collisions"],
+            "simulated_time": run["simulated_time"], "wall_time": summary["wall_time"]}

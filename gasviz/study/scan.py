@@ -24,26 +24,27 @@ OLD_NAMES = {"mass": "mass-ratio", "radius": "radius-ratio"}  # the scan's own n
 XI_SCAN_UNTIL = 0.3  # the default bed (xi = 0.5) is at 10 % of its energy at t = 0.31
 MEASURES = ("size", "depth", "area")
 # A run's row; its first column is named by the parameter scanned (mass_ratio, speed, ...).
-COLUMNS = ("seed", "finished", *MEASURES, "reached_floor", "floor_clearance", "pair_collisions", "tc_elastic",
-           "events", "simulated_time", "energy_fraction", "stop_reason", "wall_time")
+COLUMNS = ("seed", "finished", *MEASURES, "reached_floor", "floor_clearance", "froude", "pair_collisions",
+           "tc_elastic", "events", "simulated_time", "energy_fraction", "stop_reason", "wall_time")
 FINISHED = ("energy_fraction", "time")  # the crater's own stop rules; a stalled run measured nothing
 
 
-def scanned(vary):
-    """The option name of the parameter `vary` names (an option name, a Python name or an old name)."""
+def scanned(vary, options=SCANNED, old_names=OLD_NAMES):
+    """The option name of the parameter `vary` names among `options` (an option name, a Python name or one
+    of `old_names`)."""
     name = str(vary).replace("_", "-")
-    name = OLD_NAMES.get(name, name)
-    if name not in SCANNED:
-        raise ParameterError(f"{{vary}} must be one of {', '.join(SCANNED)}, got {vary!r}", "vary")
+    name = old_names.get(name, name)
+    if name not in options:
+        raise ParameterError(f"{{vary}} must be one of {', '.join(options)}, got {vary!r}", "vary")
     return name
 
 
-def check_scan(vary, values, seeds, crater):
-    """The scan's parameters checked, every value's scene among them, before
-    anything runs: a bad value fails at once and says which. Returns the
-    CraterScene parameter scanned, the values and the fixed parameters (with a
-    scan in xi's stop time)."""
-    name = SCANNED[scanned(vary)].name
+def checked(scene, options, vary, values, seeds, fixed, unless_given=None):
+    """A scan of `scene` in the parameter `vary` (an option name of `options`) checked, every value's scene
+    among them, before anything runs: a bad value fails at once and says which. `unless_given` holds
+    defaults of the scan's own for the fixed parameters. Returns the parameter's name, the values and the
+    fixed parameters."""
+    name = options[vary].name
     values = list(values)
     if not values:
         raise ParameterError("give at least one value to scan with {values}", "values")
@@ -53,19 +54,26 @@ def check_scan(vary, values, seeds, crater):
                              f"runs every seed)", "values")
     if seeds < 1:
         raise ParameterError(f"{{seeds}} must be at least 1, got {seeds}", "seeds")
-    crater = renamed(CraterScene.PARAMETERS, crater)
-    if name in crater:
+    fixed = renamed(scene.PARAMETERS, fixed)
+    if name in fixed:
         raise ParameterError(f"{{{name}}} cannot be given with a scan in it: {{values}} sets it", name, "values")
-    if name == "xi" and crater.get("until_time") is None:
-        crater = {**crater, "until_time": XI_SCAN_UNTIL}
-    if SCANNED[scanned(vary)].kind == "count":  # a count's values come as numbers from the command line
+    fixed = {**(unless_given or {}), **fixed}
+    if options[vary].kind == "count":  # a count's values come as numbers from the command line
         values = [int(v) if float(v).is_integer() else v for v in values]
     for value in values:
         try:
-            CraterScene(**{**crater, name: value})
+            scene(**{**fixed, name: value})
         except ParameterError as error:
             raise ParameterError(f"{{values}} {value:g}: {error.template}", "values", *error.names) from None
-    return name, values, crater
+    return name, values, fixed
+
+
+def check_scan(vary, values, seeds, crater):
+    """A crater scan's parameters checked (see `checked`); a scan in xi stops at XI_SCAN_UNTIL where no
+    stop time is given."""
+    vary = scanned(vary)
+    return checked(CraterScene, SCANNED, vary, values, seeds, crater,
+                   {"until_time": XI_SCAN_UNTIL} if vary == "xi" else None)
 
 
 def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
@@ -84,8 +92,9 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
 
 def scan_row(name, value, result):
     """One run's row (COLUMNS after the scanned parameter `name`) from its result (`runs.crater`)."""
+    impact = result["impact"] or {}  # in gravity only
     return {name: value, "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
-            **{c: result[c] for c in COLUMNS[2:]}}
+            "froude": impact.get("froude"), **{c: result[c] for c in COLUMNS[2:] if c != "froude"}}
 
 
 def statistics(rows, name):
