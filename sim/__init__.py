@@ -5,7 +5,7 @@ from .placement import lattice_positions, overlapping_pairs, random_positions
 from .simulation import Events, Frame, Simulation, StopReason
 from .warmup import load_kernels
 
-__version__ = "0.1.0"  # gasviz's too: the two are one distribution (pyproject.toml reads it here)
+__version__ = "0.2.0"  # gasviz's too: the two are one distribution (pyproject.toml reads it here)
 
 __all__ = [
     "Events", "Frame", "Simulation", "StopReason", "kinetic_energies", "lattice_positions", "load_kernels",
