@@ -22,8 +22,8 @@ import time
 
 import numpy as np
 
-from gasviz import explore
-from gasviz.record import Recorder
+from gasviz.explore import explorer
+from gasviz.recording.record import Recorder
 
 
 class TimedRecorder(Recorder):
@@ -48,8 +48,8 @@ def main():
     parser.add_argument("--changes", type=int, default=6, help="changes asked for in each run")
     parser.add_argument("--seed", type=int, default=0, help="seed of the changes' moments and places")
     options = parser.parse_args()
-    explore.Recorder = TimedRecorder  # the Explorer's recorder, timed
-    app = explore.Explorer(options.scene)
+    explorer.Recorder = TimedRecorder  # the Explorer's recorder, timed
+    app = explorer.Explorer(options.scene)
     rng = np.random.default_rng(options.seed)
     delays = {"setting": [], "click": []}
     intervals = []

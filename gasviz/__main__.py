@@ -1,5 +1,5 @@
 """python -m gasviz: the same as the gasviz command."""
 
-from .main import main
+from .cli.main import main
 
 main()

@@ -4,7 +4,7 @@ Rough (within a factor of 2), so only what clearly will not fit is refused."""
 import math
 import os
 
-from .picture import FieldGrid
+from .recording.picture import FieldGrid
 
 QUEUED_BYTES = 32 << 20  # the frames waiting for the recorder's thread hold at most this, or 8 frames
 

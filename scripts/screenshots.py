@@ -13,7 +13,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from gasviz.webview import screenshot
+from gasviz.recording.webview import screenshot
 
 SCENES = ("equilibrium", "mixture", "dissipation", "crater", "cooling")
 ROOT = Path(__file__).resolve().parent.parent

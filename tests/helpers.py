@@ -2,7 +2,7 @@ import numpy as np
 from typer.testing import CliRunner
 
 import sim
-from gasviz.cli import app
+from gasviz.cli.commands import app
 
 
 def gas(n, radius, seed=0, masses=1.0, speed=None, region=(0.0, 0.0, 1.0, 1.0), **kwargs):

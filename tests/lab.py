@@ -10,7 +10,7 @@ import time
 import nbformat
 import numpy as np
 
-from gasviz import webview
+from gasviz.recording import webview
 
 
 @contextlib.contextmanager

@@ -13,7 +13,7 @@ from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
 from gasviz import theory
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.scenes import AtmosphereScene, run_scene
 
 from .helpers import run_of

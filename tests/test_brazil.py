@@ -8,7 +8,7 @@ import pytest
 from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.scenes import BrazilNutScene, run_scene
 
 from .helpers import run_of

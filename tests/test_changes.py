@@ -161,7 +161,7 @@ def run_with_changes(tmp_path, changes, *options):
 
     from typer.testing import CliRunner
 
-    from gasviz.cli import app
+    from gasviz.cli.commands import app
     from tests.test_recording import Recording
 
     (tmp_path / "changes.toml").write_text(changes)
@@ -226,7 +226,7 @@ def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
 def test_a_bad_change_is_one_line_naming_the_change_and_key(tmp_path, text, message):
     from typer.testing import CliRunner
 
-    from gasviz.cli import app
+    from gasviz.cli.commands import app
 
     (tmp_path / "bad.toml").write_text(text)
     result = CliRunner().invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--changes",
@@ -238,7 +238,7 @@ def test_a_bad_change_is_one_line_naming_the_change_and_key(tmp_path, text, mess
 def test_a_session_file_replays_a_built_in_scene_with_its_changes_bit_for_bit(tmp_path):
     from typer.testing import CliRunner
 
-    from gasviz.cli import app
+    from gasviz.cli.commands import app
 
     (tmp_path / "changes.toml").write_text(CHANGES)
     (tmp_path / "session.toml").write_text('scene = "equilibrium"\n\n[parameters]\nn = 1000\nradius = 0.006\n'

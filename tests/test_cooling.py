@@ -13,7 +13,7 @@ from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
 from gasviz import analysis, theory
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.scenes import CoolingScene
 from gasviz.scenes.cooling import HOMOGENEOUS
 from gasviz.study import cooling

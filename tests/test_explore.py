@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from gasviz import webview
-from gasviz.record import Recorder
+from gasviz.recording import webview
+from gasviz.recording.record import Recorder
 from gasviz.scenes import SCENES, CraterScene, EquilibriumScene, run_scene
 from gasviz.scenes.parameters import resolve
 
@@ -222,7 +222,7 @@ print("RESULTS" + json.dumps({"changes": changes, "step": energies[h + 1] / ener
 def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
     """JupyterLab on 127.0.0.1 with a token, the notebook run in headless
     Chromium, the embedded viewer drawn, the projectile clicked in it."""
-    from gasviz.picture import species_colour
+    from gasviz.recording.picture import species_colour
 
     from .lab import click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
@@ -273,7 +273,7 @@ def test_in_jupyterlab_a_click_in_the_crater_drops_a_projectile_above_it(tmp_pat
     """In JupyterLab in headless Chromium, as a user: the crater run, paused, a click in the box above
     the bed, resumed and stopped; then a disc picked (the panel tells its story); the screenshot into
     GASVIZ_FIGURES."""
-    from gasviz.picture import species_colour
+    from gasviz.recording.picture import species_colour
 
     from .lab import button, click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
@@ -442,7 +442,7 @@ def test_a_live_crater_session_of_a_heat_a_restitution_and_a_click_replays_bit_f
     from typer.testing import CliRunner
 
     import sim
-    from gasviz.cli import app as command_line
+    from gasviz.cli.commands import app as command_line
 
     app = explore.Explorer("crater", n=400, seed=5, fps=400.0)
     with pytest.raises(RuntimeError, match="no run is going on"):

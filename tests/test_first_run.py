@@ -12,8 +12,8 @@ from typer.testing import CliRunner
 
 import gasviz
 import sim
-from gasviz import cli
-from gasviz.cli import app
+from gasviz.cli import commands
+from gasviz.cli.commands import app
 
 from .helpers import run_of
 
@@ -28,7 +28,7 @@ def test_the_version_is_the_engines_and_the_distributions():
 
 
 def test_help_and_a_bad_option_answer_without_loading_the_engine_or_rerun():
-    probe = ("import sys; from typer.testing import CliRunner; from gasviz.cli import app; "
+    probe = ("import sys; from typer.testing import CliRunner; from gasviz.cli.commands import app; "
              "r = CliRunner(); assert r.invoke(app, ['--help']).exit_code == 0; "
              "assert r.invoke(app, ['crater', '--help']).exit_code == 0; "
              "print(sorted(m for m in ('numba', 'numpy', 'rerun', 'scipy', 'sim') if m in sys.modules))")
@@ -40,13 +40,13 @@ def test_a_compiling_engine_is_announced_and_a_loaded_one_is_not(monkeypatch):
     sim.load_kernels()
     result = runner.invoke(app, SMALL_GAS)
     assert result.exit_code == 0 and "compiling the engine" not in result.output
-    monkeypatch.setattr(cli, "COMPILING_AFTER", 0.0)  # every load counts as slow
+    monkeypatch.setattr(commands, "COMPILING_AFTER", 0.0)  # every load counts as slow
     result = runner.invoke(app, SMALL_GAS)
     assert result.exit_code == 0 and "compiling the engine (first run only" in result.output
 
 
 def test_without_a_terminal_progress_is_a_plain_line(monkeypatch):
-    monkeypatch.setattr(cli, "PLAIN_PROGRESS_SECONDS", 0.0)
+    monkeypatch.setattr(commands, "PLAIN_PROGRESS_SECONDS", 0.0)
     result = runner.invoke(app, SMALL_GAS)
     lines = [line for line in result.output.splitlines() if line.startswith("equilibrium to 3 collisions per disc: ")]
     assert result.exit_code == 0 and len(lines) >= 2, result.output

@@ -6,7 +6,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.scenes import SCENES, CraterScene, DissipationScene, EquilibriumScene, MixtureScene
 from gasviz.scenes.checks import ParameterError
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from gasviz import picture
+from gasviz.recording import picture
 
 
 def maxwell_speeds(n, mass, kT, seed=0):

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from gasviz.pipeline import Pipeline
+from gasviz.recording.pipeline import Pipeline
 
 
 def test_items_are_handled_in_order_on_another_thread():

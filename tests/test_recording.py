@@ -10,8 +10,8 @@ import pytest
 from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
-from gasviz import picture
-from gasviz.cli import app
+from gasviz.recording import picture
+from gasviz.cli.commands import app
 from gasviz.scenes import SCENES
 from .helpers import run_of
 
@@ -236,7 +236,7 @@ def test_every_scene_records_its_collisions(recordings, scene):
 
 def test_a_frame_draws_at_most_so_many_collisions_spread_over_all_of_them(tmp_path, monkeypatch):
     import sim
-    from gasviz import record as recording
+    from gasviz.recording import record as recording
     from gasviz.scenes import CraterScene, run_scene
 
     monkeypatch.setattr(recording, "COLLISION_POINTS", 40)
@@ -297,7 +297,7 @@ def test_a_bad_color_is_a_one_line_error():
 def test_histograms_built_with_pyarrow_are_rerun_s_own_tensors(dtype):
     import rerun as rr
 
-    from gasviz.columns import Tensors
+    from gasviz.recording.columns import Tensors
 
     tensors = Tensors(dtype, rr.BarChart.descriptor_values())
     for values in (np.arange(1), np.random.default_rng(0).integers(0, 1000, picture.BINS)):

@@ -9,7 +9,7 @@ import jsonschema
 import pytest
 from typer.testing import CliRunner
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 
 from .helpers import run_of
 

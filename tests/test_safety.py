@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 
 import sim
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 
 from .helpers import run_of
 

@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 import sim
 from gasviz.analysis import displaced
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.scenes import CraterScene, run_scene
 from gasviz.scenes.checks import ParameterError
 from gasviz.scenes.from_file import KEYS, key_rows, scene_class

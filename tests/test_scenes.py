@@ -9,7 +9,7 @@ import pytest
 from rerun.chunk import RrdReader
 from typer.testing import CliRunner
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from .helpers import run_of
 
 runner = CliRunner()
@@ -144,7 +144,7 @@ def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tm
 
 
 def test_box_every_thins_the_snapshots_but_not_the_scalars_and_keeps_the_end(tmp_path):
-    from gasviz.record import Recorder
+    from gasviz.recording.record import Recorder
     from gasviz.scenes import CraterScene, run_scene
 
     save, summary = crater(tmp_path, "--box-every", "3")
@@ -161,7 +161,7 @@ def test_box_every_thins_the_snapshots_but_not_the_scalars_and_keeps_the_end(tmp
 
 
 def test_recorded_positions_are_the_engines(tmp_path):
-    from gasviz.record import Recorder
+    from gasviz.recording.record import Recorder
     from gasviz.scenes import CraterScene, run_scene
 
     seen = []
@@ -190,7 +190,7 @@ def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(t
     import sys
     import time
 
-    from gasviz import record
+    from gasviz.recording import record
 
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -229,8 +229,8 @@ def test_view_without_a_display_points_to_the_web_viewer(tmp_path, monkeypatch):
 
 KILLED_RUN = """
 import os, sys
-from gasviz import record
-from gasviz.record import Recorder
+from gasviz.recording import record
+from gasviz.recording.record import Recorder
 from gasviz.scenes import CraterScene, base
 
 record.PIPELINE_DEPTHS = (8, 8)  # as a large run's: 8 frames may wait for the recorder's thread
@@ -266,7 +266,7 @@ def test_a_killed_run_leaves_its_target_as_it_was_and_a_readable_partial_recordi
 
 
 def test_an_interrupted_run_still_closes_its_recording(tmp_path):
-    from gasviz.record import Recorder
+    from gasviz.recording.record import Recorder
     from gasviz.scenes import CraterScene, run_scene
 
     def interrupt_at_30(frame, run, prefix):
@@ -300,7 +300,7 @@ def test_view_web_serves_on_loopback_only_and_ends_its_server(tmp_path):
     import time
     import urllib.request
 
-    from gasviz.webview import free_port
+    from gasviz.recording.webview import free_port
 
     save, _ = crater(tmp_path)
     web, grpc = free_port(), free_port()

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from gasviz.cli import app
+from gasviz.cli.commands import app
 from gasviz.study.ensemble import run_all
 from gasviz.study.scan import COLUMNS, scan_crater
 

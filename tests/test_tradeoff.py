@@ -7,7 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 from gasviz.analysis import KS_NOISE
-from gasviz.cli import app
+from gasviz.cli.commands import app
 
 from .helpers import command_output
 

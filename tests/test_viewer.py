@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from gasviz import picture, webview
+from gasviz.recording import picture, webview
 
 from .test_recording import record
 

@@ -12,7 +12,7 @@ import numpy as np
 
 import gasviz
 
-from ..picture import COLORINGS
+from ..recording.picture import COLORINGS
 from .checks import MOST_DISCS, ParameterError
 from .parameters import RECORDING, RUN, Parameter, resolve, spelling
 
@@ -61,7 +61,7 @@ class Scene:
     arguments of Simulation.frames); `fps` frames per unit of simulated time;
     `species` names each species label; `observe()` adds the scene's own scalars
     to each frame; `summary()` its headline numbers. The class attributes say
-    how a recording draws it (gasviz.record, gasviz.picture).
+    how a recording draws it (gasviz.recording.record, gasviz.recording.picture).
 
     `PARAMETERS` declares the scene's parameters (see `parameters.Parameter`);
     `Scene(quality="draft", n=3000)` takes each from the quality's preset

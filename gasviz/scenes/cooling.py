@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from .. import analysis, theory
-from ..picture import FieldGrid
+from ..recording.picture import FieldGrid
 from . import checks
 from .base import N, SEED, Scene, picture
 from .checks import ParameterError

@@ -16,7 +16,7 @@ import sim
 
 from .. import theory
 from ..analysis import trapezoid
-from ..picture import FieldGrid
+from ..recording.picture import FieldGrid
 from ..scenes import CoolingScene
 from .ensemble import run_all
 from .tables import write_table

@@ -132,7 +132,7 @@ def crater_recorded(seed, fps, box_every=None, **parameters):
     crater, and the recorded energy curve (time, kinetic energy) per frame."""
     import tempfile
 
-    from ..record import Recorder  # rerun loads only here
+    from ..recording.record import Recorder  # rerun loads only here
 
     scene = CraterScene(seed=seed, fps=fps, **({"box_every": box_every} if box_every else {}), **parameters)
     frames = CraterFrames()

@@ -21,7 +21,7 @@ def main():
     for signum in SIGNALS:
         signal.signal(signum, stop)
     try:
-        from .cli import app
+        from .commands import app
 
         app()
     except KeyboardInterrupt:
@@ -38,7 +38,7 @@ def abandoned_recordings():
     """Whether a recording's file writer died (a full disk) and its stream was
     left open: Python's teardown would drop it, and rerun would wait for the
     dead writer for ever, so the process must end without one."""
-    record = sys.modules.get("gasviz.record")
+    record = sys.modules.get("gasviz.recording.record")
     return record is not None and bool(record.ABANDONED)
 
 

@@ -1,6 +1,6 @@
 """What the viewer draws, computed from the frames: disc colours, speed
 histograms beside the Maxwell-Boltzmann law, and coarse-grained fields.
-Numbers only; `gasviz.record` logs them.
+Numbers only; `gasviz.recording.record` logs them.
 
 The rules, as the docs state them:
 - Speed histograms: BINS equal bins from 0 to 3 rms speeds of the species,

@@ -1,7 +1,4 @@
-"""Exploring a scene in a notebook: its parameters as widgets, the viewer inline.
-
-    from gasviz.explore import Explorer
-    Explorer("crater", n=800)      # a control per parameter, Run, the viewer below
+"""The notebook app: a scene's parameters as widgets, the viewer inline.
 
 Each run streams into rerun's notebook viewer with the recording and layout of
 `gasviz <scene>`; a new run opens a recording beside the last one. Picking a
@@ -9,7 +6,7 @@ disc in the viewer tells its story in the panel under it (species, mass,
 radius, collisions, speed and energy against time) and draws its path into
 the recording; moving the viewer's time shows that frame's numbers. What the
 panel shows is kept from the run as it goes: nothing is simulated again.
-While a run goes on, the controls of gasviz.live change it from its next
+While a run goes on, the controls of gasviz.explore.live change it from its next
 frame, and a click in the box acts there (docs/live.md). The methods the
 controls and the viewer's callbacks call (`run`, `select`, `at_time`,
 `change`, `click`, `pause`, `resume`, `stop`, `session`) are public, so a
@@ -48,12 +45,12 @@ import rerun as rr
 import sim
 
 from .live import LiveControls
-from .picture import species_colour
-from .record import FOLLOWED, Recorder, frame_scalars, recording_id
-from .scenes import SCENES, run_scene
-from .scenes.base import QUALITIES, RunInterrupted, progress_of
-from .scenes.checks import ParameterError
-from .scenes.parameters import declared, numbers_in, renamed
+from ..recording.picture import species_colour
+from ..recording.record import FOLLOWED, Recorder, frame_scalars, recording_id
+from ..scenes import SCENES, run_scene
+from ..scenes.base import QUALITIES, RunInterrupted, progress_of
+from ..scenes.checks import ParameterError
+from ..scenes.parameters import declared, numbers_in, renamed
 
 # A slider spans at most this ratio of its parameter's default either way
 # where the declared range is open or wider (mass 1e-6 to 1e6, say).
@@ -93,7 +90,7 @@ def scene_of(scene):
         return SCENES[scene]
     path = Path(scene)
     if path.suffix == ".toml":
-        from .scenes.from_file import scene_class
+        from ..scenes.from_file import scene_class
 
         return scene_class(path)
     raise ValueError(f"scene must be one of {', '.join(SCENES)}, a scene file (.toml) or a Scene class, "
@@ -299,8 +296,8 @@ class Explorer:
         "radius", "mass", "velocity"}, say) or remove ({"discs": [k, ...]} or {"group": name}), as a
         scene file's [[change]] says them.
         A bad value, or no run going on, is refused with a ValueError or RuntimeError saying so."""
-        from .changes import check
-        from .scenes.from_file import changes_of
+        from ..changes import check
+        from ..scenes.from_file import changes_of
 
         self._live_run()
         live = self._live
@@ -511,7 +508,7 @@ class Explorer:
         return log.summary
 
     def _setup_widgets(self):
-        """The controls that set a run up: greyed out while one goes on (see gasviz.live)."""
+        """The controls that set a run up: greyed out while one goes on (see gasviz.explore.live)."""
         return [self.quality, *self.controls.values()]
 
     def _run_for_button(self):
@@ -644,7 +641,7 @@ def box_point(position):
 
 def story_plot(story):
     """The picked disc's speed and kinetic energy against time, as PNG bytes."""
-    from .study.plots import plt
+    from ..study.plots import plt
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(7.2, 2.2), constrained_layout=True)
     left.plot(story["time"], story["speed"], ".-", ms=3)
@@ -658,7 +655,7 @@ def story_plot(story):
 
 def png_of(fig):
     """A matplotlib figure as PNG bytes (and closed)."""
-    from .study.plots import plt
+    from ..study.plots import plt
 
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=90)
@@ -672,8 +669,8 @@ class CraterScan:
     the value grows as each run finishes (runs go one by one, in this process)."""
 
     def __init__(self, vary="mass-ratio", values=(1, 2, 4), seeds=2, **crater):
-        from .scenes.crater import SCANNED
-        from .study.scan import scanned
+        from ..scenes.crater import SCANNED
+        from ..study.scan import scanned
 
         self.crater = crater
         self.vary = widgets.Dropdown(options=list(SCANNED), value=scanned(vary), description="vary")
@@ -690,8 +687,8 @@ class CraterScan:
 
     def scan(self):
         """Run every (value, seed), updating the plot after each; returns the rows (as `gasviz scan crater`'s)."""
-        from .study import runs
-        from .study.scan import check_scan, scan_row
+        from ..study import runs
+        from ..study.scan import check_scan, scan_row
 
         if not self._busy.acquire(blocking=False):
             raise RuntimeError("a scan is going on: wait for it to end")
@@ -721,8 +718,8 @@ class CraterScan:
 
 def scan_plot(rows, vary):
     """The scan's plot so far (as `gasviz scan crater` draws it), as PNG bytes."""
-    from .study.plots import plt
-    from .study.scan import MEASURES, draw_scan, scan_result
+    from ..study.plots import plt
+    from ..study.scan import MEASURES, draw_scan, scan_result
 
     fig, axes = plt.subplots(1, len(MEASURES), figsize=(9, 2.8), constrained_layout=True)
     draw_scan(axes, scan_result(rows, {}, vary))

@@ -26,11 +26,11 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from . import options, report
 from .options import given, keyword
-from .scenes import SCENES
-from .scenes.base import PICTURE_NAMES, QUALITIES, progress_of
-from .scenes.brazil import SCANNED as RISE_SCANNED
-from .scenes.crater import FLOOR_RADII, SCANNED
-from .scenes.parameters import RUN, Renamed, declared, numbers_in, spelling
+from ..scenes import SCENES
+from ..scenes.base import PICTURE_NAMES, QUALITIES, progress_of
+from ..scenes.brazil import SCANNED as RISE_SCANNED
+from ..scenes.crater import FLOOR_RADII, SCANNED
+from ..scenes.parameters import RUN, Renamed, declared, numbers_in, spelling
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, cls=options.Group)
 console = Console(stderr=True, soft_wrap=True)  # an error is one line, however narrow the terminal
@@ -38,7 +38,7 @@ console = Console(stderr=True, soft_wrap=True)  # an error is one line, however 
 
 def show_version(value):
     if value:
-        from . import __version__
+        from .. import __version__
 
         typer.echo(f"gasviz {__version__}")
         raise typer.Exit()
@@ -152,18 +152,18 @@ def run(scene, quality, given, outputs, changes=None):
 
 def prepare_and_run(scene_class, quality, given, outputs, received, changes=None):
     os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
-    from .files import OutputError, check_target, free_bytes, write_text
-    from .resources import memory_available, memory_needed, recording_size
-    from .scenes import RunInterrupted, run_scene
-    from .scenes.base import state_paths
-    from .scenes.checks import ParameterError
+    from ..files import OutputError, check_target, free_bytes, write_text
+    from ..resources import memory_available, memory_needed, recording_size
+    from ..scenes import RunInterrupted, run_scene
+    from ..scenes.base import state_paths
+    from ..scenes.checks import ParameterError
 
     try:
         with notes(scene_class):
             scene = scene_class(quality=quality, **given)
         if changes is not None:  # a file of [[change]] tables, or the changes a session file read
-            from .changes import check
-            from .scenes.from_file import read_changes
+            from ..changes import check
+            from ..scenes.from_file import read_changes
 
             scene.changes = read_changes(changes) if isinstance(changes, Path) else changes
             check(scene.changes, scene)
@@ -191,7 +191,7 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
                 check_target(target, "--final-state")
         if recording:
             opening = time.perf_counter()
-            from .record import Recorder  # rerun (a quarter of a second) loads only when something is recorded
+            from ..recording.record import Recorder  # rerun (a quarter of a second) loads only when recording
 
             recorder = Recorder(path, spawn=spawn, about=about)
             opening = time.perf_counter() - opening
@@ -256,7 +256,7 @@ def load_engine(kernels):
 
     import sim
 
-    from .scenes.base import interrupt
+    from ..scenes.base import interrupt
 
     start, loaded = time.perf_counter(), threading.Event()
 
@@ -310,8 +310,8 @@ for scene_class in SCENES.values():
 def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn, **values):
     """Run a scene described in a TOML file (docs/scenes.md): options given here override the file's. A
     session file (a built-in scene, its parameters and its changes) replays that session."""
-    from .scenes.checks import ParameterError
-    from .scenes.from_file import load_toml, scene_class, session_of
+    from ..scenes.checks import ParameterError
+    from ..scenes.from_file import load_toml, scene_class, session_of
 
     outputs = Outputs(save, no_save, summary, final_state, spawn)
     overrides = given(ctx, values)
@@ -330,7 +330,7 @@ def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn
 
 
 def file_options():
-    from .scenes.from_file import options as overrides
+    from ..scenes.from_file import options as overrides
 
     scene_file = inspect.Parameter("scene_file", inspect.Parameter.KEYWORD_ONLY, annotation=Annotated[
         Path, typer.Argument(help="the scene file (TOML; see docs/scenes.md and examples/)", dir_okay=False)])
@@ -359,7 +359,7 @@ def run_ensemble(label, out, job):
     bar = Progress(TextColumn(label), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
                    TimeElapsedColumn(), console=console, transient=True)
     task = bar.add_task("runs", total=None)
-    from .scenes.checks import ParameterError
+    from ..scenes.checks import ParameterError
 
     try:
         with bar:
@@ -379,7 +379,7 @@ def figures(
     scheduler: Scheduler = None, workers: Workers = None,
 ):
     """The study's figures and tables: Maxwell, the mixture's Table 1, dissipation, the crater."""
-    from .study.figures import make_figures
+    from ..study.figures import make_figures
 
     run_ensemble("figures", out, lambda progress: make_figures(out, quick=quick, scheduler=scheduler, workers=workers,
                                                                progress=progress))
@@ -398,7 +398,7 @@ def tradeoff(
                                          "undisturbed (no cluster: its timings would measure the cluster)")] = 1,
 ):
     """Wall time (and file size) against accuracy for every knob a user can turn."""
-    from .study.tradeoff import KNOBS, make_tradeoffs
+    from ..study.tradeoff import KNOBS, make_tradeoffs
 
     unknown = [k for k in knob or () if k not in KNOBS]
     if unknown:
@@ -429,8 +429,8 @@ def scan_options(scene, **helps):
 
 def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **crater):
     """Crater size, depth and area against one projectile parameter, mean and spread over seeds."""
-    from .scenes.checks import ParameterError
-    from .study.scan import check_scan, scan_crater, scanned, write_scan
+    from ..scenes.checks import ParameterError
+    from ..study.scan import check_scan, scan_crater, scanned, write_scan
 
     crater = given(ctx, crater)
     try:
@@ -504,8 +504,8 @@ scan.command("crater", cls=options.Command)(options.command(scan_crater_command,
 
 def scan_rise_command(ctx, vary, values, seeds, out, scheduler, workers, **bed):
     """The Brazil nut's rise time against one parameter of the shaken bed, mean and spread over seeds."""
-    from .scenes.checks import ParameterError
-    from .study.rise import check_rise_scan, scan_rise, write_rise_scan
+    from ..scenes.checks import ParameterError
+    from ..study.rise import check_rise_scan, scan_rise, write_rise_scan
 
     scene = SCENES["brazil-nut"]
     bed = given(ctx, bed)
@@ -563,7 +563,7 @@ def view(
 def serve(path, port, grpc_port):
     """Serve `path` in rerun's web viewer until Ctrl-C (or SIGTERM, SIGHUP), then end the server."""
     from .stopping import signals_interrupt
-    from .webview import WebViewer
+    from ..recording.webview import WebViewer
 
     if port == grpc_port:
         fail(f"--port and --grpc-port must differ, got {port} for both")

@@ -23,11 +23,11 @@ prefix, e.g. `xi_0.8/box/discs`):
 Timelines: `sim_time` (simulated time, as a duration in seconds) and `frame`.
 Recording properties: the scene and its parameters, and the run (seed,
 quality, what is drawn, gasviz version, command line, date).
-The rules for colours, histograms and fields are in gasviz.picture.
+The rules for colours, histograms and fields are in gasviz.recording.picture.
 
 What keeps it cheap: the stream is opened, and frames are turned into
 pictures and logged, on a thread of its own while the engine goes on
-(gasviz.pipeline), with room for a short run's every frame; rows are gathered
+(gasviz.recording.pipeline), with room for a short run's every frame; rows are gathered
 and sent as columns at each flush, every `flush_seconds` of wall time (a log
 call costs about 70 us, a column of many rows little more).
 """
@@ -49,13 +49,13 @@ import gasviz
 import sim
 
 from . import picture
-from .changes import RESIZING, SETTINGS, settings
+from ..changes import RESIZING, SETTINGS, settings
 from .columns import LATEST_TIME, Bars, Images, Rows, time_columns
-from .files import OutputError, Partial, check_target, free_bytes
+from ..files import OutputError, Partial, check_target, free_bytes
 from .layout import LEGEND_DEPTH, blueprint
 from .pipeline import Pipeline
-from .resources import QUEUED_BYTES
-from .scenes.parameters import declared
+from ..resources import QUEUED_BYTES
+from ..scenes.parameters import declared
 
 FOLLOWED = "disc_"  # a disc followed from a frame on (the notebook's kicked one) is drawn as disc_<number>
 BACKGROUND_ORDER = -100.0  # a clickable box's background: below the fields' images (rerun's default -10)
@@ -325,7 +325,7 @@ class Recorder:
             if dead is not None:
                 # Disconnecting the stream, collecting it, or rerun's own shutdown when Python exits
                 # would wait for the dead writer for ever (every other stream is flushed as it ends).
-                ABANDONED.append(self.rec)  # the command then ends without Python's teardown (gasviz.main)
+                ABANDONED.append(self.rec)  # the command then ends without Python's teardown (gasviz.cli.main)
                 rr.unregister_shutdown()
             self.rec = None
         if self.partial is None:
