@@ -59,7 +59,8 @@ def coloured(image, rgb):
 
 @pytest.mark.parametrize("scene, options", [
     ("crater", ["--until-time", "0.02"]),  # before the impact: every frame shows the projectile in flight
-    ("mixture", []),  # (the equilibrium's one species is drawn as the mixture's are)
+    # The mixture at three restitutions: its two species as the mixture draws them (and the equilibrium's
+    # one as they are), in three boxes side by side.
     ("dissipation", []),
 ])
 def test_the_box_shows_the_species_in_the_legends_colours(tmp_path, scene, options):
