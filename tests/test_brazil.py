@@ -18,11 +18,12 @@ runner = CliRunner()
 
 def test_at_gamma_3_the_intruder_rises_to_the_top_in_at_least_4_of_5_seeds():
     """200 small discs in ten rows, the intruder 4 times as wide and as dense, restitution 0.7, the floor
-    at A = 1, Gamma = 3: its top reaches the bed's surface within 300 time units (about 80 cycles)."""
-    rises = [run_of(run_scene(BrazilNutScene(seed=seed)))["brazil_nut"] for seed in range(5)]
+    at A = 1, Gamma = 3: its top reaches the bed's surface within 150 time units (about 41 cycles; these
+    seeds rise in 59 to 103, 16 to 28 cycles, docs/study.md)."""
+    rises = [run_of(run_scene(BrazilNutScene(seed=seed, until_time=150.0)))["brazil_nut"] for seed in range(5)]
     risen = [r for r in rises if r["risen"]]
     assert len(risen) >= 4, rises
-    assert all(10 < r["rise_cycles"] < 80 for r in risen)
+    assert all(10 < r["rise_cycles"] < 42 for r in risen)
 
 
 def test_the_brazil_nut_command_records_the_intruder_and_the_heights(tmp_path):
