@@ -33,7 +33,7 @@ def settled(positions, radius, settle_time, **physics):
 
     pour = {"positions": hashlib.sha256(np.ascontiguousarray(positions, dtype=float).tobytes()).hexdigest(),
             "radius": radius, "settle_time": settle_time, "engine": sim.jit.EngineSources.digest,
-            **{name: value for name, value in physics.items()}}
+            **physics}
     path = folder() / (hashlib.sha256(json.dumps(pour, sort_keys=True).encode()).hexdigest()[:24] + ".npz")
     if path.exists():
         try:

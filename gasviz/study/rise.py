@@ -14,7 +14,7 @@ from . import runs
 from .ensemble import run_all
 from .plots import plt, save_figure
 from .scan import checked, described, scanned
-from .statistics import summarize
+from .statistics import spread_of, summarize
 from .tables import write_rows
 
 MEASURES = ("rise_cycles", "rise_time")
@@ -50,8 +50,7 @@ def statistics(rows, name):
         entry = risen.get(value, {})
         out.append({"value": value, "runs": sum(1 for row in rows if row[name] == value),
                     "risen": entry.get("runs", 0),
-                    **{m: {k: entry.get(f"{m}{suffix}") for k, suffix in (("mean", ""), ("std", "_std"),
-                                                                          ("sem", "_sem"))} for m in MEASURES}})
+                    **{m: spread_of(entry, m) for m in MEASURES}})
     return out
 
 
@@ -73,6 +72,7 @@ def write_rise_scan(rows, fixed, out, vary):
 
 def plot_rise(result, stem):
     parameter = SCANNED[result["vary"]]
+    # Up to an aside or a colon: Gamma's help defines it after one.
     label = parameter.help.split(" (")[0].split(":")[0] + (f" ({parameter.unit})" if parameter.unit else "")
     name, stats = result["parameter"], result["statistics"]
     fig, (rise, share) = plt.subplots(1, 2, figsize=(9, 3.6), sharex=True, constrained_layout=True)

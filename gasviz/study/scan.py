@@ -17,7 +17,7 @@ from . import runs
 from ..scenes.crater import FLOOR_RADII, SCANNED
 from .ensemble import run_all
 from .plots import plt, save_figure
-from .statistics import fit_line, summarize
+from .statistics import fit_line, spread_of, summarize
 from .tables import write_rows
 
 OLD_NAMES = {"mass": "mass-ratio", "radius": "radius-ratio"}  # the scan's own names before, kept for one release
@@ -109,8 +109,7 @@ def statistics(rows, name):
         out.append({"value": value, "runs": entry["runs"],
                     "stalled": sum(1 for row in rows if row[name] == value and not row["finished"]),
                     "reached_floor": sum(1 for row in finished if row[name] == value and row["reached_floor"]),
-                    **{m: {k: entry.get(f"{m}{suffix}", math.nan) for k, suffix in
-                           (("mean", ""), ("std", "_std"), ("sem", "_sem"))} for m in MEASURES}})
+                    **{m: spread_of(entry, m, math.nan) for m in MEASURES}})
     return out
 
 

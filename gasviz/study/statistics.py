@@ -34,6 +34,11 @@ def summarize(rows, keys, values):
     return table
 
 
+def spread_of(entry, v, missing=None):
+    """{mean, std, sem} of `v` from a `summarize` entry, `missing` for each where the entry has none."""
+    return {k: entry.get(f"{v}{suffix}", missing) for k, suffix in (("mean", ""), ("std", "_std"), ("sem", "_sem"))}
+
+
 def fit_line(x, y):
     """How y follows x: a least-squares line (slope and its error, intercept,
     R^2), the change of y over the range relative to its mean, and where x and
