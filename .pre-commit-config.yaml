@@ -9,6 +9,11 @@ repos:
         entry: ruff check
         language: system
         types: [python]
+      - id: ruff-format
+        name: ruff (format check)
+        entry: ruff format --check
+        language: system
+        types: [python]
       - id: test-imports
         name: the fast tests import (pytest --collect-only)
         entry: python -m pytest -q --collect-only -m "not slow" -p no:cacheprovider

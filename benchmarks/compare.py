@@ -51,8 +51,9 @@ def checkout(revision, into):
     if revision == "WORKTREE":
         shutil.copytree(ROOT / "sim", target / "sim", ignore=shutil.ignore_patterns("__pycache__"))
     else:
-        archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "sim"], check=True,
-                                 capture_output=True).stdout
+        archive = subprocess.run(
+            ["git", "-C", str(ROOT), "archive", revision, "sim"], check=True, capture_output=True
+        ).stdout
         subprocess.run(["tar", "-x", "-C", str(target)], input=archive, check=True)
     return target
 
@@ -61,9 +62,13 @@ class Worker:
     """One revision's gas, built once, timed one stretch at a time on request."""
 
     def __init__(self, directory, n, eta, per):
-        self.process = subprocess.Popen([sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per),
-                                         str(ROOT / "benchmarks")],
-                                        cwd=directory, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per), str(ROOT / "benchmarks")],
+            cwd=directory,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         assert self.process.stdout.readline().strip() == "ready"
 
     def stretch(self):
@@ -98,8 +103,10 @@ def main():
             for worker in workers.values():
                 worker.close()
     quartiles = statistics.quantiles(ratios, n=4)
-    print(f"N = {args.n}, packing {args.eta}: {args.b} / {args.a} median {statistics.median(ratios):.3f} "
-          f"(quartiles {quartiles[0]:.3f} to {quartiles[2]:.3f} over {len(ratios)} pairs)")
+    print(
+        f"N = {args.n}, packing {args.eta}: {args.b} / {args.a} median {statistics.median(ratios):.3f} "
+        f"(quartiles {quartiles[0]:.3f} to {quartiles[2]:.3f} over {len(ratios)} pairs)"
+    )
 
 
 def compare(workers, args):
@@ -110,8 +117,11 @@ def compare(workers, args):
         got = {revision: workers[revision].stretch() for revision in order}
         ratios.append(got[args.b] / got[args.a])
         if args.verbose:
-            print(f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
-                  f"collisions/s  ratio {ratios[-1]:.3f}", flush=True)
+            print(
+                f"round {k + 1}: {args.a} {got[args.a] / 1e6:.3f}  {args.b} {got[args.b] / 1e6:.3f} M pair "
+                f"collisions/s  ratio {ratios[-1]:.3f}",
+                flush=True,
+            )
     return ratios
 
 

@@ -45,7 +45,11 @@ def measure(n, eta, warmup=2.0, per_disc=5.0, seed=0, repeat=1, **engine):
     pairs = s.pair_collisions - pairs0
     rate = round(per_disc * n / 2) / wall
     return {
-        "n": n, "eta": eta, "rate": rate, "wall": wall, "setup": setup,
+        "n": n,
+        "eta": eta,
+        "rate": rate,
+        "wall": wall,
+        "setup": setup,
         "events_per_pair": (s.events - events0) / pairs,
         "crossings_per_pair": (s.cell_crossings - cross0) / pairs,
         "stale_per_pair": (s.stale_events - stale0) / pairs,
@@ -79,11 +83,19 @@ def main():
     ap.add_argument("--warmup", type=float, default=2.0, help="collisions per disc before timing")
     ap.add_argument("--measure", type=float, default=5.0, help="collisions per disc timed")
     ap.add_argument("--repeat", type=int, default=3, help="timed stretches per point; the best is kept")
-    ap.add_argument("--cell-factor", type=float, default=None,
-                    help="cell size as a multiple of the disc diameter (default: the engine's)")
+    ap.add_argument(
+        "--cell-factor",
+        type=float,
+        default=None,
+        help="cell size as a multiple of the disc diameter (default: the engine's)",
+    )
     ap.add_argument("--no-problem-one", action="store_true", help="skip the study's problem 1")
-    ap.add_argument("--passes", type=int, default=1,
-                    help="times the whole table is measured (minutes apart); each point keeps its best")
+    ap.add_argument(
+        "--passes",
+        type=int,
+        default=1,
+        help="times the whole table is measured (minutes apart); each point keeps its best",
+    )
     args = ap.parse_args()
 
     print(f"compile (or load from cache) and first calls: {warm_compile():.2f} s")
@@ -105,14 +117,19 @@ def main():
     for n in args.n:
         for eta in args.eta:
             m = best[n, eta]
-            print(f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {m['events_per_pair']:.2f} | "
-                  f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} | "
-                  f"{m['setup']:.1f} |",
-                  flush=True)
+            print(
+                f"| {n} | {eta} | {m['rate'] / 1e6:.2f} | {m['events_per_pair']:.2f} | "
+                f"{m['crossings_per_pair']:.2f} | {m['stale_per_pair']:.2f} | {m['bytes_per_disc']:.0f} | "
+                f"{m['setup']:.1f} |",
+                flush=True,
+            )
     if not args.no_problem_one:
         setup, wall, pairs = best["problem one"]
-        print(f"problem 1 (N = 50 000, r = 0.0005, to 50 collisions/disc): {wall:.2f} s wall "
-              f"({setup:.2f} s placement and setup), {pairs} pair collisions")
+        print(
+            f"problem 1 (N = 50 000, r = 0.0005, to 50 collisions/disc): {wall:.2f} s wall "
+            f"({setup:.2f} s placement and setup), {pairs} pair collisions"
+        )
+
 
 if __name__ == "__main__":
     main()

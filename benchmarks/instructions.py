@@ -42,9 +42,24 @@ def counted(python, args, env, per):
     """(pairs, events, {event: count}) of one run under callgrind."""
     out = Path(env["TMP_OUT"])
     proc = subprocess.run(
-        ["valgrind", "--tool=callgrind", "--collect-atstart=no", "--toggle-collect=*call_cfunc*",
-         "--branch-sim=yes", f"--callgrind-out-file={out}", python, "-c", RUN, *args, str(per)],
-        env=env, capture_output=True, text=True, check=True)
+        [
+            "valgrind",
+            "--tool=callgrind",
+            "--collect-atstart=no",
+            "--toggle-collect=*call_cfunc*",
+            "--branch-sim=yes",
+            f"--callgrind-out-file={out}",
+            python,
+            "-c",
+            RUN,
+            *args,
+            str(per),
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     pairs, events = (int(x) for x in proc.stdout.split())
     text = out.read_text()
     names = re.search(r"^events: (.*)$", text, re.M).group(1).split()
@@ -56,15 +71,22 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--n", type=int, default=4096, help="number of discs")
     parser.add_argument("--eta", type=float, default=0.7, help="packing fraction")
-    parser.add_argument("--per-disc", type=float, default=20,
-                        help="collisions per disc counted (the difference of two runs)")
-    parser.add_argument("--source", type=Path, default=ROOT,
-                        help="the checkout whose sim/ is counted (default: this one)")
+    parser.add_argument(
+        "--per-disc", type=float, default=20, help="collisions per disc counted (the difference of two runs)"
+    )
+    parser.add_argument(
+        "--source", type=Path, default=ROOT, help="the checkout whose sim/ is counted (default: this one)"
+    )
     a = parser.parse_args()
     if shutil.which("valgrind") is None:
         sys.exit("valgrind is not installed (Debian: apt-get install valgrind)")
-    env = dict(os.environ, PYTHONHASHSEED="0", NUMBA_CPU_NAME="haswell", NUMBA_CPU_FEATURES="",
-               TMP_OUT=str(Path(os.environ.get("TMPDIR", "/tmp")) / f"callgrind.{os.getpid()}"))
+    env = dict(
+        os.environ,
+        PYTHONHASHSEED="0",
+        NUMBA_CPU_NAME="haswell",
+        NUMBA_CPU_FEATURES="",
+        TMP_OUT=str(Path(os.environ.get("TMPDIR", "/tmp")) / f"callgrind.{os.getpid()}"),
+    )
     args = [str(a.source.resolve()), str(a.n), str(a.eta)]
     # Compiled natively first: under valgrind, compilation would take minutes.
     subprocess.run([sys.executable, "-c", RUN, *args, "0"], env=env, check=True, capture_output=True)
@@ -73,9 +95,11 @@ def main():
     Path(env["TMP_OUT"]).unlink()
     pairs = p1 - p0
     per = {k: (c1[k] - c0[k]) / pairs for k in c1}
-    print(f"N = {a.n}, packing {a.eta}, {pairs} pair collisions, {(e1 - e0) / pairs:.3f} events each; "
-          f"per pair collision: {per['Ir']:.0f} instructions, {per['Bc']:.0f} conditional branches, "
-          f"{per['Bcm']:.1f} of them mispredicted (callgrind's model)")
+    print(
+        f"N = {a.n}, packing {a.eta}, {pairs} pair collisions, {(e1 - e0) / pairs:.3f} events each; "
+        f"per pair collision: {per['Ir']:.0f} instructions, {per['Bc']:.0f} conditional branches, "
+        f"{per['Bcm']:.1f} of them mispredicted (callgrind's model)"
+    )
 
 
 if __name__ == "__main__":

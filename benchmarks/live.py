@@ -86,13 +86,17 @@ def main():
             if shown is not None:
                 delays[kind].append(shown - t0)
     summary = log.summary["runs"][0]
-    print(f"{options.scene}: {summary['discs']} discs, {options.runs} runs, frames every "
-          f"{statistics.median(intervals):.3g} of simulated time")
+    print(
+        f"{options.scene}: {summary['discs']} discs, {options.runs} runs, frames every "
+        f"{statistics.median(intervals):.3g} of simulated time"
+    )
     for kind, values in delays.items():
         if values:
             values = np.array(values)
-            print(f"  {kind:8s} {len(values):3d} changes: delay to the frame that shows it: median "
-                  f"{np.median(values):.3f} s, 90 % {np.quantile(values, 0.9):.3f} s, largest {values.max():.3f} s")
+            print(
+                f"  {kind:8s} {len(values):3d} changes: delay to the frame that shows it: median "
+                f"{np.median(values):.3f} s, 90 % {np.quantile(values, 0.9):.3f} s, largest {values.max():.3f} s"
+            )
 
 
 if __name__ == "__main__":

@@ -39,8 +39,10 @@ def main():
     s = packed_gas(args.n, args.eta, args.seed)
     e0 = s.kinetic_energy()
     total = int(args.collisions)
-    print(f"N = {args.n}, packing {args.eta}, radius {s.radii[0]:.4g}, {total:.3g} pair collisions "
-          f"in {args.chunks} chunks; re-basing every {16 * max(args.n, 1024)} events")
+    print(
+        f"N = {args.n}, packing {args.eta}, radius {s.radii[0]:.4g}, {total:.3g} pair collisions "
+        f"in {args.chunks} chunks; re-basing every {16 * max(args.n, 1024)} events"
+    )
     worst_energy = 0.0
     start = time.perf_counter()
     for k in range(1, args.chunks + 1):
@@ -50,9 +52,12 @@ def main():
         error = s.kinetic_energy() / e0 - 1
         worst_energy = max(worst_energy, abs(error))
         elapsed = time.perf_counter() - start
-        print(f"{s.pair_collisions:>12,d} pairs  t = {s.time:10.4f}  energy error {error:+.2e}  "
-              f"max overlap {s.max_overlap:.2e}  sorts {s.sorts:6d}  {elapsed:7.1f} s  "
-              f"{s.pair_collisions / elapsed / 1e6:.2f} M pairs/s", flush=True)
+        print(
+            f"{s.pair_collisions:>12,d} pairs  t = {s.time:10.4f}  energy error {error:+.2e}  "
+            f"max overlap {s.max_overlap:.2e}  sorts {s.sorts:6d}  {elapsed:7.1f} s  "
+            f"{s.pair_collisions / elapsed / 1e6:.2f} M pairs/s",
+            flush=True,
+        )
     wall = time.perf_counter() - start
 
     overlapping = sim.overlapping_pairs(s.positions, s.radii, s.box, tolerance=1e-12)[1]
@@ -61,8 +66,10 @@ def main():
     print(f"simulated time       {s.time:.6g}")
     print(f"energy error         {s.kinetic_energy() / e0 - 1:+.3e} at the end, {worst_energy:.3e} at worst")
     print(f"max overlap          {s.max_overlap:.3e} of the contact distance, at any collision")
-    print(f"overlapping at end   {overlapping} pairs closer than (1 - 1e-12) of contact; "
-          f"worst reach past a wall {outside_box(s):.1e} of the box")
+    print(
+        f"overlapping at end   {overlapping} pairs closer than (1 - 1e-12) of contact; "
+        f"worst reach past a wall {outside_box(s):.1e} of the box"
+    )
     print(f"re-basings (sorts)   {s.sorts:,d}")
     print(f"wall time            {wall:.1f} s")
     print(f"pair collisions/s    {s.pair_collisions / wall / 1e6:.3f} M")

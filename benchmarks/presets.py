@@ -32,8 +32,24 @@ from gasviz.scenes.base import QUALITIES
 def run(scene, quality, seed, directory):
     summary, save = Path(directory) / "s.json", Path(directory) / "r.rrd"
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "gasviz", scene, "--quality", quality, "--seed", str(seed),
-                    "--save", str(save), "--summary", str(summary)], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "gasviz",
+            scene,
+            "--quality",
+            quality,
+            "--seed",
+            str(seed),
+            "--save",
+            str(save),
+            "--summary",
+            str(summary),
+        ],
+        check=True,
+        capture_output=True,
+    )
     wall = time.perf_counter() - start
     return wall, save.stat().st_size, json.loads(summary.read_text())
 
@@ -76,8 +92,10 @@ def main():
                     sizes.append(size)
                     summaries.append(summary)
             name, value = error(scene, summaries)
-            print(f"{scene:12} {quality:9} {np.mean(walls):7.2f} {np.mean(sizes) / 1e6:7.1f}  {name} {value:.3g}",
-                  flush=True)
+            print(
+                f"{scene:12} {quality:9} {np.mean(walls):7.2f} {np.mean(sizes) / 1e6:7.1f}  {name} {value:.3g}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

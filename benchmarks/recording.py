@@ -33,8 +33,11 @@ def run(scene, quality, directory, save, extra):
     summary = Path(directory) / "s.json"
     output = ["--save", str(Path(directory) / "r.rrd")] if save else ["--no-save"]
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "gasviz", scene, "--quality", quality, *output, "--summary", str(summary),
-                    *extra], check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "gasviz", scene, "--quality", quality, *output, "--summary", str(summary), *extra],
+        check=True,
+        capture_output=True,
+    )
     command = time.perf_counter() - start
     return command, json.loads(summary.read_text())
 
@@ -46,8 +49,10 @@ def main():
     parser.add_argument("--rounds", type=int, default=3, help="runs of each kind per point (default 3)")
     parser.add_argument("extra", nargs="*", help="options passed to every run (after --)")
     args = parser.parse_args()
-    print("| scene | quality | frames | MB | command: recorded, not (ratio) | run: recorded, not (ratio) "
-          "| loading, opening, closing | added: reported, measured |")
+    print(
+        "| scene | quality | frames | MB | command: recorded, not (ratio) | run: recorded, not (ratio) "
+        "| loading, opening, closing | added: reported, measured |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for scene in args.scene or SCENES:
         for quality in args.quality or QUALITIES:
@@ -64,11 +69,13 @@ def main():
             fixed = statistics.median(x["loading_time"] + x["opening_time"] + x["closing_time"] for x in r)
             reported = statistics.median(x["added_time"] for x in r)
             last = r[-1]
-            print(f"| {scene} | {quality} | {last['frames']} | {last['bytes'] / 1e6:.1f} | {command:.2f} s, "
-                  f"{command_bare:.2f} s ({command / command_bare:.2f}) | {wall:.2f} s, {wall_bare:.2f} s "
-                  f"({wall / wall_bare:.2f}) | {fixed:.2f} s | {reported:.2f} s, "
-                  f"{wall - wall_bare - statistics.median(x['opening_time'] + x['closing_time'] for x in r):.2f} s |",
-                  flush=True)
+            print(
+                f"| {scene} | {quality} | {last['frames']} | {last['bytes'] / 1e6:.1f} | {command:.2f} s, "
+                f"{command_bare:.2f} s ({command / command_bare:.2f}) | {wall:.2f} s, {wall_bare:.2f} s "
+                f"({wall / wall_bare:.2f}) | {fixed:.2f} s | {reported:.2f} s, "
+                f"{wall - wall_bare - statistics.median(x['opening_time'] + x['closing_time'] for x in r):.2f} s |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

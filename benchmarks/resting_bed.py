@@ -32,8 +32,12 @@ def main():
     parser.add_argument("--radius", type=float, default=0.01)
     parser.add_argument("--xi", type=float, default=0.8)
     parser.add_argument("--tc", type=float, nargs="+", default=[3e-3])
-    parser.add_argument("--floor-temperature", type=float, default=None,
-                        help="hold the floor at this temperature (a thermal wall) instead of a plain one")
+    parser.add_argument(
+        "--floor-temperature",
+        type=float,
+        default=None,
+        help="hold the floor at this temperature (a thermal wall) instead of a plain one",
+    )
     parser.add_argument("--until", type=float, default=128.0, help="the last time; stretches double up to it")
     args = parser.parse_args()
     sim.load_kernels(gravity=True, driven=args.floor_temperature is not None)
@@ -42,25 +46,34 @@ def main():
     print(f"N = {args.n}, radius {args.radius:g}, xi = {args.xi:g}, gravity (0, -1); nothing recorded")
     floor = {} if args.floor_temperature is None else {"wall_temperature": {"bottom": args.floor_temperature}}
     for tc in args.tc:
-        bed = sim.Simulation(positions, velocities, args.radius, 1.0, gravity=(0.0, -1.0), restitution=args.xi,
-                             tc=tc, **floor)
+        bed = sim.Simulation(
+            positions, velocities, args.radius, 1.0, gravity=(0.0, -1.0), restitution=args.xi, tc=tc, **floor
+        )
         print(f"\nt_c = {tc:g}")
-        print(f"{'t from':>7} {'to':>6} {'events / time':>14} {'pairs / time':>13} {'pairs x t_c / disc':>18} "
-              f"{'kinetic energy':>15} {'elastic share':>13} {'pairs / s':>10}")
+        print(
+            f"{'t from':>7} {'to':>6} {'events / time':>14} {'pairs / time':>13} {'pairs x t_c / disc':>18} "
+            f"{'kinetic energy':>15} {'elastic share':>13} {'pairs / s':>10}"
+        )
         start = 0.0
         end = 1.0
         while end <= args.until:
-            events, pairs, collisions, elastic = (bed.events, bed.pair_collisions,
-                                                  bed.pair_collisions + bed.wall_collisions, bed.tc_elastic)
+            events, pairs, collisions, elastic = (
+                bed.events,
+                bed.pair_collisions,
+                bed.pair_collisions + bed.wall_collisions,
+                bed.tc_elastic,
+            )
             wall = time.perf_counter()
             bed.run(until_time=end)
             wall = time.perf_counter() - wall
             span = end - start
             made = bed.pair_collisions - pairs
             share = (bed.tc_elastic - elastic) / max(1, bed.pair_collisions + bed.wall_collisions - collisions)
-            print(f"{start:7.3g} {end:6.3g} {(bed.events - events) / span:14.4g} {made / span:13.4g} "
-                  f"{made / span * tc / args.n:18.3g} {bed.kinetic_energy():15.4g} {share:13.3f} "
-                  f"{made / wall:10.3g}")
+            print(
+                f"{start:7.3g} {end:6.3g} {(bed.events - events) / span:14.4g} {made / span:13.4g} "
+                f"{made / span * tc / args.n:18.3g} {bed.kinetic_energy():15.4g} {share:13.3f} "
+                f"{made / wall:10.3g}"
+            )
             if bed.stop_reason != sim.StopReason.TIME:
                 print(f"stopped: {bed.stop_reason.value}")
                 break

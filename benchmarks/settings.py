@@ -44,13 +44,17 @@ def main():
             pairs, t = gas.pair_collisions, time.perf_counter()
             gas.run(collisions_per_disc=gas.collisions_per_disc + args.per_disc)
             rates[g, k] = (gas.pair_collisions - pairs) / (time.perf_counter() - t)
-    print(f"N = {args.n}, packing {args.eta}, {args.rounds} stretches of {args.per_disc:g} collisions per disc, "
-          f"nothing recorded")
+    print(
+        f"N = {args.n}, packing {args.eta}, {args.rounds} stretches of {args.per_disc:g} collisions per disc, "
+        f"nothing recorded"
+    )
     for setting, rate, gas in zip(args.settings, rates, gases):
         drift = gas.kinetic_energy() / gas.initial_kinetic_energy - 1.0
-        print(f"{json.dumps(setting):40s} {statistics.median(rate) / 1e6:.3f} M pair collisions/s, "
-              f"median ratio to the first {statistics.median(rate / rates[0]):.3f}; energy drift {drift:+.1e}, "
-              f"deepest overlap {gas.max_overlap:.1e}")
+        print(
+            f"{json.dumps(setting):40s} {statistics.median(rate) / 1e6:.3f} M pair collisions/s, "
+            f"median ratio to the first {statistics.median(rate / rates[0]):.3f}; energy drift {drift:+.1e}, "
+            f"deepest overlap {gas.max_overlap:.1e}"
+        )
 
 
 if __name__ == "__main__":

@@ -34,8 +34,12 @@ def tracer_path(until=None):
         positions.append(frame.positions[tracer])
 
     summary = run_scene(scene, observer=keep)
-    return np.array(times), np.array(positions), scene.description["groups"][0]["mass"], \
-        summary["runs"][0]["species"]["gas"]["end"]["temperature"]
+    return (
+        np.array(times),
+        np.array(positions),
+        scene.description["groups"][0]["mass"],
+        summary["runs"][0]["species"]["gas"]["end"]["temperature"],
+    )
 
 
 def main():
@@ -60,8 +64,12 @@ def main():
     ax.set_ylabel("mean squared displacement")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    save_figure(fig, args.out / "brownian-msd", "Mean squared displacement of a heavy tracer in a hard-disc gas",
-                {"scene": str(SCENE), "until": float(times[-1]), "tracer_mass": mass, "kT": kT, "D": diffusion})
+    save_figure(
+        fig,
+        args.out / "brownian-msd",
+        "Mean squared displacement of a heavy tracer in a hard-disc gas",
+        {"scene": str(SCENE), "until": float(times[-1]), "tracer_mass": mass, "kT": kT, "D": diffusion},
+    )
     print(f"D = {diffusion:.3g}; written: {args.out}/brownian-msd.png, .pdf, .csv")
 
 

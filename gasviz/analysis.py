@@ -50,8 +50,7 @@ def ks_p_value(distance, n):
     x = (root + 0.12 + 0.11 / root) * distance
     if x < 0.2:  # the series converges slowly there; the chance is 1 to 1e-10
         return 1.0
-    return float(min(1.0, max(0.0, 2.0 * sum((-1) ** (k - 1) * math.exp(-2.0 * k * k * x * x)
-                                             for k in range(1, 101)))))
+    return float(min(1.0, max(0.0, 2.0 * sum((-1) ** (k - 1) * math.exp(-2.0 * k * k * x * x) for k in range(1, 101)))))
 
 
 def maxwell_distance(speeds, mass, kT):
@@ -61,8 +60,12 @@ def maxwell_distance(speeds, mass, kT):
     this large from noise alone (see ks_p_value)."""
     n = len(speeds)
     distance = maxwell_ks(speeds, mass, kT)
-    return {"ks": distance, "noise": KS_NOISE / math.sqrt(n) if n else None,
-            "noise_std": KS_NOISE_STD / math.sqrt(n) if n else None, "p_value": ks_p_value(distance, n)}
+    return {
+        "ks": distance,
+        "noise": KS_NOISE / math.sqrt(n) if n else None,
+        "noise_std": KS_NOISE_STD / math.sqrt(n) if n else None,
+        "p_value": ks_p_value(distance, n),
+    }
 
 
 def speed_kde(speeds, grid):
@@ -102,8 +105,9 @@ def excavated_area(start, positions, radius, width=1.0, surface=0.5):
 
     def occupied(points):
         inside = points[:, 1] < surface
-        counts, _, _ = np.histogram2d(points[inside, 0], points[inside, 1], bins=shape,
-                                      range=((0, shape[0] * side), (0, shape[1] * side)))
+        counts, _, _ = np.histogram2d(
+            points[inside, 0], points[inside, 1], bins=shape, range=((0, shape[0] * side), (0, shape[1] * side))
+        )
         return counts > 0
 
     return float((occupied(start) & ~occupied(np.asarray(positions))).sum() * side * side)
@@ -126,6 +130,7 @@ def mean_squared_displacement(path, most_lag=None):
 
 
 # ---- a cooling gas (the homogeneous cooling state) ----
+
 
 def granular_temperature(velocities, masses):
     """kT of a gas's thermal motion: its kinetic energy in the frame of its

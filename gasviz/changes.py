@@ -36,8 +36,9 @@ def check(changes, scene):
             raise ParameterError(f"{where}: {what}'s group = {value['group']!r}: the groups are {groups}")
         key = {"kick": "disc", "remove": "discs"}.get(what)
         if n is not None and key is not None and value[key] is not None and max(np.atleast_1d(value[key])) >= n:
-            raise ParameterError(f"{where}: {what}'s {key} = {value[key]}: the discs are numbered from 0 to "
-                                 f"{n - 1} by then")
+            raise ParameterError(
+                f"{where}: {what}'s {key} = {value[key]}: the discs are numbered from 0 to {n - 1} by then"
+            )
         if what == "remove" and scene.no_removal:
             raise ParameterError(f"{where}: the {scene.name} scene takes no remove: {scene.no_removal}")
         if what == "add":
@@ -80,8 +81,11 @@ def make(change, simulation, species, rng):
         before, after = add(value, simulation, species, rng, change["where"]), simulation.n
         what, numbers = f"add {value['name']}: discs", list(range(before, after))
     else:  # remove
-        discs = (in_range(value["discs"], simulation.n, change) if value["discs"] is not None else
-                 np.flatnonzero(np.isin(simulation.species, labels_of(species, value["group"]))))
+        discs = (
+            in_range(value["discs"], simulation.n, change)
+            if value["discs"] is not None
+            else np.flatnonzero(np.isin(simulation.species, labels_of(species, value["group"])))
+        )
         before, numbers = simulation.n, sorted(int(k) for k in discs)
         simulation.remove_discs(discs)
         after = simulation.n
@@ -110,10 +114,16 @@ def add(group, simulation, species, rng, where):
 
     label = next((s for s, name in species.items() if name == group["name"]), max(species, default=-1) + 1)
     n = group["n"]
-    positions = group_positions(group, (simulation.positions, simulation.radii), simulation.box,
-                                simulation.periodic, rng, where, "add")
+    positions = group_positions(
+        group, (simulation.positions, simulation.radii), simulation.box, simulation.periodic, rng, where, "add"
+    )
     before = simulation.n
-    simulation.add_discs(positions, velocities_of(group, rng), np.full(n, group["radius"]),
-                         np.full(n, group["mass"]), species=np.full(n, label))
+    simulation.add_discs(
+        positions,
+        velocities_of(group, rng),
+        np.full(n, group["radius"]),
+        np.full(n, group["mass"]),
+        species=np.full(n, label),
+    )
     species[label] = group["name"]
     return before

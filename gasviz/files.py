@@ -67,8 +67,9 @@ class Partial:
         check_target(self.target, what)
         try:
             self.target.parent.mkdir(parents=True, exist_ok=True)
-            fd, name = tempfile.mkstemp(prefix=f"{self.target.stem}.partial-", suffix=self.target.suffix,
-                                        dir=self.target.parent)
+            fd, name = tempfile.mkstemp(
+                prefix=f"{self.target.stem}.partial-", suffix=self.target.suffix, dir=self.target.parent
+            )
         except OSError as error:
             raise OutputError(f"{what} {self.target}: {error.strerror or error}") from None
         os.close(fd)

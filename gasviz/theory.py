@@ -80,7 +80,8 @@ def shear_viscosity(xi, packing, a2=None):
     chi = contact_value(packing)
     relaxation = chi * (7.0 - 3.0 * xi) * (1.0 + xi) * (1.0 - a2 / 32.0) / 8.0
     kinetic = (1.0 - 0.25 * (1.0 + xi) * (1.0 - 3.0 * xi) * packing * chi) / (
-        relaxation - 0.5 * reduced_cooling_rate(xi, packing, a2))
+        relaxation - 0.5 * reduced_cooling_rate(xi, packing, a2)
+    )
     bulk = 8.0 / math.pi * packing**2 * chi * (1.0 + xi) * (1.0 - a2 / 16.0)
     return kinetic * (1.0 + 0.5 * packing * chi * (1.0 + xi)) + 0.5 * bulk
 
@@ -141,8 +142,17 @@ def partial_cooling_rates(xi, density, masses, sigmas, fractions, temperatures):
         for j in k:
             s = temperatures[i] / masses[i] + temperatures[j] / masses[j]
             mu = masses[j] / (masses[i] + masses[j])
-            rate += (density * fractions[j] * chi[i][j] * 0.5 * (sigmas[i] + sigmas[j]) * mu * (1.0 + xi) * math.sqrt(s)
-                     * (1.0 - 0.5 * mu * (1.0 + xi) * masses[i] * s / temperatures[i]))
+            rate += (
+                density
+                * fractions[j]
+                * chi[i][j]
+                * 0.5
+                * (sigmas[i] + sigmas[j])
+                * mu
+                * (1.0 + xi)
+                * math.sqrt(s)
+                * (1.0 - 0.5 * mu * (1.0 + xi) * masses[i] * s / temperatures[i])
+            )
         rates.append(2.0 * math.sqrt(2.0 * math.pi) * rate)
     return rates
 
@@ -164,6 +174,7 @@ def temperature_ratio(xi, density, masses, sigmas, fractions):
 
 # ---- an atmosphere: discs in uniform gravity above a floor at temperature T ----
 
+
 def barometric_density(heights, column, scale_height, bottom, top):
     """The dilute limit's density of centres at `heights`: n(y) = n0 exp(-(y - bottom) / H), H = kT / m g
     the scale height, normalised to `column` centres per unit width between `bottom` and `top` (the
@@ -183,8 +194,12 @@ def henderson_potential(packing):
     import numpy as np
 
     packing = np.asarray(packing)
-    return (np.log(packing) + 9.0 / (8.0 * (1.0 - packing)) - 7.0 / 8.0 * np.log1p(-packing)
-            + (1.0 + packing**2 / 8.0) / (1.0 - packing) ** 2)
+    return (
+        np.log(packing)
+        + 9.0 / (8.0 * (1.0 - packing))
+        - 7.0 / 8.0 * np.log1p(-packing)
+        + (1.0 + packing**2 / 8.0) / (1.0 - packing) ** 2
+    )
 
 
 def henderson_packing(level):

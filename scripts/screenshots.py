@@ -29,8 +29,9 @@ def main():
     with tempfile.TemporaryDirectory() as directory:
         for scene in args.scene or SCENES:
             path = Path(directory) / f"{scene}.rrd"
-            subprocess.run([sys.executable, "-m", "gasviz", scene, "--save", str(path)], check=True,
-                           capture_output=True)
+            subprocess.run(
+                [sys.executable, "-m", "gasviz", scene, "--save", str(path)], check=True, capture_output=True
+            )
             png = args.out / f"viewer-{scene}.png"
             screenshot(path, png, settle=args.settle)
             print(png, flush=True)

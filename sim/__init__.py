@@ -8,6 +8,16 @@ from .warmup import load_kernels
 __version__ = "0.2.0"  # gasviz's too: the two are one distribution (pyproject.toml reads it here)
 
 __all__ = [
-    "Events", "Frame", "Simulation", "StopReason", "kinetic_energies", "lattice_positions", "load_kernels",
-    "overlapping_pairs", "random_positions", "speeds", "sum_by_species", "wall_pressure",
+    "Events",
+    "Frame",
+    "Simulation",
+    "StopReason",
+    "kinetic_energies",
+    "lattice_positions",
+    "load_kernels",
+    "overlapping_pairs",
+    "random_positions",
+    "speeds",
+    "sum_by_species",
+    "wall_pressure",
 ]

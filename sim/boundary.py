@@ -29,4 +29,3 @@ NO_SHIFT = -0.0
 def periods(box, periodic):
     """What the kernels take for each axis: its side where it is periodic, else None."""
     return tuple(float(side) if flag else None for side, flag in zip(box, periodic))
-

@@ -140,10 +140,12 @@ def field_cross_time(d, params, cx, cy, px, py):
     open_x, open_y = px is not None, py is not None
     w, h = params[0].cell_width, params[0].cell_height
     gx, gy = params[0].gx, params[0].gy
-    t = (reach_time(d.x, d.vx, gx, cx * w, -1.0) if (cx > 0) | open_x else np.inf,
-         reach_time(d.x, d.vx, gx, (cx + 1) * w, 1.0) if (cx < params[0].ncx - 1) | open_x else np.inf,
-         reach_time(d.y, d.vy, gy, cy * h, -1.0) if (cy > 0) | open_y else np.inf,
-         reach_time(d.y, d.vy, gy, (cy + 1) * h, 1.0) if (cy < params[0].ncy - 1) | open_y else np.inf)
+    t = (
+        reach_time(d.x, d.vx, gx, cx * w, -1.0) if (cx > 0) | open_x else np.inf,
+        reach_time(d.x, d.vx, gx, (cx + 1) * w, 1.0) if (cx < params[0].ncx - 1) | open_x else np.inf,
+        reach_time(d.y, d.vy, gy, cy * h, -1.0) if (cy > 0) | open_y else np.inf,
+        reach_time(d.y, d.vy, gy, (cy + 1) * h, 1.0) if (cy < params[0].ncy - 1) | open_y else np.inf,
+    )
     side = 0
     for k in range(1, 4):
         if t[k] < t[side]:

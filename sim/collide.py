@@ -70,12 +70,12 @@ def collide_pair(disc, event, last_collision, params, counts, clock, i, j, now, 
     mi = event[i].m
     mj = event[j].m
     f = (1.0 + xi) * approach / (dist2 * (mi + mj))
-    ke_before = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
+    ke_before = 0.5 * (mi * (a.vx**2 + a.vy**2) + mj * (b.vx**2 + b.vy**2))
     a.vx += f * mj * dx
     a.vy += f * mj * dy
     b.vx -= f * mi * dx
     b.vy -= f * mi * dy
-    ke_after = 0.5 * (mi * (a.vx ** 2 + a.vy ** 2) + mj * (b.vx ** 2 + b.vy ** 2))
+    ke_after = 0.5 * (mi * (a.vx**2 + a.vy**2) + mj * (b.vx**2 + b.vy**2))
     clock[0].kinetic_energy += ke_after - ke_before
     dist = math.sqrt(dist2)
     overlap = 1.0 - dist / (a.r + b.r)

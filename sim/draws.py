@@ -55,6 +55,9 @@ def thermal_velocity(seed, disc, count, kT, mass, nx, ny):
     plain Maxwell law (normal, variance kT / m; Box-Muller)."""
     scale = math.sqrt(kT / mass)
     normal = scale * math.sqrt(-2.0 * math.log(uniform(seed, disc, count, 0)))
-    tangent = scale * math.sqrt(-2.0 * math.log(uniform(seed, disc, count, 1))) * math.cos(
-        2.0 * math.pi * uniform(seed, disc, count, 2))
+    tangent = (
+        scale
+        * math.sqrt(-2.0 * math.log(uniform(seed, disc, count, 1)))
+        * math.cos(2.0 * math.pi * uniform(seed, disc, count, 2))
+    )
     return normal * nx - tangent * ny, normal * ny + tangent * nx

@@ -34,8 +34,10 @@ MOST_STEPS = 10_000  # steps before a graze closer than CONTACT_GAP is taken for
 def floor_gap(y, vy, g, r, amplitude, omega, t0, t):
     """f(t) and f'(t) (see the module's docstring)."""
     phase = omega * (t0 + t)
-    return (y + vy * t - 0.5 * g * t * t - r - amplitude * math.sin(phase),
-            vy - g * t - amplitude * omega * math.cos(phase))
+    return (
+        y + vy * t - 0.5 * g * t * t - r - amplitude * math.sin(phase),
+        vy - g * t - amplitude * omega * math.cos(phase),
+    )
 
 
 @inline_kernel

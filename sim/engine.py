@@ -14,15 +14,26 @@ from .jit import inline_kernel, kernel, prefetch, unowned
 from .predict import nearest_pair, on_ring, predict, wall_time
 from .queue import prefetch_path, queue_build, queue_update, runner_up
 from .state import (
-    EV_PAIR, EV_WALL, F_IMPULSE,
-    F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, prefetching,
+    EV_PAIR,
+    EV_WALL,
+    F_IMPULSE,
+    F_PX,
+    F_PY,
+    F_TIME,
+    G_I,
+    G_J,
+    G_KIND,
+    LOG_PAIR,
+    LOG_WALL,
+    prefetching,
 )
 
 # Why advance() returned. STOP_SORT: the clock is due to be re-based and the
 # discs renumbered (done by the caller, then the run goes on). STOP_STALLED:
 # a whole window of events left the clock where it was (inelastic collapse).
-(STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_LOG_FULL, STOP_SORT,
- STOP_STALLED) = range(8)
+(STOP_TIME, STOP_COLLISIONS, STOP_ENERGY, STOP_MAX_EVENTS, STOP_NO_EVENTS, STOP_LOG_FULL, STOP_SORT, STOP_STALLED) = (
+    range(8)
+)
 
 NOT_LOGGED = -1  # an event that changed nothing (a stale pair event)
 
@@ -141,8 +152,12 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, 
     # The state's arrays, taken out once: each read of a named tuple's field
     # costs a reference-count update in Numba. Counters live in locals (LLVM
     # keeps them in registers) and are written back on the way out.
-    disc, event, last_collision, head = (unowned(st.disc), unowned(st.event), unowned(st.last_collision),
-                                         unowned(st.head))
+    disc, event, last_collision, head = (
+        unowned(st.disc),
+        unowned(st.event),
+        unowned(st.last_collision),
+        unowned(st.head),
+    )
     tree_t, tree_i, tree_off = unowned(st.tree_t), unowned(st.tree_i), unowned(st.tree_off)
     params, counts, clock, ident = unowned(st.params), unowned(st.counts), unowned(st.clock), unowned(st.ident)
     image = unowned(st.image)

@@ -48,7 +48,8 @@ class EngineSources:
 # package's __pycache__, else the user's cache directory.
 caching.CacheImpl._locator_classes[:0] = [
     type(f"Engine{base.__name__}", (EngineSources, base), {})
-    for base in (caching.UserProvidedCacheLocator, caching.InTreeCacheLocator, caching.UserWideCacheLocator)]
+    for base in (caching.UserProvidedCacheLocator, caching.InTreeCacheLocator, caching.UserWideCacheLocator)
+]
 
 kernel = njit(cache=True, error_model="numpy", nogil=True)
 inline_kernel = njit(cache=True, error_model="numpy", inline="always")
@@ -95,12 +96,14 @@ def prefetch(typingctx, array, index):
     before it knows the next address costs a full miss. Prefetching what an
     event will need as soon as its address is known lets those misses overlap.
     """
+
     def codegen(context, builder, signature, args):
         data = context.make_array(signature.args[0])(context, builder, args[0]).data
         byte = ir.IntType(8).as_pointer()
         int32 = ir.IntType(32)
         fn = builder.module.declare_intrinsic(
-            "llvm.prefetch", [byte], ir.FunctionType(ir.VoidType(), [byte, int32, int32, int32]))
+            "llvm.prefetch", [byte], ir.FunctionType(ir.VoidType(), [byte, int32, int32, int32])
+        )
         # Read access, keep in all cache levels, data cache.
         builder.call(fn, [builder.bitcast(builder.gep(data, [args[1]]), byte), int32(0), int32(3), int32(1)])
         return context.get_dummy_value()

@@ -27,8 +27,10 @@ def settings(gravity, wall_temperature, floor_vibration, seed, periodic):
     thermal walls' draws' key; periodic: (x, y) flags (no wall, so no driven wall, on a periodic axis)."""
     gx, gy = _gravity(gravity)
     if (gx != 0.0 and periodic[0]) or (gy != 0.0 and periodic[1]):
-        raise ValueError(f"gravity must be across the periodic axes only (along one a disc would fall for "
-                         f"ever): got gravity {gravity!r} with periodic {tuple(periodic)!r}")
+        raise ValueError(
+            f"gravity must be across the periodic axes only (along one a disc would fall for "
+            f"ever): got gravity {gravity!r} with periodic {tuple(periodic)!r}"
+        )
     kT = np.zeros(4)
     for name, value in (wall_temperature or {}).items():
         if name not in WALLS:
@@ -44,11 +46,14 @@ def settings(gravity, wall_temperature, floor_vibration, seed, periodic):
         try:
             amplitude, omega = (float(v) for v in floor_vibration)
         except (TypeError, ValueError):
-            raise ValueError(f"floor_vibration must be (amplitude, angular frequency), got {floor_vibration!r}") \
-                from None
+            raise ValueError(
+                f"floor_vibration must be (amplitude, angular frequency), got {floor_vibration!r}"
+            ) from None
         if not (math.isfinite(amplitude) and amplitude > 0 and math.isfinite(omega) and omega > 0):
-            raise ValueError(f"floor_vibration's amplitude and angular frequency must be positive and finite, "
-                             f"got {floor_vibration!r}")
+            raise ValueError(
+                f"floor_vibration's amplitude and angular frequency must be positive and finite, "
+                f"got {floor_vibration!r}"
+            )
         if periodic[1]:
             raise ValueError("the floor cannot vibrate: the y axis is periodic")
         if not gy < 0.0:
@@ -56,10 +61,17 @@ def settings(gravity, wall_temperature, floor_vibration, seed, periodic):
             raise ValueError(f"a vibrating floor needs gravity towards it (gy < 0), got gravity {gravity!r}")
         if kT[WALL_BOTTOM] > 0:
             raise ValueError("the floor is either thermal or vibrating, not both")
-    if isinstance(seed, (bool, np.bool_)) or int(seed) != seed or not 0 <= seed < 2 ** 63:
+    if isinstance(seed, (bool, np.bool_)) or int(seed) != seed or not 0 <= seed < 2**63:
         raise ValueError(f"seed must be a whole number from 0 to 2^63 - 1, got {seed!r}")
-    return {"gx": gx, "gy": gy, "wall_kT": kT, "seed": int(seed), "floor_amplitude": amplitude,
-            "floor_omega": omega, "floor_phase": 0.0}
+    return {
+        "gx": gx,
+        "gy": gy,
+        "wall_kT": kT,
+        "seed": int(seed),
+        "floor_amplitude": amplitude,
+        "floor_omega": omega,
+        "floor_phase": 0.0,
+    }
 
 
 def _gravity(gravity):
@@ -90,15 +102,19 @@ def check_rest(positions, velocities, radii, box, periodic, xi_wall, params):
         if params["wall_kT"][WALLS[name]] > 0 or (name == "bottom" and params["floor_amplitude"] > 0):
             continue
         if xi_wall == 0.0:
-            raise ValueError(f"a wall restitution of 0 under gravity leaves a disc landing on the {name} wall at "
-                             f"rest against it, met again at once for ever: give it one above 0")
+            raise ValueError(
+                f"a wall restitution of 0 under gravity leaves a disc landing on the {name} wall at "
+                f"rest against it, met again at once for ever: give it one above 0"
+            )
         gap = positions[:, axis] - radii if g < 0 else side - radii - positions[:, axis]
         stuck = np.flatnonzero((gap <= slack) & (velocities[:, axis] == 0.0))
         if len(stuck):
             shown = ", ".join(str(i) for i in stuck[:10]) + (", ..." if len(stuck) > 10 else "")
-            raise ValueError(f"disc(s) {shown} rest on the {name} wall at zero speed across it: under gravity the "
-                             f"engine would meet that wall again at once for ever; start them a little above it, "
-                             f"or moving")
+            raise ValueError(
+                f"disc(s) {shown} rest on the {name} wall at zero speed across it: under gravity the "
+                f"engine would meet that wall again at once for ever; start them a little above it, "
+                f"or moving"
+            )
 
 
 def kinds(params):

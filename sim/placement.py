@@ -99,13 +99,15 @@ def clear_of(avoid, radius):
     cell = max(radius + radii.max(), math.sqrt(np.ptp(positions[:, 0]) * np.ptp(positions[:, 1]) / len(positions)))
     ncx = max(1, math.ceil((positions[:, 0].max() + cell) / cell))
     ncy = max(1, math.ceil((positions[:, 1].max() + cell) / cell))
-    labels = (np.clip((positions[:, 1] / cell).astype(np.int64), 0, ncy - 1) * ncx
-              + np.clip((positions[:, 0] / cell).astype(np.int64), 0, ncx - 1))
+    labels = np.clip((positions[:, 1] / cell).astype(np.int64), 0, ncy - 1) * ncx + np.clip(
+        (positions[:, 0] / cell).astype(np.int64), 0, ncx - 1
+    )
     # In cell order, as _overlaps reads them: each cell's discs from consecutive memory.
     order, start = sort_by_label(labels, ncx * ncy)
     xs, ys, rs = positions[order, 0].copy(), positions[order, 1].copy(), radii[order].copy()
-    return lambda points: _clear(np.ascontiguousarray(points, dtype=float), float(radius), xs, ys, rs, start, cell,
-                                 ncx, ncy)
+    return lambda points: _clear(
+        np.ascontiguousarray(points, dtype=float), float(radius), xs, ys, rs, start, cell, ncx, ncy
+    )
 
 
 def random_positions(n, radius, region=(0.0, 0.0, 1.0, 1.0), seed=None, max_attempts=None, avoid=None):

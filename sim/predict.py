@@ -205,8 +205,7 @@ def on_ring(params, cx, cy, px, py):
     a cell boundary before any wall and need no wall prediction. A periodic
     axis has none."""
     walls_x, walls_y = px is None, py is None
-    return ((walls_x & ((cx == 0) | (cx == params[0].ncx - 1)))
-            | (walls_y & ((cy == 0) | (cy == params[0].ncy - 1))))
+    return (walls_x & ((cx == 0) | (cx == params[0].ncx - 1))) | (walls_y & ((cy == 0) | (cy == params[0].ncy - 1)))
 
 
 @inline_kernel
@@ -224,8 +223,7 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude
     if on_ring(params, cx, cy, px, py):
         best, partner = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, drive)
         kind = EV_WALL if partner >= 0 else EV_NONE
-    dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py,
-                         g)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py, g)
     e = event[i]
     if j >= 0:
         best = now + dt

@@ -100,5 +100,16 @@ def _renumber(disc, event, words, last_collision, ident, image, head, tree_t, tr
 def rebase_and_sort(st, g=None):
     _rebase(st.disc, st.event, st.last_collision, st.params, st.clock, g)
     words = st.disc.view(np.int64).reshape(len(st.disc), WORDS)
-    _renumber(st.disc, st.event, words, st.last_collision, st.ident, st.image, st.head, st.tree_t, st.tree_i,
-              st.tree_off, st.counts)
+    _renumber(
+        st.disc,
+        st.event,
+        words,
+        st.last_collision,
+        st.ident,
+        st.image,
+        st.head,
+        st.tree_t,
+        st.tree_i,
+        st.tree_off,
+        st.counts,
+    )

@@ -27,8 +27,7 @@ import numpy as np
 
 from . import boundary, physics
 from .queue import queue_build
-from .state import (CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, PARAMS_2, allocate, box_positions, caller_order,
-                    velocities_at)
+from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, PARAMS_2, allocate, box_positions, caller_order, velocities_at
 
 FORMAT = "gasviz simulation state"
 # Version 2 adds the box's kind (`periodic`, one flag per axis) and the discs'
@@ -39,12 +38,32 @@ VERSION = 3
 READS = (1, 2, 3)
 
 # The engine's arrays stored as they are, with their record types.
-ENGINE_ARRAYS = {"pair": PAIR, "last_collision": np.dtype(np.float64), "head": np.dtype(np.int32),
-                 "ident": np.dtype(np.int64), "params": PARAMS, "counts": COUNTS, "clock": CLOCK}
+ENGINE_ARRAYS = {
+    "pair": PAIR,
+    "last_collision": np.dtype(np.float64),
+    "head": np.dtype(np.int32),
+    "ident": np.dtype(np.int64),
+    "params": PARAMS,
+    "counts": COUNTS,
+    "clock": CLOCK,
+}
 # What a reader gets in the caller's order, and what loading checks them against.
 COUNTERS = ("events", "pair", "wall", "cross", "stale", "tc_elastic", "sorts")
-READABLE = ("positions", "velocities", "radii", "masses", "species", "box", "restitution", "tc", "time",
-            "initial_kinetic_energy", "stop_reason", "counters", "engine_settings")
+READABLE = (
+    "positions",
+    "velocities",
+    "radii",
+    "masses",
+    "species",
+    "box",
+    "restitution",
+    "tc",
+    "time",
+    "initial_kinetic_energy",
+    "stop_reason",
+    "counters",
+    "engine_settings",
+)
 # What version 2 adds, and what a version 1 file stands for.
 ADDED = {"periodic": lambda n: np.zeros(2, bool), "engine/image": lambda n: np.zeros((n, 2), np.int64)}
 
@@ -55,20 +74,45 @@ def state_arrays(simulation):
     params = st.params[0]
     counters = {name: int(st.counts[0][name]) for name in COUNTERS}
     arrays = {
-        "format": np.array(FORMAT), "version": np.array(VERSION),
-        "positions": simulation.positions, "velocities": simulation.velocities,
-        "radii": simulation.radii, "masses": simulation.masses, "species": simulation.species,
-        "box": np.array(simulation.box), "periodic": np.array(simulation.periodic),
-        "restitution": np.array(simulation.restitution), "tc": np.array(simulation.tc),
-        "time": np.array(simulation.time), "initial_kinetic_energy": np.array(simulation.initial_kinetic_energy),
+        "format": np.array(FORMAT),
+        "version": np.array(VERSION),
+        "positions": simulation.positions,
+        "velocities": simulation.velocities,
+        "radii": simulation.radii,
+        "masses": simulation.masses,
+        "species": simulation.species,
+        "box": np.array(simulation.box),
+        "periodic": np.array(simulation.periodic),
+        "restitution": np.array(simulation.restitution),
+        "tc": np.array(simulation.tc),
+        "time": np.array(simulation.time),
+        "initial_kinetic_energy": np.array(simulation.initial_kinetic_energy),
         "stop_reason": np.array("" if simulation.stop_reason is None else simulation.stop_reason.value),
-        "counters": np.array(list(counters.values())), "counter_names": np.array(list(counters)),
-        "engine_settings": np.array([params["cell_width"], params["cell_height"], params["ncx"], params["ncy"],
-                                     params["sort_interval"], params["lookahead"]], dtype=float),
+        "counters": np.array(list(counters.values())),
+        "counter_names": np.array(list(counters)),
+        "engine_settings": np.array(
+            [
+                params["cell_width"],
+                params["cell_height"],
+                params["ncx"],
+                params["ncy"],
+                params["sort_interval"],
+                params["lookahead"],
+            ],
+            dtype=float,
+        ),
         "engine_setting_names": np.array(["cell_width", "cell_height", "ncx", "ncy", "sort_interval", "lookahead"]),
     }
-    engine = {"pair": st.disc.view(PAIR), "last_collision": st.last_collision, "head": st.head, "ident": st.ident,
-              "image": st.image, "params": st.params, "counts": st.counts, "clock": st.clock}
+    engine = {
+        "pair": st.disc.view(PAIR),
+        "last_collision": st.last_collision,
+        "head": st.head,
+        "ident": st.ident,
+        "image": st.image,
+        "params": st.params,
+        "counts": st.counts,
+        "clock": st.clock,
+    }
     arrays.update({f"engine/{name}": np.ascontiguousarray(values) for name, values in engine.items()})
     return arrays
 
@@ -118,8 +162,10 @@ def read(path):
                 raise Refused(f"{path} is no gasviz simulation state (no format {FORMAT!r} in it)")
             version = int(data["version"]) if "version" in names else None
             if version not in READS:
-                raise Refused(f"{path} is a state of format version {version}; this gasviz reads versions "
-                              f"{', '.join(map(str, READS))}")
+                raise Refused(
+                    f"{path} is a state of format version {version}; this gasviz reads versions "
+                    f"{', '.join(map(str, READS))}"
+                )
             wanted = [*READABLE, "counter_names", "engine_setting_names", *(f"engine/{n}" for n in ENGINE_ARRAYS)]
             if version >= 2:
                 wanted += list(ADDED)
@@ -150,6 +196,7 @@ def _with_new_fields(params):
 def check(arrays, path):
     """Refused unless every array has its shape and type and the engine's
     records agree with the readable copies."""
+
     def refuse(what):
         raise Refused(f"{path}: {what}")
 
@@ -162,9 +209,20 @@ def check(arrays, path):
     if params.shape != (1,) or arrays["engine/counts"].shape != (1,) or arrays["engine/clock"].shape != (1,):
         refuse("engine/params, engine/counts and engine/clock must hold one record each")
     ncx, ncy = int(params[0]["ncx"]), int(params[0]["ncy"])
-    shapes = {"positions": (n, 2), "velocities": (n, 2), "radii": (n,), "masses": (n,), "species": (n,),
-              "engine/last_collision": (n,), "engine/ident": (n,), "engine/image": (n, 2),
-              "engine/head": (ncx * ncy,), "box": (2,), "restitution": (2,), "periodic": (2,)}
+    shapes = {
+        "positions": (n, 2),
+        "velocities": (n, 2),
+        "radii": (n,),
+        "masses": (n,),
+        "species": (n,),
+        "engine/last_collision": (n,),
+        "engine/ident": (n,),
+        "engine/image": (n, 2),
+        "engine/head": (ncx * ncy,),
+        "box": (2,),
+        "restitution": (2,),
+        "periodic": (2,),
+    }
     for name, shape in shapes.items():
         if arrays[name].shape != shape:
             refuse(f"{name} has shape {arrays[name].shape}, where {n} discs and {ncx} x {ncy} cells need {shape}")
@@ -178,12 +236,16 @@ def check(arrays, path):
     periods = boundary.periods((params[0]["lx"], params[0]["ly"]), arrays["periodic"])
     gravity, _ = physics.kinds(params[0])
     # Read back as Simulation reads its state: equal bit for bit to what it saved.
-    agree = {"positions": caller_order(box_positions(disc, clock["now"], periods, gravity), ident),
-             "velocities": caller_order(velocities_at(disc, clock["now"], gravity), ident),
-             "radii": caller_order(disc["r"], ident), "masses": caller_order(event["m"], ident),
-             "box": np.array([params[0]["lx"], params[0]["ly"]]),
-             "restitution": np.array([params[0]["xi"], params[0]["xi_wall"]]), "tc": params[0]["tc"],
-             "time": clock["base"] + clock["now"]}
+    agree = {
+        "positions": caller_order(box_positions(disc, clock["now"], periods, gravity), ident),
+        "velocities": caller_order(velocities_at(disc, clock["now"], gravity), ident),
+        "radii": caller_order(disc["r"], ident),
+        "masses": caller_order(event["m"], ident),
+        "box": np.array([params[0]["lx"], params[0]["ly"]]),
+        "restitution": np.array([params[0]["xi"], params[0]["xi_wall"]]),
+        "tc": params[0]["tc"],
+        "time": clock["base"] + clock["now"],
+    }
     for name, values in agree.items():
         if not np.array_equal(arrays[name], values):
             refuse(f"{name} disagrees with the engine's records")

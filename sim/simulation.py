@@ -18,8 +18,26 @@ from .observables import kinetic_energies, speeds, sum_by_species
 from .placement import overlapping_pairs
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import (F_IMPULSE, F_PX, F_PY, F_TIME, G_I, G_J, G_KIND, LOG_PAIR, LOG_WALL, PARAMS, allocate,
-                    box_positions, caller_order, empty_log, fold, nbytes, positions_at, velocities_at)
+from .state import (
+    F_IMPULSE,
+    F_PX,
+    F_PY,
+    F_TIME,
+    G_I,
+    G_J,
+    G_KIND,
+    LOG_PAIR,
+    LOG_WALL,
+    PARAMS,
+    allocate,
+    box_positions,
+    caller_order,
+    empty_log,
+    fold,
+    nbytes,
+    positions_at,
+    velocities_at,
+)
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -81,15 +99,22 @@ class Events:
 
     @classmethod
     def from_log(cls, logf, logi):
-        return cls(logf[:, F_TIME].copy(), logi[:, G_KIND].astype(np.int8), logi[:, G_I].copy(),
-                   logi[:, G_J].copy(), logf[:, [F_PX, F_PY]].copy(), logf[:, F_IMPULSE].copy())
+        return cls(
+            logf[:, F_TIME].copy(),
+            logi[:, G_KIND].astype(np.int8),
+            logi[:, G_I].copy(),
+            logi[:, G_J].copy(),
+            logf[:, [F_PX, F_PY]].copy(),
+            logf[:, F_IMPULSE].copy(),
+        )
 
     @classmethod
     def concatenate(cls, parts):
         if not parts:
             return cls.from_log(*empty_log(0))
-        return cls(*(np.concatenate([getattr(p, f) for p in parts]) for f in
-                     ("t", "kind", "i", "j", "point", "impulse")))
+        return cls(
+            *(np.concatenate([getattr(p, f) for p in parts]) for f in ("t", "kind", "i", "j", "point", "impulse"))
+        )
 
 
 @dataclass(frozen=True)
@@ -179,8 +204,9 @@ def _periodic(periodic):
     return tuple(bool(f) for f in flags)
 
 
-def _validated(positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic,
-               floor=0.0):
+def _validated(
+    positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic, floor=0.0
+):
     """The inputs as arrays, or a ValueError naming what is wrong (and which discs). On a periodic
     axis positions are folded into [0, L) and a disc may straddle the seam. `floor`: where the
     floor is now (a vibrating one moves)."""
@@ -225,8 +251,10 @@ def _validated(positions, velocities, radii, masses, box, restitution, wall_rest
         i, j = pairs[0]
         gap = np.hypot(*(positions[j] - positions[i])) - (radii[i] + radii[j])
         shown = ", ".join(f"({a}, {b})" for a, b in pairs)
-        raise ValueError(f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
-                         f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})")
+        raise ValueError(
+            f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
+            f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})"
+        )
     return positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods
 
 
@@ -254,9 +282,11 @@ def _grid(radii, box, cell_size, periods, floor_amplitude=0.0):
         if period is None or cells[axis] >= 3:
             continue
         if side < 3 * contact:
-            raise ValueError(f"a periodic side must be at least 3 of the largest contact distance long, here "
-                             f"{3 * contact:.6g}, so that each disc meets the nearest image of another only: got "
-                             f"{'xy'[axis]} side {side:g}")
+            raise ValueError(
+                f"a periodic side must be at least 3 of the largest contact distance long, here "
+                f"{3 * contact:.6g}, so that each disc meets the nearest image of another only: got "
+                f"{'xy'[axis]} side {side:g}"
+            )
         cells[axis] = 3
     return tuple(cells)
 
@@ -276,8 +306,22 @@ def _cell_size(radii, box, cell_size):
     return cell_size
 
 
-def _state(positions, velocities, radii, masses, box, xi, xi_wall, tc, cells, sort_interval, lookahead, periods,
-           field, carried=None):
+def _state(
+    positions,
+    velocities,
+    radii,
+    masses,
+    box,
+    xi,
+    xi_wall,
+    tc,
+    cells,
+    sort_interval,
+    lookahead,
+    periods,
+    field,
+    carried=None,
+):
     """The engine's state for these discs (the caller's order), every first event predicted at engine
     time 0. `field`: the params record's fields of gravity and driven walls (sim.physics.settings).
     `carried`, for a run that goes on: each disc's counter, last collision and image counts
@@ -287,16 +331,27 @@ def _state(positions, velocities, radii, masses, box, xi, xi_wall, tc, cells, so
     st = allocate(len(positions), ncx * ncy)
     # The engine keeps its discs in cell order (re-basing renumbers them so): they start in it, else
     # the first predictions and events would read neighbours all over memory (placement is random).
-    order, _ = sort_by_label(cell_labels(positions[:, 0], positions[:, 1], lx / ncx, ly / ncy, ncx, ncy),
-                             ncx * ncy)
+    order, _ = sort_by_label(cell_labels(positions[:, 0], positions[:, 1], lx / ncx, ly / ncy, ncx, ncy), ncx * ncy)
     st.ident[:] = order
     st.disc["x"], st.disc["y"] = positions[order].T
     st.disc["vx"], st.disc["vy"] = velocities[order].T
     st.disc["r"] = radii[order]
     st.event["m"] = masses[order]
     st.last_collision[:] = -np.inf
-    for name, value in dict(lx=lx, ly=ly, xi=xi, xi_wall=xi_wall, tc=tc, cell_width=lx / ncx, cell_height=ly / ncy,
-                            ncx=ncx, ncy=ncy, sort_interval=sort_interval, lookahead=lookahead, **field).items():
+    for name, value in dict(
+        lx=lx,
+        ly=ly,
+        xi=xi,
+        xi_wall=xi_wall,
+        tc=tc,
+        cell_width=lx / ncx,
+        cell_height=ly / ncy,
+        ncx=ncx,
+        ncy=ncy,
+        sort_interval=sort_interval,
+        lookahead=lookahead,
+        **field,
+    ).items():
         st.params[0][name] = value
     if carried is not None:
         st.disc["counter"] = carried["counter"][order]
@@ -306,8 +361,9 @@ def _state(positions, velocities, radii, masses, box, xi, xi_wall, tc, cells, so
         st.clock[0] = carried["clock"]
     g, drive = physics.kinds(st.params[0])
     # The energy the collisions change and the clock carries: the kinetic, and the potential under gravity.
-    st.clock[0]["kinetic_energy"] = (kinetic_energies(velocities, masses).sum()
-                                     + physics.potential_energy(positions, masses, g))
+    st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum() + physics.potential_energy(
+        positions, masses, g
+    )
     engine.initialize(st, *periods, g, drive)
     return st
 
@@ -342,14 +398,31 @@ class Simulation:
     meeting it where it is (sim.driven) under the study's wall law in its frame.
     """
 
-    def __init__(self, positions, velocities, radii, masses, box=(1.0, 1.0), restitution=1.0,
-                 wall_restitution=None, tc=0.0, species=None, cell_size=None, sort_interval=None,
-                 lookahead=None, periodic=False, gravity=None, wall_temperature=None, floor_vibration=None,
-                 seed=0):
+    def __init__(
+        self,
+        positions,
+        velocities,
+        radii,
+        masses,
+        box=(1.0, 1.0),
+        restitution=1.0,
+        wall_restitution=None,
+        tc=0.0,
+        species=None,
+        cell_size=None,
+        sort_interval=None,
+        lookahead=None,
+        periodic=False,
+        gravity=None,
+        wall_temperature=None,
+        floor_vibration=None,
+        seed=0,
+    ):
         periodic = _periodic(periodic)
         field = physics.settings(gravity, wall_temperature, floor_vibration, seed, periodic)
         positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods = _validated(
-            positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic)
+            positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic
+        )
         n = len(positions)
         ncx, ncy = _grid(radii, (lx, ly), cell_size, periods, field["floor_amplitude"])
         if sort_interval is None:
@@ -361,12 +434,26 @@ class Simulation:
         if lookahead is None:
             lookahead = min(LOOKAHEAD_LEVELS, depth) if n >= LOOKAHEAD_FROM else 0
         if isinstance(lookahead, (bool, np.bool_)) or not (
-                isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth):
+            isinstance(lookahead, (int, np.integer)) and 0 <= lookahead <= depth
+        ):
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         physics.check_rest(positions, velocities, radii, (lx, ly), periodic, xi_wall, field)
-        st = _state(positions, velocities, radii, masses, (lx, ly), xi, xi_wall, tc, (ncx, ncy), sort_interval,
-                    lookahead, periods, field)
+        st = _state(
+            positions,
+            velocities,
+            radii,
+            masses,
+            (lx, ly),
+            xi,
+            xi_wall,
+            tc,
+            (ncx, ncy),
+            sort_interval,
+            lookahead,
+            periods,
+            field,
+        )
         self._adopt(st, radii, masses, species, float(kinetic_energies(velocities, masses).sum()), periodic=periodic)
 
     def _adopt(self, st, radii, masses, species, initial_kinetic_energy, stop_reason=None, periodic=(False, False)):
@@ -412,9 +499,15 @@ class Simulation:
         arrays = saving.read(path)
         simulation = cls.__new__(cls)
         reason = str(arrays["stop_reason"])
-        simulation._adopt(saving.restore(arrays), arrays["radii"], arrays["masses"], arrays["species"],
-                          float(arrays["initial_kinetic_energy"]), StopReason(reason) if reason else None,
-                          tuple(bool(f) for f in arrays["periodic"]))
+        simulation._adopt(
+            saving.restore(arrays),
+            arrays["radii"],
+            arrays["masses"],
+            arrays["species"],
+            float(arrays["initial_kinetic_energy"]),
+            StopReason(reason) if reason else None,
+            tuple(bool(f) for f in arrays["periodic"]),
+        )
         return simulation
 
     # ---- changing it as it runs ----
@@ -433,12 +526,12 @@ class Simulation:
         if self._gravity is not None:
             after = self.velocities
             after[chosen] = velocities
-            physics.check_rest(self.positions, after, self.radii, self._box, self._periodic, self._restitution[1],
-                               self._st.params[0])
+            physics.check_rest(
+                self.positions, after, self.radii, self._box, self._periodic, self._restitution[1], self._st.params[0]
+            )
         engine_index = np.empty(self._n, np.int64)
         engine_index[self._st.ident] = np.arange(self._n)
-        changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float),
-                                  *self._kinds)
+        changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float), *self._kinds)
         self._st.clock[0]["kinetic_energy"] = self.kinetic_energy() + self.potential_energy()
 
     def add_discs(self, positions, velocities, radii, masses, species=0):
@@ -448,15 +541,30 @@ class Simulation:
         is rebuilt (see _rebuild): every disc's event is predicted again."""
         positions, velocities = _vectors(positions, "positions"), _vectors(velocities, "velocities")
         k = len(positions)
-        added = (positions, velocities, _per_disc(radii, k, "radii"), _per_disc(masses, k, "masses"),
-                 _per_disc(species, k, "species", dtype=np.int64))
-        together = [np.concatenate([old, new]) for old, new in zip(
-            (self.positions, self.velocities, self.radii, self.masses, self.species), added)]
+        added = (
+            positions,
+            velocities,
+            _per_disc(radii, k, "radii"),
+            _per_disc(masses, k, "masses"),
+            _per_disc(species, k, "species", dtype=np.int64),
+        )
+        together = [
+            np.concatenate([old, new])
+            for old, new in zip((self.positions, self.velocities, self.radii, self.masses, self.species), added)
+        ]
         try:
-            checked = _validated(*together[:4], self._box, *self._restitution, self._tc, together[4], self._periodic,
-                                 physics.floor_height(self._st.params[0], self._st.clock[0]["now"]))
-            physics.check_rest(*checked[:2], checked[2], self._box, self._periodic, self._restitution[1],
-                               self._st.params[0])
+            checked = _validated(
+                *together[:4],
+                self._box,
+                *self._restitution,
+                self._tc,
+                together[4],
+                self._periodic,
+                physics.floor_height(self._st.params[0], self._st.clock[0]["now"]),
+            )
+            physics.check_rest(
+                *checked[:2], checked[2], self._box, self._periodic, self._restitution[1], self._st.params[0]
+            )
         except ValueError as error:
             raise ValueError(f"the new discs (numbered from {self._n}): {error}") from None
         self._rebuild(*checked[:5])
@@ -470,13 +578,22 @@ class Simulation:
         keep[gone] = False
         if not keep.any():
             raise ValueError("remove_discs would leave no disc")
-        self._rebuild(self.positions[keep], self.velocities[keep], self.radii[keep], self.masses[keep],
-                      self.species[keep], {name: values[keep] for name, values in self._carried().items()})
+        self._rebuild(
+            self.positions[keep],
+            self.velocities[keep],
+            self.radii[keep],
+            self.masses[keep],
+            self.species[keep],
+            {name: values[keep] for name, values in self._carried().items()},
+        )
 
     def _carried(self):
         """What each disc carries into a rebuilt state (see _rebuild), in the caller's order."""
-        return {"counter": self.collision_counts, "last_collision": self._external(self._st.last_collision),
-                "image": self.image_counts}
+        return {
+            "counter": self.collision_counts,
+            "last_collision": self._external(self._st.last_collision),
+            "image": self.image_counts,
+        }
 
     def _rebuild(self, positions, velocities, radii, masses, species, carried=None):
         """A new engine state for these discs (the caller's order) at `time`, predicted afresh as a new
@@ -487,24 +604,40 @@ class Simulation:
         if carried is None:
             carried = self._carried()
         added = len(positions) - len(carried["counter"])
-        carried = {"counter": np.concatenate([carried["counter"], np.zeros(added, np.int64)]),
-                   "last_collision": np.concatenate([carried["last_collision"], np.full(added, -np.inf)]),
-                   "image": np.concatenate([carried["image"], np.zeros((added, 2), np.int64)])}
+        carried = {
+            "counter": np.concatenate([carried["counter"], np.zeros(added, np.int64)]),
+            "last_collision": np.concatenate([carried["last_collision"], np.full(added, -np.inf)]),
+            "image": np.concatenate([carried["image"], np.zeros((added, 2), np.int64)]),
+        }
         params = self._st.params[0]
         cells = (int(params["ncx"]), int(params["ncy"]))
         floor_amplitude = float(params["floor_amplitude"])
-        if min(params["cell_width"], params["cell_height"]) < max(_largest_contact(radii),
-                                                                  floor_amplitude + np.max(radii)):
+        if min(params["cell_width"], params["cell_height"]) < max(
+            _largest_contact(radii), floor_amplitude + np.max(radii)
+        ):
             cells = _grid(radii, self._box, None, self._periods, floor_amplitude)
         lookahead = min(int(params["lookahead"]), len(tree_levels(len(positions))[0]) - 1)
         time = self.time
         counts, clock = self._st.counts[0].copy(), self._st.clock[0].copy()
         clock["base"], clock["now"] = time, 0.0
         carried.update(counts=counts, clock=clock)
-        field = {name: params[name] for name in PARAMS.names[PARAMS.names.index("gx"):]}
+        field = {name: params[name] for name in PARAMS.names[PARAMS.names.index("gx") :]}
         field["floor_phase"] = physics.floor_phase(params, self._st.clock[0]["now"])  # at the new clock's 0
-        st = _state(positions, velocities, radii, masses, self._box, *self._restitution, self._tc, cells,
-                    int(params["sort_interval"]), lookahead, self._periods, field, carried)
+        st = _state(
+            positions,
+            velocities,
+            radii,
+            masses,
+            self._box,
+            *self._restitution,
+            self._tc,
+            cells,
+            int(params["sort_interval"]),
+            lookahead,
+            self._periods,
+            field,
+            carried,
+        )
         self._adopt(st, radii, masses, species, self.initial_kinetic_energy, self.stop_reason, self._periodic)
 
     def _disc_list(self, discs):
@@ -527,8 +660,9 @@ class Simulation:
         xi = _check_fraction(xi, "restitution")
         xi_wall = self._restitution[1] if wall is None else _check_fraction(wall, "wall restitution")
         if self._gravity is not None:
-            physics.check_rest(self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall,
-                               self._st.params[0])
+            physics.check_rest(
+                self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall, self._st.params[0]
+            )
         self._st.params[0]["xi"], self._st.params[0]["xi_wall"] = xi, xi_wall
         self._restitution = (xi, xi_wall)
 
@@ -720,8 +854,10 @@ class Simulation:
             if not (collisions_per_disc > 0 and math.isfinite(collisions_per_disc)):
                 raise ValueError(f"collisions_per_disc must be positive, got {collisions_per_disc!r}")
         if energy_fraction is not None and self._gravity is not None:
-            raise ValueError("energy_fraction stops at a fraction of the kinetic energy, which gravity trades with "
-                             "height as the discs fly: give until_time, collisions_per_disc or max_events")
+            raise ValueError(
+                "energy_fraction stops at a fraction of the kinetic energy, which gravity trades with "
+                "height as the discs fly: give until_time, collisions_per_disc or max_events"
+            )
         if energy_fraction is not None:
             energy_fraction = float(energy_fraction)
             if not 0.0 <= energy_fraction < 1.0:
@@ -731,16 +867,17 @@ class Simulation:
                 raise ValueError(f"max_events must be a positive integer, got {max_events!r}")
             max_events = int(max_events)
         if until_time is collisions_per_disc is energy_fraction is max_events is None:
-            raise ValueError("give a stop condition: until_time, collisions_per_disc, "
-                             "energy_fraction or max_events")
+            raise ValueError("give a stop condition: until_time, collisions_per_disc, energy_fraction or max_events")
         if self._n < 2 and collisions_per_disc is not None and until_time is energy_fraction is max_events is None:
             # A lone moving disc would bounce off the walls for ever.
-            raise ValueError(f"collisions_per_disc can never be reached with {self._n} disc(s): "
-                             f"add until_time, energy_fraction or max_events")
-        pair_target = (math.ceil(collisions_per_disc * self._n / 2)
-                       if collisions_per_disc is not None else np.iinfo(np.int64).max)
-        ke_target = (energy_fraction * self.initial_kinetic_energy
-                     if energy_fraction is not None else -np.inf)
+            raise ValueError(
+                f"collisions_per_disc can never be reached with {self._n} disc(s): "
+                f"add until_time, energy_fraction or max_events"
+            )
+        pair_target = (
+            math.ceil(collisions_per_disc * self._n / 2) if collisions_per_disc is not None else np.iinfo(np.int64).max
+        )
+        ke_target = energy_fraction * self.initial_kinetic_energy if energy_fraction is not None else -np.inf
         return until_time, pair_target, ke_target, max_events
 
     def _advance(self, until_time, pair_target, ke_target, max_events, log, logged, progress, keep=None):
@@ -772,8 +909,7 @@ class Simulation:
                 continue
             return code, done
 
-    def run(self, until_time=None, collisions_per_disc=None, energy_fraction=None, max_events=None,
-            progress=None):
+    def run(self, until_time=None, collisions_per_disc=None, energy_fraction=None, max_events=None, progress=None):
         """Advance to the first stop condition met and return why (a StopReason).
 
         until_time: absolute simulated time; collisions_per_disc: average pair
@@ -783,13 +919,24 @@ class Simulation:
         called with the simulation every so often.
         """
         until_time, pair_target, ke_target, max_events = self._targets(
-            until_time, collisions_per_disc, energy_fraction, max_events)
+            until_time, collisions_per_disc, energy_fraction, max_events
+        )
         code, _ = self._advance(until_time, pair_target, ke_target, max_events, empty_log(0), [], progress)
         self.stop_reason = _REASONS[code]
         return self.stop_reason
 
-    def frames(self, dt, until_time=None, collisions_per_disc=None, energy_fraction=None,
-               max_events=None, events=True, buffer=1 << 16, frame_events=None, progress=None):
+    def frames(
+        self,
+        dt,
+        until_time=None,
+        collisions_per_disc=None,
+        energy_fraction=None,
+        max_events=None,
+        events=True,
+        buffer=1 << 16,
+        frame_events=None,
+        progress=None,
+    ):
         """Yield a Frame now and every `dt` of simulated time until a stop
         condition (as in `run`), and a last Frame at the stop.
 
@@ -806,7 +953,8 @@ class Simulation:
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"dt must be positive and finite, got {dt!r}")
         until_time, pair_target, ke_target, max_events = self._targets(
-            until_time, collisions_per_disc, energy_fraction, max_events)
+            until_time, collisions_per_disc, energy_fraction, max_events
+        )
         log = empty_log(int(buffer) if events else 0)
         start = self.time
         yield self._frame(0, [])
@@ -819,8 +967,7 @@ class Simulation:
             logged = []
             remaining = None if max_events is None else max_events - done
             before = self.pair_collisions + self.wall_collisions
-            code, n_done = self._advance(target, pair_target, ke_target, remaining, log, logged, progress,
-                                         frame_events)
+            code, n_done = self._advance(target, pair_target, ke_target, remaining, log, logged, progress, frame_events)
             done += n_done
             left_out = self.pair_collisions + self.wall_collisions - before - sum(len(e.t) for e in logged)
             left_out = left_out if events else 0
@@ -833,6 +980,14 @@ class Simulation:
             return
 
     def _frame(self, index, logged, left_out=0):
-        return Frame(index, self.time, self.positions, self.velocities, Events.concatenate(logged), self.masses,
-                     self.species, self.pair_collisions, left_out)
-
+        return Frame(
+            index,
+            self.time,
+            self.positions,
+            self.velocities,
+            Events.concatenate(logged),
+            self.masses,
+            self.species,
+            self.pair_collisions,
+            left_out,
+        )

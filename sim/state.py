@@ -19,28 +19,37 @@ import numpy as np
 from .jit import inline_kernel
 from .queue import tree_levels
 
-DISC = np.dtype([
-    ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"),
-    ("t", "f8"),      # local time of the position
-    ("r", "f8"),      # radius
-    ("next", "i8"),   # next disc listed in the same cell, -1 at the end
-    ("counter", "i8"),  # number of velocity changes: partners read it to spot stale events
-], align=True)
+DISC = np.dtype(
+    [
+        ("x", "f8"),
+        ("y", "f8"),
+        ("vx", "f8"),
+        ("vy", "f8"),
+        ("t", "f8"),  # local time of the position
+        ("r", "f8"),  # radius
+        ("next", "i8"),  # next disc listed in the same cell, -1 at the end
+        ("counter", "i8"),  # number of velocity changes: partners read it to spot stale events
+    ],
+    align=True,
+)
 
-EVENT = np.dtype([
-    ("t", "f8"),        # time of the next pair or wall event
-    ("t_cross", "f8"),  # time the centre leaves its cell
-    ("partner", "i8"),  # partner disc, or wall id
-    ("count", "i8"),    # partner's counter when the event was predicted
-    ("cell", "i8"),     # the cell the disc is listed in, cy * ncx + cx
-    ("m", "f8"),        # mass: a collision reads it, in the block it already fetched
-    ("kind", "i4"),     # EV_NONE, EV_PAIR or EV_WALL
-    ("side", "i4"),     # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
-    # The cell's column and row, kept beside its index: recovering them with
-    # an integer division took about 15 cycles, several times per event.
-    ("cx", "i4"),
-    ("cy", "i4"),
-], align=True)
+EVENT = np.dtype(
+    [
+        ("t", "f8"),  # time of the next pair or wall event
+        ("t_cross", "f8"),  # time the centre leaves its cell
+        ("partner", "i8"),  # partner disc, or wall id
+        ("count", "i8"),  # partner's counter when the event was predicted
+        ("cell", "i8"),  # the cell the disc is listed in, cy * ncx + cx
+        ("m", "f8"),  # mass: a collision reads it, in the block it already fetched
+        ("kind", "i4"),  # EV_NONE, EV_PAIR or EV_WALL
+        ("side", "i4"),  # side of the cell it leaves by: 0 -x, 1 +x, 2 -y, 3 +y
+        # The cell's column and row, kept beside its index: recovering them with
+        # an integer division took about 15 cycles, several times per event.
+        ("cx", "i4"),
+        ("cy", "i4"),
+    ],
+    align=True,
+)
 
 # From this many discs on, the state (about 170 bytes a disc) outgrows the 2 MB
 # second-level cache and the event loop prefetches what each event will read.
@@ -54,6 +63,7 @@ def prefetching(disc):
     """Whether the event loop prefetches, for a state of disc.shape[0] discs."""
     return disc.shape[0] >= PREFETCH_FROM
 
+
 # A disc and its event side by side in one 128-byte block (see allocate), and
 # the two views of such blocks the kernels work on.
 PAIR = np.dtype([("disc", DISC), ("event", EVENT)], align=True)
@@ -61,8 +71,14 @@ PAIR = np.dtype([("disc", DISC), ("event", EVENT)], align=True)
 
 def _within(dtype, offset, itemsize):
     """`dtype`'s fields, `offset` bytes into records of `itemsize` bytes."""
-    return np.dtype({"names": dtype.names, "formats": [dtype.fields[f][0] for f in dtype.names],
-                     "offsets": [offset + dtype.fields[f][1] for f in dtype.names], "itemsize": itemsize})
+    return np.dtype(
+        {
+            "names": dtype.names,
+            "formats": [dtype.fields[f][0] for f in dtype.names],
+            "offsets": [offset + dtype.fields[f][1] for f in dtype.names],
+            "itemsize": itemsize,
+        }
+    )
 
 
 DISC_IN_PAIR = _within(DISC, PAIR.fields["disc"][1], PAIR.itemsize)
@@ -77,38 +93,61 @@ WALL_LEFT, WALL_RIGHT, WALL_BOTTOM, WALL_TOP = 0, 1, 2, 3
 # One record each (arrays of length 1, read as params[0].xi in the kernels):
 # the run's fixed parameters, its counters, and its clock with the sums that
 # run along with it (energy, impulses).
-PARAMS = np.dtype([
-    ("lx", "f8"), ("ly", "f8"),  # the box's sides
-    ("xi", "f8"), ("xi_wall", "f8"),  # restitution of pair and wall collisions
-    ("tc", "f8"),  # the TC model's contact duration (0: off)
-    ("cell_width", "f8"), ("cell_height", "f8"),
-    ("ncx", "i8"), ("ncy", "i8"),  # cells along x and y
-    ("sort_interval", "i8"),  # events between re-basings (0: never)
-    ("lookahead", "i8"),  # tree levels searched for the next event to prefetch (0: none)
-    # Read only by the kernels compiled for them (sim.field, sim.driven):
-    ("gx", "f8"), ("gy", "f8"),  # uniform gravity
-    ("wall_kT", "f8", (4,)),  # each wall's temperature (as kT), in WALL_ order; 0: a plain wall
-    ("seed", "u8"),  # the key of a thermal wall's draws (sim.draws)
-    ("floor_amplitude", "f8"), ("floor_omega", "f8"),  # the floor at y = A sin(w t); A = 0: at rest
-    ("floor_phase", "f8"),  # w times the clock's base, modulo 2 pi: the floor's phase at engine time 0
-])
+PARAMS = np.dtype(
+    [
+        ("lx", "f8"),
+        ("ly", "f8"),  # the box's sides
+        ("xi", "f8"),
+        ("xi_wall", "f8"),  # restitution of pair and wall collisions
+        ("tc", "f8"),  # the TC model's contact duration (0: off)
+        ("cell_width", "f8"),
+        ("cell_height", "f8"),
+        ("ncx", "i8"),
+        ("ncy", "i8"),  # cells along x and y
+        ("sort_interval", "i8"),  # events between re-basings (0: never)
+        ("lookahead", "i8"),  # tree levels searched for the next event to prefetch (0: none)
+        # Read only by the kernels compiled for them (sim.field, sim.driven):
+        ("gx", "f8"),
+        ("gy", "f8"),  # uniform gravity
+        ("wall_kT", "f8", (4,)),  # each wall's temperature (as kT), in WALL_ order; 0: a plain wall
+        ("seed", "u8"),  # the key of a thermal wall's draws (sim.draws)
+        ("floor_amplitude", "f8"),
+        ("floor_omega", "f8"),  # the floor at y = A sin(w t); A = 0: at rest
+        ("floor_phase", "f8"),  # w times the clock's base, modulo 2 pi: the floor's phase at engine time 0
+    ]
+)
 # The parameters' record as saving's versions 1 and 2 wrote it, before gravity and driven walls.
-PARAMS_2 = np.dtype(PARAMS.descr[:PARAMS.names.index("gx")])
-COUNTS = np.dtype([(name, "i8") for name in (
-    "events", "pair", "wall", "cross", "stale",
-    "tc_elastic",  # collisions the TC model made elastic
-    "since_sort", "sorts",  # events since the last re-basing, and re-basings
-    "logged",  # rows of the event log filled
-    "window",  # events in the current window of the stall check
-)])
+PARAMS_2 = np.dtype(PARAMS.descr[: PARAMS.names.index("gx")])
+COUNTS = np.dtype(
+    [
+        (name, "i8")
+        for name in (
+            "events",
+            "pair",
+            "wall",
+            "cross",
+            "stale",
+            "tc_elastic",  # collisions the TC model made elastic
+            "since_sort",
+            "sorts",  # events since the last re-basing, and re-basings
+            "logged",  # rows of the event log filled
+            "window",  # events in the current window of the stall check
+        )
+    ]
+)
 # Times inside the engine are measured from `base`; absolute time is base + now.
 # Re-basing keeps `now` small.
-CLOCK = np.dtype([
-    ("now", "f8"), ("base", "f8"),
-    ("kinetic_energy", "f8"), ("wall_impulse", "f8"), ("virial", "f8"),
-    ("overlap", "f8"),  # the largest overlap seen at a pair collision, over the contact distance
-    ("window_start", "f8"),  # absolute time when the current window of the stall check began
-])
+CLOCK = np.dtype(
+    [
+        ("now", "f8"),
+        ("base", "f8"),
+        ("kinetic_energy", "f8"),
+        ("wall_impulse", "f8"),
+        ("virial", "f8"),
+        ("overlap", "f8"),  # the largest overlap seen at a pair collision, over the contact distance
+        ("window_start", "f8"),  # absolute time when the current window of the stall check began
+    ]
+)
 
 # Event kinds in the event log handed to recorders.
 LOG_PAIR, LOG_WALL = 0, 1
@@ -116,18 +155,18 @@ LOG_PAIR, LOG_WALL = 0, 1
 State = namedtuple(
     "State",
     [
-        "disc",     # (N,) DISC records
-        "event",    # (N,) EVENT records
+        "disc",  # (N,) DISC records
+        "event",  # (N,) EVENT records
         "last_collision",  # (N,) float64: time of each disc's last collision (what only the TC model reads)
-        "head",     # (ncells,) int32: first disc in each cell, -1 if empty (int32: more cells per cache line)
-        "tree_t",   # float64: tournament tree of event times (sim.queue)
-        "tree_i",   # int64: disc that wins each node of the tree
-        "tree_off", # int64: where each level of the tree starts, root first
-        "ident",    # (N,) int64: the caller's index of each disc (discs are kept in cell order)
-        "image",    # (N, 2) int64: times each disc has wrapped across a periodic seam, +1 towards +x (+y)
-        "params",   # (1,) PARAMS
-        "counts",   # (1,) COUNTS
-        "clock",    # (1,) CLOCK
+        "head",  # (ncells,) int32: first disc in each cell, -1 if empty (int32: more cells per cache line)
+        "tree_t",  # float64: tournament tree of event times (sim.queue)
+        "tree_i",  # int64: disc that wins each node of the tree
+        "tree_off",  # int64: where each level of the tree starts, root first
+        "ident",  # (N,) int64: the caller's index of each disc (discs are kept in cell order)
+        "image",  # (N, 2) int64: times each disc has wrapped across a periodic seam, +1 towards +x (+y)
+        "params",  # (1,) PARAMS
+        "counts",  # (1,) COUNTS
+        "clock",  # (1,) CLOCK
     ],
 )
 
@@ -159,19 +198,19 @@ def records(n, dtype):
     if size < HUGE_PAGE or not hasattr(mmap, "MADV_HUGEPAGE"):
         raw = np.zeros(size + 128, np.uint8)
         skip = -raw.ctypes.data % 128  # 128: a disc's and its event's lines make one aligned pair
-        return raw[skip: skip + size].view(dtype)
+        return raw[skip : skip + size].view(dtype)
     # Private (shared anonymous memory gets no huge pages), zeroed, with room to
     # start on a huge-page boundary.
     region = mmap.mmap(-1, size + HUGE_PAGE, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
     raw = np.frombuffer(region, np.uint8)
     skip = -raw.ctypes.data % HUGE_PAGE
     region.madvise(mmap.MADV_HUGEPAGE, skip, size)
-    return raw[skip: skip + size].view(dtype)
+    return raw[skip : skip + size].view(dtype)
 
 
 def allocate(n, ncells):
     """Arrays for `n` discs and `ncells` cells."""
-    if n >= 2 ** 31:
+    if n >= 2**31:
         raise ValueError(f"at most 2^31 - 1 discs (cell lists hold int32 indices), got {n}")
     tree_off, tree_size = tree_levels(n)
     # A disc's record and its event's share one 128-byte block: the memory

@@ -28,8 +28,10 @@ from .state import allocate, empty_log
 
 # Loading the cached event loop takes about 0.1 s: still busy after this, it is being compiled.
 COMPILING_AFTER = 1.0
-HELPER = ("import sys; sys.path.insert(0, sys.argv[1]); from sim.warmup import compile_all_but_the_event_loop; "
-          "flags = [flag == '1' for flag in sys.argv[2]]; compile_all_but_the_event_loop(tuple(flags[:2]), *flags[2:])")
+HELPER = (
+    "import sys; sys.path.insert(0, sys.argv[1]); from sim.warmup import compile_all_but_the_event_loop; "
+    "flags = [flag == '1' for flag in sys.argv[2]]; compile_all_but_the_event_loop(tuple(flags[:2]), *flags[2:])"
+)
 
 
 def tiny_gas(periodic=False, gravity=False, driven=False):
@@ -38,17 +40,33 @@ def tiny_gas(periodic=False, gravity=False, driven=False):
     velocities = np.random.default_rng(0).normal(size=(n, 2))
     periodic_x, periodic_y = _periodic(periodic)
     # Gravity and a thermal wall across a walled axis (there is none along a periodic one).
-    return Simulation(random_positions(n, radius, seed=0), velocities, radius, 1.0, sort_interval=n,
-                      periodic=periodic, gravity=((-1.0, 0.0) if periodic_y else (0.0, -1.0)) if gravity else None,
-                      wall_temperature={"bottom" if periodic_x else "left": 1.0} if driven else None)
+    return Simulation(
+        random_positions(n, radius, seed=0),
+        velocities,
+        radius,
+        1.0,
+        sort_interval=n,
+        periodic=periodic,
+        gravity=((-1.0, 0.0) if periodic_y else (0.0, -1.0)) if gravity else None,
+        wall_temperature={"bottom" if periodic_x else "left": 1.0} if driven else None,
+    )
 
 
 def compile_the_event_loop(periodic=False, gravity=False, driven=False):
     """Compile (or load) `engine.advance` alone, with the argument types a
     Simulation passes it (the box's kind among them: sim.boundary; gravity and
     driven walls: sim.physics), on an empty state: it processes no event."""
-    engine.advance(allocate(1, 1), *empty_log(0), 0.0, 0, 0.0, 0, *periods((1.0, 1.0), _periodic(periodic)),
-                   (0.0, -1.0) if gravity else None, True if driven else None)
+    engine.advance(
+        allocate(1, 1),
+        *empty_log(0),
+        0.0,
+        0,
+        0.0,
+        0,
+        *periods((1.0, 1.0), _periodic(periodic)),
+        (0.0, -1.0) if gravity else None,
+        True if driven else None,
+    )
 
 
 def compile_all_but_the_event_loop(periodic=False, gravity=False, driven=False):
@@ -72,9 +90,19 @@ def _load(periodic, gravity, driven):
 
     def start_helper():
         try:
-            helper.append(subprocess.Popen([sys.executable, "-c", HELPER, str(Path(__file__).parent.parent),
-                                            "".join("1" if flag else "0" for flag in (*periodic, gravity, driven))],
-                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+            helper.append(
+                subprocess.Popen(
+                    [
+                        sys.executable,
+                        "-c",
+                        HELPER,
+                        str(Path(__file__).parent.parent),
+                        "".join("1" if flag else "0" for flag in (*periodic, gravity, driven)),
+                    ],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )
+            )
         except OSError:  # no second process: this one compiles everything
             pass
 

@@ -26,12 +26,28 @@ def notebook_page(folder, cells, height=1700, run=None):
     nbformat.write(notebook, folder / "notebooks" / "app.ipynb")
     port, token = webview.free_port(), "gasviz-test-token"
     lab = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
-         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={folder / 'notebooks'}",
-         "--ServerApp.allow_root=True", "--LabApp.expose_app_in_browser=True"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
-        env={**os.environ, "JUPYTER_CONFIG_DIR": str(folder / "config"),
-             "JUPYTER_RUNTIME_DIR": str(folder / "runtime")})
+        [
+            sys.executable,
+            "-m",
+            "jupyter",
+            "lab",
+            "--no-browser",
+            "--ip=127.0.0.1",
+            f"--port={port}",
+            f"--IdentityProvider.token={token}",
+            f"--ServerApp.root_dir={folder / 'notebooks'}",
+            "--ServerApp.allow_root=True",
+            "--LabApp.expose_app_in_browser=True",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        env={
+            **os.environ,
+            "JUPYTER_CONFIG_DIR": str(folder / "config"),
+            "JUPYTER_RUNTIME_DIR": str(folder / "runtime"),
+        },
+    )
     try:
         deadline = time.monotonic() + 60
         while not webview.port_in_use(port):
@@ -41,9 +57,12 @@ def notebook_page(folder, cells, height=1700, run=None):
             browser = p.chromium.launch(executable_path=webview.BROWSER, headless=True, args=webview.BROWSER_FLAGS)
             page = browser.new_page(viewport={"width": 1400, "height": height})
             page.goto(f"http://127.0.0.1:{port}/lab/tree/app.ipynb?token={token}")
-            page.wait_for_function("() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
-                                   " return w && w.sessionContext && w.sessionContext.session &&"
-                                   " w.sessionContext.session.kernel; }", timeout=120_000)
+            page.wait_for_function(
+                "() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
+                " return w && w.sessionContext && w.sessionContext.session &&"
+                " w.sessionContext.session.kernel; }",
+                timeout=120_000,
+            )
             time.sleep(2)
             if run is None:
                 page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
@@ -76,14 +95,20 @@ def click(page, x, y):
 
 def run_cell(page, k):
     """Run the notebook's cell number k (from 0)."""
-    page.evaluate(f"() => {{ const nb = window.jupyterapp.shell.currentWidget; nb.content.activeCellIndex = {k};"
-                  " return window.jupyterapp.commands.execute('notebook:run-cell'); }")
+    page.evaluate(
+        f"() => {{ const nb = window.jupyterapp.shell.currentWidget; nb.content.activeCellIndex = {k};"
+        " return window.jupyterapp.commands.execute('notebook:run-cell'); }"
+    )
 
 
 def button(page, text):
     """The notebook's widget button showing `text`, once it is enabled."""
     found = page.locator("button.jupyter-button", has_text=text)
     found.wait_for(timeout=120_000)
-    page.wait_for_function("text => [...document.querySelectorAll('button.jupyter-button')].some(b => "
-                           "b.textContent.includes(text) && !b.disabled)", arg=text, timeout=120_000)
+    page.wait_for_function(
+        "text => [...document.querySelectorAll('button.jupyter-button')].some(b => "
+        "b.textContent.includes(text) && !b.disabled)",
+        arg=text,
+        timeout=120_000,
+    )
     return found

@@ -16,6 +16,7 @@ def test_ks_distance_is_scipys_statistic():
     rng = np.random.default_rng(0)
     for n in (10, 1000):
         v = np.sqrt(rng.exponential(2.0, n))  # Maxwell with m / kT = 1
-        assert maxwell_ks(v, 1.0, 1.0) == pytest.approx(stats.kstest(v, maxwell_cdf, args=(1.0, 1.0)).statistic,
-                                                        rel=1e-12)
+        assert maxwell_ks(v, 1.0, 1.0) == pytest.approx(
+            stats.kstest(v, maxwell_cdf, args=(1.0, 1.0)).statistic, rel=1e-12
+        )
         assert maxwell_ks(v, 1.0, 4.0) > maxwell_ks(v, 1.0, 1.0)  # the wrong temperature is further away

@@ -87,9 +87,17 @@ def test_the_atmosphere_command_records_its_profiles_beside_theory(tmp_path):
     assert run["wall_collisions"] > 0 and run["parameters"]["gravity"] == pytest.approx(0.1)
     assert "of Henderson's hydrostatics" in result.output and "the barometric law" in result.output
     paths = set(RrdReader(str(save)).store().schema().entity_paths())
-    for entity in ("/box/discs", "/profiles/density", "/profiles/density/barometric", "/profiles/density/henderson",
-                   "/profiles/temperature", "/profiles/temperature/floor", "/height/measured", "/height/theory",
-                   "/temperature/gas"):
+    for entity in (
+        "/box/discs",
+        "/profiles/density",
+        "/profiles/density/barometric",
+        "/profiles/density/henderson",
+        "/profiles/temperature",
+        "/profiles/temperature/floor",
+        "/height/measured",
+        "/height/theory",
+        "/temperature/gas",
+    ):
         assert entity in paths, entity
 
 
@@ -99,11 +107,14 @@ def test_a_run_stopped_before_it_settled_sums_up_what_it_has():
     assert a == {"frames_averaged": 0, "layers": 2.0, "scale_height": 10.0}
 
 
-@pytest.mark.parametrize("args, option", [
-    (["--n", "300", "--layers", "3"], "--layers"),
-    (["--settle", "500", "--until-time", "100"], "--settle"),
-    (["--height", "3", "--layers", "5"], "--height"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--n", "300", "--layers", "3"], "--layers"),
+        (["--settle", "500", "--until-time", "100"], "--settle"),
+        (["--height", "3", "--layers", "5"], "--height"),
+    ],
+)
 def test_bad_options_name_the_option(args, option):
     result = runner.invoke(app, ["atmosphere", *args, "--no-save"])
     assert result.exit_code == 2, result.output
@@ -115,9 +126,11 @@ def test_a_scene_file_sets_gravity_and_drives_its_walls(tmp_path):
     one (frequency in cycles: w = 2 pi f); what cannot be is refused in one line naming the file."""
     from gasviz.scenes.from_file import scene_class
 
-    body = ("[box]\nsize = [20.0, 30.0]\nperiodic = [true, false]\n[physics]\ngravity = [0.0, -0.5]\n{walls}\n"
-            "[[group]]\nname = \"gas\"\nn = 50\nradius = 0.5\nregion = [0, 0.5, 20, 10]\ntemperature = 1.0\n"
-            "[stop]\nuntil_time = 20.0\n")
+    body = (
+        "[box]\nsize = [20.0, 30.0]\nperiodic = [true, false]\n[physics]\ngravity = [0.0, -0.5]\n{walls}\n"
+        '[[group]]\nname = "gas"\nn = 50\nradius = 0.5\nregion = [0, 0.5, 20, 10]\ntemperature = 1.0\n'
+        "[stop]\nuntil_time = 20.0\n"
+    )
     thermal = tmp_path / "thermal.toml"
     thermal.write_text(body.format(walls="[walls]\nbottom = {temperature = 2.0}"))
     simulation = scene_class(thermal)().build()
@@ -127,13 +140,18 @@ def test_a_scene_file_sets_gravity_and_drives_its_walls(tmp_path):
     assert scene_class(shaken)().build().floor_vibration == pytest.approx((0.1, 2 * math.pi * 3.0))
     result = runner.invoke(app, ["run", str(thermal), "--no-save"])
     assert result.exit_code == 0, result.output
-    for walls, message in (("[walls]\nleft = {temperature = 1.0}", "the left wall cannot be thermal"),
-                           ("[walls]\ntop = {vibration = {amplitude = 0.1, frequency = 1.0}}", "only the floor"),
-                           ("[walls]\nbottom = {}", "give temperature or vibration"),
-                           ("[walls]\nbottom = {vibration = {amplitude = 0.1}}", "give frequency"),
-                           ("[stop]\nenergy_fraction = 0.5", "gravity trades with height")):
+    for walls, message in (
+        ("[walls]\nleft = {temperature = 1.0}", "the left wall cannot be thermal"),
+        ("[walls]\ntop = {vibration = {amplitude = 0.1, frequency = 1.0}}", "only the floor"),
+        ("[walls]\nbottom = {}", "give temperature or vibration"),
+        ("[walls]\nbottom = {vibration = {amplitude = 0.1}}", "give frequency"),
+        ("[stop]\nenergy_fraction = 0.5", "gravity trades with height"),
+    ):
         bad = tmp_path / "bad.toml"
-        bad.write_text(body.format(walls=walls).replace("[stop]\nuntil_time = 20.0\n", "")
-                       if walls.startswith("[stop]") else body.format(walls=walls))
+        bad.write_text(
+            body.format(walls=walls).replace("[stop]\nuntil_time = 20.0\n", "")
+            if walls.startswith("[stop]")
+            else body.format(walls=walls)
+        )
         result = runner.invoke(app, ["run", str(bad), "--no-save"])
         assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output

@@ -31,18 +31,27 @@ def test_the_brazil_nut_command_records_the_intruder_and_the_heights(tmp_path):
     result = runner.invoke(app, ["brazil-nut", "--quality", "draft", "--save", str(save), "--summary", str(summary)])
     assert result.exit_code == 0, result.output
     run = run_of(json.loads(summary.read_text()))
-    assert run["wall_collisions"] > 0 and run["brazil_nut"]["omega"] == pytest.approx(3.0 ** 0.5)
+    assert run["wall_collisions"] > 0 and run["brazil_nut"]["omega"] == pytest.approx(3.0**0.5)
     assert "the intruder" in result.output
     paths = set(RrdReader(str(save)).store().schema().entity_paths())
-    for entity in ("/box/discs", "/box/floor", "/box/intruder/path", "/height/intruder", "/height/surface",
-                   "/height/floor"):
+    for entity in (
+        "/box/discs",
+        "/box/floor",
+        "/box/intruder/path",
+        "/height/intruder",
+        "/height/surface",
+        "/height/floor",
+    ):
         assert entity in paths, entity
 
 
-@pytest.mark.parametrize("args, option", [
-    (["--n", "100", "--layers", "3"], "--layers"),
-    (["--size-ratio", "50"], "--size-ratio"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--n", "100", "--layers", "3"], "--layers"),
+        (["--size-ratio", "50"], "--size-ratio"),
+    ],
+)
 def test_bad_options_name_the_option(args, option):
     result = runner.invoke(app, ["brazil-nut", *args, "--no-save"])
     assert result.exit_code == 2, result.output
@@ -52,8 +61,27 @@ def test_bad_options_name_the_option(args, option):
 def test_a_scan_in_the_size_ratio_writes_the_rise_time_per_value_over_seeds(tmp_path):
     """Six rows of small discs shaken for 60 time units: an intruder 4 wide rises in both seeds, one 2
     wide in neither by then; the table, the statistics and the figure agree."""
-    result = runner.invoke(app, ["scan", "brazil-nut", "--vary", "size-ratio", "--values", "2,4", "--seeds", "2",
-                                 "--layers", "6", "--until-time", "60", "--workers", "1", "--out", str(tmp_path)])
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            "brazil-nut",
+            "--vary",
+            "size-ratio",
+            "--values",
+            "2,4",
+            "--seeds",
+            "2",
+            "--layers",
+            "6",
+            "--until-time",
+            "60",
+            "--workers",
+            "1",
+            "--out",
+            str(tmp_path),
+        ],
+    )
     assert result.exit_code == 0, result.output
     scan = json.loads((tmp_path / "brazil-nut-size-ratio.json").read_text())
     rows = scan["rows"]
@@ -68,11 +96,14 @@ def test_a_scan_in_the_size_ratio_writes_the_rise_time_per_value_over_seeds(tmp_
     assert "--size-ratio 4 small diameters: rose in 2 of 2 runs" in result.output
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--vary", "colour", "--values", "1"], "--vary must be one of"),
-    (["--vary", "gamma", "--values", "3,3"], "repeated"),
-    (["--vary", "size-ratio", "--values", "200"], "--values 200"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--vary", "colour", "--values", "1"], "--vary must be one of"),
+        (["--vary", "gamma", "--values", "3,3"], "repeated"),
+        (["--vary", "size-ratio", "--values", "200"], "--values 200"),
+    ],
+)
 def test_a_bad_brazil_nut_scan_is_refused_naming_the_option(tmp_path, args, message):
     result = runner.invoke(app, ["scan", "brazil-nut", *args, "--out", str(tmp_path / "out")])
     assert result.exit_code == 2, result.output

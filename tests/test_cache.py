@@ -24,16 +24,19 @@ ENGINE = Path(sim.__file__).parent
 # A kernel whose body comes from another file, as the event loop's does.
 CALLER = "from .jit import kernel\nfrom .probe_part import part\n\n\n@kernel\ndef probe():\n    return part()\n"
 PART = "from .jit import inline_kernel\n\n\n@inline_kernel\ndef part():\n    return {}\n"
-RUN = "import sys; sys.path.insert(0, sys.argv[1]); from sim.probe import probe; print(probe(), " \
-      "sum(probe.stats.cache_hits.values()))"
+RUN = (
+    "import sys; sys.path.insert(0, sys.argv[1]); from sim.probe import probe; print(probe(), "
+    "sum(probe.stats.cache_hits.values()))"
+)
 
 
 def probe(root, cache):
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     if cache is not None:
         env["NUMBA_CACHE_DIR"] = str(cache)
-    result = subprocess.run([sys.executable, "-c", RUN, str(root)], capture_output=True, text=True, env=env,
-                            cwd=root, check=True)
+    result = subprocess.run(
+        [sys.executable, "-c", RUN, str(root)], capture_output=True, text=True, env=env, cwd=root, check=True
+    )
     value, hits = result.stdout.split()
     return int(value), int(hits)
 
@@ -72,15 +75,22 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds):
     from tests.helpers import gas
 
     sim.load_kernels(**kinds)
-    kernels = {f"{module.__name__}.{name}": kernel for module in (sim.engine, sim.rebase, sim.placement, sim.queue,
-                                                                   sim.cells, sim.predict)
-               for name, kernel in vars(module).items() if isinstance(kernel, CPUDispatcher)}
+    kernels = {
+        f"{module.__name__}.{name}": kernel
+        for module in (sim.engine, sim.rebase, sim.placement, sim.queue, sim.cells, sim.predict)
+        for name, kernel in vars(module).items()
+        if isinstance(kernel, CPUDispatcher)
+    }
     before = {name: len(kernel.signatures) for name, kernel in kernels.items()}
     assert before["sim.engine.advance"] >= 1 and before["sim.rebase._renumber"] >= 1
-    physics = {"periodic": kinds["periodic"], "gravity": (0.0, -2.0), "wall_temperature": {"bottom": 0.5},
-               "seed": 3} if kinds else {}
-    simulation = gas(300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300,
-                     **physics)
+    physics = (
+        {"periodic": kinds["periodic"], "gravity": (0.0, -2.0), "wall_temperature": {"bottom": 0.5}, "seed": 3}
+        if kinds
+        else {}
+    )
+    simulation = gas(
+        300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300, **physics
+    )
     assert sum(len(frame.events.t) for frame in simulation.frames(0.02, until_time=0.1, buffer=64)) > 64
     simulation.run(collisions_per_disc=simulation.collisions_per_disc + 2)
     assert simulation.sorts > 0

@@ -20,8 +20,15 @@ def fresh_copy(s, velocities=None, **changed):
     xi, xi_wall = s.restitution
     settings = dict(restitution=xi, wall_restitution=xi_wall, tc=s.tc, periodic=s.periodic)
     settings.update(changed)
-    return sim.Simulation(s.positions, s.velocities if velocities is None else velocities, s.radii, s.masses,
-                          box=s.box, species=s.species, **settings)
+    return sim.Simulation(
+        s.positions,
+        s.velocities if velocities is None else velocities,
+        s.radii,
+        s.masses,
+        box=s.box,
+        species=s.species,
+        **settings,
+    )
 
 
 def assert_same_run(changed, **fresh_settings):
@@ -104,15 +111,18 @@ def test_a_changed_run_saved_continues_bit_for_bit(tmp_path):
     assert s.restitution == loaded.restitution == (0.95, 1.0)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda s: s.set_velocities(np.zeros((3, 2))), "velocities has 3 rows for 100 disc"),
-    (lambda s: s.set_velocities(np.zeros((2, 2)), discs=[1, 1]), "more than once"),
-    (lambda s: s.set_velocities(np.zeros((1, 2)), discs=[100]), "disc.s. 100 are not discs"),
-    (lambda s: s.set_velocities([[math.nan, 0.0]], discs=[0]), "velocities must be finite"),
-    (lambda s: s.set_restitution(1.5), "restitution must be between 0 and 1"),
-    (lambda s: s.set_restitution(0.5, wall=-1), "wall restitution must be between 0 and 1"),
-    (lambda s: s.set_tc(-1.0), "tc must be non-negative"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda s: s.set_velocities(np.zeros((3, 2))), "velocities has 3 rows for 100 disc"),
+        (lambda s: s.set_velocities(np.zeros((2, 2)), discs=[1, 1]), "more than once"),
+        (lambda s: s.set_velocities(np.zeros((1, 2)), discs=[100]), "disc.s. 100 are not discs"),
+        (lambda s: s.set_velocities([[math.nan, 0.0]], discs=[0]), "velocities must be finite"),
+        (lambda s: s.set_restitution(1.5), "restitution must be between 0 and 1"),
+        (lambda s: s.set_restitution(0.5, wall=-1), "wall restitution must be between 0 and 1"),
+        (lambda s: s.set_tc(-1.0), "tc must be non-negative"),
+    ],
+)
 def test_bad_changes_are_refused_and_leave_the_run_as_it_was(call, message):
     s = gas(100, 0.01, seed=8)
     s.run(collisions_per_disc=1)
@@ -154,6 +164,7 @@ def test_removed_discs_leave_the_others_running_as_in_a_fresh_start(periodic):
 
 # ---- changes made by a scene as it runs ([[change]] tables, --changes) ----
 
+
 def run_with_changes(tmp_path, changes, *options):
     """`gasviz <options> --changes FILE` with `changes` (TOML) in the file, recorded: (its output, its
     summary's first run, the recording)."""
@@ -166,8 +177,18 @@ def run_with_changes(tmp_path, changes, *options):
 
     (tmp_path / "changes.toml").write_text(changes)
     summary = tmp_path / "s.json"
-    result = CliRunner().invoke(app, [*options, "--changes", str(tmp_path / "changes.toml"), "--save",
-                                      str(tmp_path / "r.rrd"), "--summary", str(summary)])
+    result = CliRunner().invoke(
+        app,
+        [
+            *options,
+            "--changes",
+            str(tmp_path / "changes.toml"),
+            "--save",
+            str(tmp_path / "r.rrd"),
+            "--summary",
+            str(summary),
+        ],
+    )
     assert result.exit_code == 0, result.output
     return result.output, json.loads(summary.read_text())["runs"][0], Recording(tmp_path / "r.rrd")
 
@@ -186,8 +207,9 @@ heat = {factor = 4}
 def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
     import json
 
-    _, run, rec = run_with_changes(tmp_path, CHANGES, "equilibrium", "--n", "1000", "--radius", "0.006",
-                                   "--collisions-per-disc", "15")
+    _, run, rec = run_with_changes(
+        tmp_path, CHANGES, "equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc", "15"
+    )
     summary = tmp_path / "s.json"
     heat, restitution = run["changes"]  # in order of their times
     fps = json.loads(summary.read_text())["parameters"]["fps"]
@@ -204,33 +226,44 @@ def test_a_changes_file_heats_then_cools_the_gas_at_its_frames(tmp_path):
     assert steps == [1.0, 1.0, 0.8, 0.8]
 
 
-@pytest.mark.parametrize("text, message", [
-    ('[[change]]\nat = 0.1\n', "change number 1: give one of restitution"),
-    ('[[change]]\nrestitution = 0.5\n', "change number 1: give its time, at"),
-    ('[[change]]\nat = 0.1\nheat = {factor = 2, group = "nobody"}\n', "the groups are 'discs'"),
-    ('[[change]]\nat = 0.1\nkick = {disc = 5000, factor = 2}\n', "numbered from 0 to 999"),
-    ('[[change]]\nat = 0.1\nheat = {}\n', "heat = {}: give factor"),
-    ('[[change]]\nat = 0.1\ntc = -1\n', "tc = -1: must be 0 or more"),
-    ('[[change]]\nat = 0.1\nrestitution = 0.5\ntc = 1e-6\n', "not restitution and tc"),
-    ('[box]\nsize = [1, 1]\n', "holds [[change]] tables alone, not box"),
-    ('[[change]]\nat = 0.1\nremove = {discs = [3], group = "discs"}\n', "give discs or group (one of them)"),
-    ('[[change]]\nat = 0.1\nremove = {discs = [3, 3]}\n', "lists a disc more than once"),
-    ('[[change]]\nat = 0.1\nremove = {discs = [999]}\n[[change]]\nat = 0.2\nkick = {disc = 999, factor = 2}\n',
-     "change number 2: kick's disc = 999: the discs are numbered from 0 to 998 by then"),
-    ('[[change]]\nat = 0.1\nadd = {name = "hot", radius = 0.01}\n', "change number 1: add: give n (or positions)"),
-    ('[[change]]\nat = 0.1\nadd = {name = "hot", n = 5, radius = 0.01}\n[[change]]\nat = 0.2\n'
-     'heat = {factor = 2, group = "hoot"}\n', "the groups are 'discs', 'hot'"),
-    ('[[change]]\nat = 0.01\nadd = {name = "big", positions = [[0.5, 0.5]], radius = 0.3}\n',
-     "change number 1: add: positions[0] = [0.5, 0.5] lies on a disc already there"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("[[change]]\nat = 0.1\n", "change number 1: give one of restitution"),
+        ("[[change]]\nrestitution = 0.5\n", "change number 1: give its time, at"),
+        ('[[change]]\nat = 0.1\nheat = {factor = 2, group = "nobody"}\n', "the groups are 'discs'"),
+        ("[[change]]\nat = 0.1\nkick = {disc = 5000, factor = 2}\n", "numbered from 0 to 999"),
+        ("[[change]]\nat = 0.1\nheat = {}\n", "heat = {}: give factor"),
+        ("[[change]]\nat = 0.1\ntc = -1\n", "tc = -1: must be 0 or more"),
+        ("[[change]]\nat = 0.1\nrestitution = 0.5\ntc = 1e-6\n", "not restitution and tc"),
+        ("[box]\nsize = [1, 1]\n", "holds [[change]] tables alone, not box"),
+        ('[[change]]\nat = 0.1\nremove = {discs = [3], group = "discs"}\n', "give discs or group (one of them)"),
+        ("[[change]]\nat = 0.1\nremove = {discs = [3, 3]}\n", "lists a disc more than once"),
+        (
+            "[[change]]\nat = 0.1\nremove = {discs = [999]}\n[[change]]\nat = 0.2\nkick = {disc = 999, factor = 2}\n",
+            "change number 2: kick's disc = 999: the discs are numbered from 0 to 998 by then",
+        ),
+        ('[[change]]\nat = 0.1\nadd = {name = "hot", radius = 0.01}\n', "change number 1: add: give n (or positions)"),
+        (
+            '[[change]]\nat = 0.1\nadd = {name = "hot", n = 5, radius = 0.01}\n[[change]]\nat = 0.2\n'
+            'heat = {factor = 2, group = "hoot"}\n',
+            "the groups are 'discs', 'hot'",
+        ),
+        (
+            '[[change]]\nat = 0.01\nadd = {name = "big", positions = [[0.5, 0.5]], radius = 0.3}\n',
+            "change number 1: add: positions[0] = [0.5, 0.5] lies on a disc already there",
+        ),
+    ],
+)
 def test_a_bad_change_is_one_line_naming_the_change_and_key(tmp_path, text, message):
     from typer.testing import CliRunner
 
     from gasviz.cli.commands import app
 
     (tmp_path / "bad.toml").write_text(text)
-    result = CliRunner().invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--changes",
-                                      str(tmp_path / "bad.toml"), "--no-save"])
+    result = CliRunner().invoke(
+        app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--changes", str(tmp_path / "bad.toml"), "--no-save"]
+    )
     assert result.exit_code == 2 and message in result.output, result.output
     assert "Traceback" not in result.output and len(result.output.strip().splitlines()) == 1
 
@@ -241,14 +274,33 @@ def test_a_session_file_replays_a_built_in_scene_with_its_changes_bit_for_bit(tm
     from gasviz.cli.commands import app
 
     (tmp_path / "changes.toml").write_text(CHANGES)
-    (tmp_path / "session.toml").write_text('scene = "equilibrium"\n\n[parameters]\nn = 1000\nradius = 0.006\n'
-                                           'collisions_per_disc = 15\nseed = 4\n' + CHANGES)
+    (tmp_path / "session.toml").write_text(
+        'scene = "equilibrium"\n\n[parameters]\nn = 1000\nradius = 0.006\n'
+        "collisions_per_disc = 15\nseed = 4\n" + CHANGES
+    )
     runner = CliRunner()
-    first = runner.invoke(app, ["equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc", "15",
-                                "--seed", "4", "--changes", str(tmp_path / "changes.toml"), "--no-save",
-                                "--final-state", str(tmp_path / "first.npz")])
-    again = runner.invoke(app, ["run", str(tmp_path / "session.toml"), "--no-save", "--final-state",
-                                str(tmp_path / "again.npz")])
+    first = runner.invoke(
+        app,
+        [
+            "equilibrium",
+            "--n",
+            "1000",
+            "--radius",
+            "0.006",
+            "--collisions-per-disc",
+            "15",
+            "--seed",
+            "4",
+            "--changes",
+            str(tmp_path / "changes.toml"),
+            "--no-save",
+            "--final-state",
+            str(tmp_path / "first.npz"),
+        ],
+    )
+    again = runner.invoke(
+        app, ["run", str(tmp_path / "session.toml"), "--no-save", "--final-state", str(tmp_path / "again.npz")]
+    )
     assert first.exit_code == 0 and again.exit_code == 0, first.output + again.output
     a, b = (sim.Simulation.load(tmp_path / f"{name}.npz") for name in ("first", "again"))
     assert np.array_equal(a.positions, b.positions) and np.array_equal(a.velocities, b.velocities)
@@ -264,8 +316,13 @@ def test_a_second_projectile_falls_where_it_was_added_and_is_followed(tmp_path):
     scene = CraterScene(n=800)
     radius = scene.radius * scene.radius_ratio
     _, run, rec = run_with_changes(
-        tmp_path, f'[[change]]\nat = 0.1\nadd = {{name = "projectile", positions = [[0.3, 0.74]], radius = '
-        f'{radius!r}, mass = 25, velocity = [0, -5]}}\n', "crater", "--n", "800")
+        tmp_path,
+        f'[[change]]\nat = 0.1\nadd = {{name = "projectile", positions = [[0.3, 0.74]], radius = '
+        f"{radius!r}, mass = 25, velocity = [0, -5]}}\n",
+        "crater",
+        "--n",
+        "800",
+    )
     (added,) = run["changes"]
     assert added == {**added, "what": "add projectile: discs", "from": 801, "to": 802, "discs": [801]}
     assert run["discs"] == 802 and run["species"]["projectile"]["discs"] == 2
@@ -286,9 +343,17 @@ def test_a_second_projectile_falls_where_it_was_added_and_is_followed(tmp_path):
 
 def test_discs_removed_and_added_mid_run_change_the_gas_drawn_and_counted(tmp_path):
     output, run, rec = run_with_changes(
-        tmp_path, '[[change]]\nat = 0.02\nremove = {discs = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n'
+        tmp_path,
+        "[[change]]\nat = 0.02\nremove = {discs = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]}\n"
         '[[change]]\nat = 0.04\nadd = {name = "hot", n = 20, radius = 0.006, temperature = 4.0}\n',
-        "equilibrium", "--n", "1000", "--radius", "0.006", "--collisions-per-disc", "10")
+        "equilibrium",
+        "--n",
+        "1000",
+        "--radius",
+        "0.006",
+        "--collisions-per-disc",
+        "10",
+    )
     removed, added = run["changes"]
     assert (removed["from"], removed["to"], removed["discs"]) == (1000, 990, list(range(10)))
     assert (added["from"], added["to"], added["discs"]) == (990, 1010, list(range(990, 1010)))

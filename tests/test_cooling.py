@@ -25,13 +25,15 @@ runner = CliRunner()
 
 # ---- the theory itself ----
 
+
 def test_the_theory_reduces_to_its_known_limits():
     # Jenkins and Mancini's chi_ij for equal discs is Henderson's; Z = 1 + 2 eta chi.
     for packing in (0.01, 0.2, 0.5):
         chi = theory.mixture_contact_values(packing, (1.0, 1.0), (0.3, 0.7))
         assert np.allclose(chi, theory.contact_value(packing), rtol=1e-14)
-        assert theory.compressibility(packing) == pytest.approx(1 + 2 * packing * theory.contact_value(packing),
-                                                                rel=1e-3)
+        assert theory.compressibility(packing) == pytest.approx(
+            1 + 2 * packing * theory.contact_value(packing), rel=1e-3
+        )
     # A "mixture" of one kind of disc cools at Haff's rate (Maxwellian: a2 = 0), with equal temperatures.
     density = 0.1 / (math.pi / 4)  # packing 0.1
     rates = theory.partial_cooling_rates(0.8, density, (1.0, 1.0), (1.0, 1.0), (0.5, 0.5), (1.0, 1.0))
@@ -70,6 +72,7 @@ def test_the_measures_read_a_homogeneous_maxwell_gas_as_such():
 
 
 # ---- the cooling state against theory ----
+
 
 @pytest.mark.parametrize("xi, packing", [(0.9, 0.05), (0.7, 0.05), (0.9, 0.2)])
 def test_haffs_law_holds_with_enskogs_cooling_rate(xi, packing):
@@ -119,10 +122,12 @@ def test_a_box_below_the_critical_length_stays_homogeneous_and_one_above_cluster
 
 # ---- the scene ----
 
+
 def test_the_cooling_scene_records_its_fields_flow_and_theory(tmp_path):
     save, summary = tmp_path / "cool.rrd", tmp_path / "cool.json"
-    result = runner.invoke(app, ["cooling", "--quality", "draft", "--size", "1.5", "--save", str(save),
-                                 "--summary", str(summary)])
+    result = runner.invoke(
+        app, ["cooling", "--quality", "draft", "--size", "1.5", "--save", str(save), "--summary", str(summary)]
+    )
     assert result.exit_code == 0, result.output
     run = run_of(json.loads(summary.read_text()))
     assert run["cooling"]["box_over_critical"] == pytest.approx(1.5, rel=1e-3) and run["wall_collisions"] == 0
@@ -130,18 +135,46 @@ def test_the_cooling_scene_records_its_fields_flow_and_theory(tmp_path):
     assert "of Enskog's" in result.output and "critical lengths wide" in result.output
     assert run["energy"]["fraction"] < 1e-3 and run["collisions_per_disc"] == 150
     paths = RrdReader(str(save)).store().schema().entity_paths()
-    for entity in ("/box/discs", "/box/flow", "/box/fields/density", "/box/fields/temperature", "/cooling/measured",
-                   "/cooling/haff", "/shape/discs", "/shape/sonine", "/modes/shear", "/modes/linear",
-                   "/tail/discs/beyond_2", "/tail/discs/beyond_2_5"):
+    for entity in (
+        "/box/discs",
+        "/box/flow",
+        "/box/fields/density",
+        "/box/fields/temperature",
+        "/cooling/measured",
+        "/cooling/haff",
+        "/shape/discs",
+        "/shape/sonine",
+        "/modes/shear",
+        "/modes/linear",
+        "/tail/discs/beyond_2",
+        "/tail/discs/beyond_2_5",
+    ):
         assert entity in paths, entity
     assert not any(p.startswith("/temperature/") for p in paths)  # one species: no ratio to plot
 
 
 def test_a_mixture_plots_its_temperature_ratio_beside_theory(tmp_path):
     save, summary = tmp_path / "mix.rrd", tmp_path / "mix.json"
-    result = runner.invoke(app, ["cooling", "--n", "600", "--packing", "0.05", "--fraction", "0.5",
-                                 "--mass-ratio", "4", "--collisions-per-disc", "60", "--save", str(save),
-                                 "--summary", str(summary)])
+    result = runner.invoke(
+        app,
+        [
+            "cooling",
+            "--n",
+            "600",
+            "--packing",
+            "0.05",
+            "--fraction",
+            "0.5",
+            "--mass-ratio",
+            "4",
+            "--collisions-per-disc",
+            "60",
+            "--save",
+            str(save),
+            "--summary",
+            str(summary),
+        ],
+    )
     assert result.exit_code == 0, result.output
     run = run_of(json.loads(summary.read_text()))
     assert set(run["species"]) == {"light", "heavy"}
@@ -151,12 +184,15 @@ def test_a_mixture_plots_its_temperature_ratio_beside_theory(tmp_path):
     assert {"/temperature/measured", "/temperature/theory", "/shape/light", "/shape/heavy"} <= set(paths)
 
 
-@pytest.mark.parametrize("args, option", [
-    (["--xi", "1"], "--xi"),
-    (["--n", "500", "--size", "1"], "--size"),
-    (["--mass-ratio", "4"], "--fraction"),
-    (["--n", "3", "--packing", "0.5"], "--n"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--xi", "1"], "--xi"),
+        (["--n", "500", "--size", "1"], "--size"),
+        (["--mass-ratio", "4"], "--fraction"),
+        (["--n", "3", "--packing", "0.5"], "--n"),
+    ],
+)
 def test_bad_options_name_the_option(args, option):
     result = runner.invoke(app, ["cooling", *args, "--no-save"])
     assert result.exit_code == 2, result.output

@@ -22,10 +22,13 @@ def final_state(scene):
     return summary, hashlib.sha256(positions.tobytes() + velocities.tobytes()).hexdigest()[:16]
 
 
-@pytest.mark.parametrize("parameters, digest", [
-    ({"n": 300}, "98c86fef914e105d"),
-    ({"n": 500, "xi": 0.8, "seed": 3}, "566310e58d775173"),
-])
+@pytest.mark.parametrize(
+    "parameters, digest",
+    [
+        ({"n": 300}, "98c86fef914e105d"),
+        ({"n": 500, "xi": 0.8, "seed": 3}, "566310e58d775173"),
+    ],
+)
 def test_without_gravity_the_crater_is_the_studys_bit_for_bit(parameters, digest):
     """The digests of the final positions and velocities before gravity existed."""
     assert final_state(CraterScene(**parameters, gravity=0.0))[1] == digest

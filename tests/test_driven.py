@@ -37,8 +37,12 @@ def test_draws_are_uniform_repeatable_and_unrelated_across_keys():
     assert stats.kstest(u, "uniform").pvalue > 1e-3
     assert np.array_equal(u, uniforms(7, discs, counts, 0))  # a pure function of its key
     # Keys one part apart (the next count, the next disc, the next draw, the next seed) give unrelated draws.
-    for other in (uniforms(7, discs, counts + 1, 0), uniforms(7, discs + 1, counts, 0), uniforms(7, discs, counts, 1),
-                  uniforms(8, discs, counts, 0)):
+    for other in (
+        uniforms(7, discs, counts + 1, 0),
+        uniforms(7, discs + 1, counts, 0),
+        uniforms(7, discs, counts, 1),
+        uniforms(8, discs, counts, 0),
+    ):
         assert abs(np.corrcoef(u, other)[0, 1]) < 4.0 / math.sqrt(len(u))
         assert stats.kstest(u - other, stats.triang(0.5, loc=-1.0, scale=2.0).cdf).pvalue > 1e-3
 

@@ -47,7 +47,7 @@ def test_every_parameter_gets_a_control_showing_its_value(name):
             assert isinstance(widget, (widgets.FloatSlider, widgets.FloatLogSlider)), p.name
             low, high = widget.min, widget.max
             if isinstance(widget, widgets.FloatLogSlider):
-                low, high = 10 ** low, 10 ** high
+                low, high = 10**low, 10**high
             assert p.low <= low <= value <= high <= p.high, (p.name, low, value, high)
 
 
@@ -90,8 +90,12 @@ def test_a_picked_disc_tells_its_story_from_the_run():
     # The same run alone: the projectile's collisions and speed at the end.
     ends = {}
     scene = CraterScene(**CRATER)
-    run_scene(scene, observer=lambda frame, run, prefix: ends.update(
-        counts=run.simulation.collision_counts, velocity=frame.velocities[scene.n]))
+    run_scene(
+        scene,
+        observer=lambda frame, run, prefix: ends.update(
+            counts=run.simulation.collision_counts, velocity=frame.velocities[scene.n]
+        ),
+    )
     before = app.facts.value
     story = app.select(scene.n)  # the projectile: the disc after the bed's
     assert story["species"] == "projectile" and story["mass"] == scene.mass_ratio
@@ -153,24 +157,45 @@ def test_viewer_events_drive_the_panel():
 
     app, _ = crater_app()
     rid = app.runs[-1].recording_id
-    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
-        rrn.EntitySelectionItem(entity_path="/box/discs", instance_id=CRATER["n"])]))
+    app._on_event(
+        rrn.SelectionChangeEvent(
+            application_id="gasviz",
+            recording_id=rid,
+            segment_id=None,
+            items=[rrn.EntitySelectionItem(entity_path="/box/discs", instance_id=CRATER["n"])],
+        )
+    )
     assert app.picked == ("", CRATER["n"]) and "projectile" in app.facts.value
     app.select(3)
     # A click on the projectile's label (its velocity's) picks the projectile too.
-    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
-        rrn.EntitySelectionItem(entity_path="/box/projectile/velocity", instance_id=0, position=[0.5, -0.7, 0.0])]))
+    app._on_event(
+        rrn.SelectionChangeEvent(
+            application_id="gasviz",
+            recording_id=rid,
+            segment_id=None,
+            items=[
+                rrn.EntitySelectionItem(
+                    entity_path="/box/projectile/velocity", instance_id=0, position=[0.5, -0.7, 0.0]
+                )
+            ],
+        )
+    )
     assert app.picked == ("", CRATER["n"])
-    app._on_event(rrn.TimelineChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None,
-                                          timeline="sim_time", time=0.02e9))
+    app._on_event(
+        rrn.TimelineChangeEvent(
+            application_id="gasviz", recording_id=rid, segment_id=None, timeline="sim_time", time=0.02e9
+        )
+    )
     assert app.time == pytest.approx(0.02)
     app._on_event(rrn.TimeUpdateEvent(application_id="gasviz", recording_id=rid, segment_id=None, time=0.04e9))
     assert app.time == pytest.approx(0.04) and "t = 0.04" in app.frame_numbers.value
 
 
 def test_without_the_extra_the_import_says_how_to_install_it():
-    code = ("import sys; sys.modules['ipywidgets'] = None\n"
-            "try:\n    import gasviz.explore\nexcept ModuleNotFoundError as e:\n    print(e)")
+    code = (
+        "import sys; sys.modules['ipywidgets'] = None\n"
+        "try:\n    import gasviz.explore\nexcept ModuleNotFoundError as e:\n    print(e)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == 'gasviz.explore needs the notebook extra: pip install -e ".[notebook]"'
 
@@ -181,11 +206,15 @@ def test_the_example_notebook_runs_headless_and_reaches_the_viewers():
 
     notebook = nbformat.read(ROOT / "examples" / "explore.ipynb", as_version=4)
     assert all(not cell.get("outputs") for cell in notebook.cells if cell.cell_type == "code")  # saved without
-    notebook.cells.append(nbformat.v4.new_code_cell(
-        "print(sum(len(b[0]) for app in (crater, gas, mixture, cooling) for _, b in app.viewer._viewer._event_queue "
-        "if b) > 0, len(scan.rows))"))
-    nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
-                            resources={"metadata": {"path": str(ROOT / "examples")}}).execute()
+    notebook.cells.append(
+        nbformat.v4.new_code_cell(
+            "print(sum(len(b[0]) for app in (crater, gas, mixture, cooling) "
+            "for _, b in app.viewer._viewer._event_queue if b) > 0, len(scan.rows))"
+        )
+    )
+    nbclient.NotebookClient(
+        notebook, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(ROOT / "examples")}}
+    ).execute()
     outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     shown = " ".join(o.get("data", {}).get("text/plain", "") for o in outputs)
@@ -227,8 +256,10 @@ def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
     from .lab import click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
 
-    cells = ['from gasviz.explore import Explorer\ncrater = Explorer("crater", n=400, height=520)\ncrater',
-             "crater.run();"]
+    cells = [
+        'from gasviz.explore import Explorer\ncrater = Explorer("crater", n=400, height=520)\ncrater',
+        "crater.run();",
+    ]
     with notebook_page(tmp_path, cells) as page:
         page.get_by_text("run 1:").wait_for(timeout=120_000)
         page.get_by_text("Pick a disc in the viewer").wait_for(timeout=30_000)
@@ -262,9 +293,11 @@ def printed_results(page, cell):
 # click lands in the run varies from run to run: they make docs/figures' screenshots on demand
 # (GASVIZ_FIGURES=docs/figures), and CI runs the same changes headless, through the methods and events
 # the page calls, and the notebook in JupyterLab after a run (the test above).
-ON_DEMAND = pytest.mark.skipif(not (BROWSER_READY and os.environ.get("GASVIZ_FIGURES")),
-                               reason="acts on a live run through the page, and makes docs/figures' notebook "
-                               "screenshots: set GASVIZ_FIGURES=docs/figures")
+ON_DEMAND = pytest.mark.skipif(
+    not (BROWSER_READY and os.environ.get("GASVIZ_FIGURES")),
+    reason="acts on a live run through the page, and makes docs/figures' notebook "
+    "screenshots: set GASVIZ_FIGURES=docs/figures",
+)
 
 
 @pytest.mark.slow
@@ -278,8 +311,10 @@ def test_in_jupyterlab_a_click_in_the_crater_drops_a_projectile_above_it(tmp_pat
     from .lab import button, click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
 
-    cells = ['from gasviz.explore import Explorer\ncrater = Explorer("crater", until_time=30.0, height=640)\ncrater',
-             CRATER_RESULTS]
+    cells = [
+        'from gasviz.explore import Explorer\ncrater = Explorer("crater", until_time=30.0, height=640)\ncrater',
+        CRATER_RESULTS,
+    ]
     figures = Path(os.environ["GASVIZ_FIGURES"])
     with notebook_page(tmp_path, cells, run=1, height=1900) as page:
         button(page, "Run").click()
@@ -301,7 +336,7 @@ def test_in_jupyterlab_a_click_in_the_crater_drops_a_projectile_above_it(tmp_pat
         assert coloured(image[box], species_colour(1)).sum() > 200, "the viewer drew no projectile"
         # A disc in the bed's corner (the brightest point there is a disc's centre; the bed boils as the
         # run goes on, and the projectile may lie there too).
-        corner = image[box][-int(0.3 * image[box].shape[0]):, -int(0.2 * image[box].shape[1]):]
+        corner = image[box][-int(0.3 * image[box].shape[0]) :, -int(0.2 * image[box].shape[1]) :]
         row, column = np.unravel_index(np.argmax(np.linalg.norm(corner, axis=-1)), corner.shape[:2])
         click(page, float(box[1].stop - corner.shape[1] + column), float(box[0].stop - corner.shape[0] + row))
         page.get_by_text("collisions so far").wait_for(timeout=30_000)
@@ -321,9 +356,12 @@ def test_in_jupyterlab_a_heat_of_4_pressed_steps_the_energy_by_4(tmp_path):
     screenshot into GASVIZ_FIGURES."""
     from .lab import button, notebook_page
 
-    cells = ['from gasviz.explore import Explorer\n'
-             'gas = Explorer("equilibrium", n=4000, radius=0.0035, collisions_per_disc=40000.0, frames=500,\n'
-             '               fields=False, collisions=False, height=640)\ngas', GAS_RESULTS]
+    cells = [
+        "from gasviz.explore import Explorer\n"
+        'gas = Explorer("equilibrium", n=4000, radius=0.0035, collisions_per_disc=40000.0, frames=500,\n'
+        "               fields=False, collisions=False, height=640)\ngas",
+        GAS_RESULTS,
+    ]
     with notebook_page(tmp_path, cells, run=1, height=1500) as page:
         button(page, "Run").click()
         heat = button(page, "Heat")
@@ -375,7 +413,6 @@ def test_the_crater_scan_widget_adds_a_point_per_run():
     assert rows[1]["depth"] > rows[0]["depth"]  # a heavier projectile digs deeper
 
 
-
 def test_a_value_beyond_a_sliders_ends_is_taken_not_clamped():
     app = explore.Explorer("crater", n=200)
     app.run(mass_ratio=2e5, until_time=0.02)
@@ -388,8 +425,14 @@ def test_runs_side_by_side_each_tell_their_own_part():
     app = explore.Explorer("dissipation", n=400, radius=0.008, collisions_per_disc=3, xis=[1.0, 0.8])
     app.run()
     rid = app.current.recording_id
-    app._on_event(rrn.SelectionChangeEvent(application_id="gasviz", recording_id=rid, segment_id=None, items=[
-        rrn.EntitySelectionItem(entity_path="/xi_0.8/box/discs", instance_id=5)]))
+    app._on_event(
+        rrn.SelectionChangeEvent(
+            application_id="gasviz",
+            recording_id=rid,
+            segment_id=None,
+            items=[rrn.EntitySelectionItem(entity_path="/xi_0.8/box/discs", instance_id=5)],
+        )
+    )
     assert app.picked == ("xi_0.8/", 5) and "of xi_0.8" in app.facts.value and "of xi_0.8" in app.frame_numbers.value
     elastic, inelastic = app.current.parts["xi_1/"], app.current.parts["xi_0.8/"]
     t = inelastic.times[-1]
@@ -429,8 +472,12 @@ def running(app, frames=1, timeout=120):
     worker = threading.Thread(target=app.run)
     worker.start()
     deadline = time.monotonic() + timeout
-    while app._live is None or app.current is None or not app.current.parts or \
-            len(next(iter(app.current.parts.values())).times) < frames:
+    while (
+        app._live is None
+        or app.current is None
+        or not app.current.parts
+        or len(next(iter(app.current.parts.values())).times) < frames
+    ):
         assert time.monotonic() < deadline and worker.is_alive()
         time.sleep(0.001)
     return worker
@@ -466,9 +513,18 @@ def test_a_live_crater_session_of_a_heat_a_restitution_and_a_click_replays_bit_f
     first = log.parts[""].positions[next(k for k, p in enumerate(log.parts[""].positions) if len(p) == 402)]
     assert first[401][0] == pytest.approx(0.2, abs=1e-6) and first[401][1] > log.scene.bed_depth
     (tmp_path / "session.toml").write_text(app.session())
-    result = CliRunner().invoke(command_line, ["run", str(tmp_path / "session.toml"), "--no-save", "--summary",
-                                               str(tmp_path / "replay.json"), "--final-state",
-                                               str(tmp_path / "final.npz")])
+    result = CliRunner().invoke(
+        command_line,
+        [
+            "run",
+            str(tmp_path / "session.toml"),
+            "--no-save",
+            "--summary",
+            str(tmp_path / "replay.json"),
+            "--final-state",
+            str(tmp_path / "final.npz"),
+        ],
+    )
     assert result.exit_code == 0, result.output
     replay = json.loads((tmp_path / "replay.json").read_text())["runs"][0]
     assert replay["changes"] == live["changes"]  # the same times, the same values, to the last bit
@@ -513,9 +569,12 @@ def test_a_click_on_a_disc_in_a_gas_kicks_it_by_the_panels_factor():
     worker = running(app, frames=2)
     app.pause()
     app.live.kick_factor.value = 5.0
-    event = rrn.SelectionChangeEvent(application_id="gasviz", recording_id=app.current.recording_id,
-                                     segment_id=None, items=[rrn.EntitySelectionItem(
-                                         entity_path="/box/discs", instance_id=17, position=[0.4, -0.6, 0.0])])
+    event = rrn.SelectionChangeEvent(
+        application_id="gasviz",
+        recording_id=app.current.recording_id,
+        segment_id=None,
+        items=[rrn.EntitySelectionItem(entity_path="/box/discs", instance_id=17, position=[0.4, -0.6, 0.0])],
+    )
     app._on_event(event)  # what the viewer sends on a click on disc 17
     assert app.picked == ("", 17)
     app.resume()
@@ -530,9 +589,14 @@ def test_a_click_on_the_crater_box_background_drops_a_projectile_above_it():
     app = explore.Explorer("crater", **CRATER)
     worker = running(app, frames=2)
     app.pause()
-    app._on_event(rrn.SelectionChangeEvent(
-        application_id="gasviz", recording_id=app.current.recording_id, segment_id=None,
-        items=[rrn.EntitySelectionItem(entity_path="/box/background", instance_id=None, position=[0.8, -0.9, 0.0])]))
+    app._on_event(
+        rrn.SelectionChangeEvent(
+            application_id="gasviz",
+            recording_id=app.current.recording_id,
+            segment_id=None,
+            items=[rrn.EntitySelectionItem(entity_path="/box/background", instance_id=None, position=[0.8, -0.9, 0.0])],
+        )
+    )
     app.resume()
     worker.join()
     (added,) = app.runs[-1].summary["runs"][0]["changes"]

@@ -28,10 +28,12 @@ def test_the_version_is_the_engines_and_the_distributions():
 
 
 def test_help_and_a_bad_option_answer_without_loading_the_engine_or_rerun():
-    probe = ("import sys; from typer.testing import CliRunner; from gasviz.cli.commands import app; "
-             "r = CliRunner(); assert r.invoke(app, ['--help']).exit_code == 0; "
-             "assert r.invoke(app, ['crater', '--help']).exit_code == 0; "
-             "print(sorted(m for m in ('numba', 'numpy', 'rerun', 'scipy', 'sim') if m in sys.modules))")
+    probe = (
+        "import sys; from typer.testing import CliRunner; from gasviz.cli.commands import app; "
+        "r = CliRunner(); assert r.invoke(app, ['--help']).exit_code == 0; "
+        "assert r.invoke(app, ['crater', '--help']).exit_code == 0; "
+        "print(sorted(m for m in ('numba', 'numpy', 'rerun', 'scipy', 'sim') if m in sys.modules))"
+    )
     loaded = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
     assert loaded.strip() == "['numpy']"  # numpy: the colour tables
 

@@ -62,15 +62,15 @@ def test_a_disc_on_a_tilted_parabola_meets_the_wall_its_closed_form_meets():
     disc = sim.Simulation([[x0, y0]], [[0.2, 0.1]], r, 1.0, gravity=(gx, gy), box=(1.0, 3.0))
     disc.run(until_time=0.5)
     t = 0.5
-    assert disc.positions[0] == pytest.approx([x0 + 0.2 * t + gx * t * t / 2, y0 + 0.1 * t + gy * t * t / 2],
-                                              rel=1e-14)
+    assert disc.positions[0] == pytest.approx([x0 + 0.2 * t + gx * t * t / 2, y0 + 0.1 * t + gy * t * t / 2], rel=1e-14)
     assert disc.velocities[0] == pytest.approx([0.2 + gx * t, 0.1 + gy * t], rel=1e-14)
 
 
 def gas(n=1000, radius=0.006, seed=1, **kwargs):
     rng = np.random.default_rng(seed)
-    return sim.Simulation(sim.random_positions(n, radius, seed=seed + 1), rng.normal(size=(n, 2)), radius, 1.0,
-                          **kwargs)
+    return sim.Simulation(
+        sim.random_positions(n, radius, seed=seed + 1), rng.normal(size=(n, 2)), radius, 1.0, **kwargs
+    )
 
 
 @pytest.mark.parametrize("gravity", [(0.0, -2.0), (0.7, -1.3)])
@@ -82,7 +82,7 @@ def test_with_gravity_an_elastic_gas_keeps_its_energy_to_round_off(gravity):
     e0 = g.kinetic_energy() + g.potential_energy()
     g.run(collisions_per_disc=2000)
     e1 = g.kinetic_energy() + g.potential_energy()
-    assert g.pair_collisions == 10 ** 6 and g.sorts > 10
+    assert g.pair_collisions == 10**6 and g.sorts > 10
     assert abs(e1 / e0 - 1) < 1e-12
     assert float(g._st.clock[0]["kinetic_energy"]) == pytest.approx(e1, rel=1e-12)
     assert g.max_overlap < 1e-10
@@ -105,8 +105,7 @@ def test_a_poured_bed_settles_under_the_tc_model_without_stalling_or_overlapping
     n, r = 400, 0.01
     rng = np.random.default_rng(3)
     positions = sim.random_positions(n, r, seed=3)
-    bed = sim.Simulation(positions, 0.1 * rng.normal(size=(n, 2)), r, 1.0, gravity=(0.0, -G), restitution=0.8,
-                         tc=1e-3)
+    bed = sim.Simulation(positions, 0.1 * rng.normal(size=(n, 2)), r, 1.0, gravity=(0.0, -G), restitution=0.8, tc=1e-3)
     pe0 = bed.potential_energy()
     bed.run(until_time=4.0)
     assert bed.stop_reason == sim.StopReason.TIME and bed.time == 4.0
@@ -125,8 +124,16 @@ def test_a_thermal_wall_sends_a_disc_off_with_the_flux_weighted_maxwell_law():
     kT, m = 0.5, 2.0
 
     def leaving_velocities(seed):
-        disc = sim.Simulation([[0.5, 0.5]], [[0.3, -0.4]], 0.01, m, gravity=(0.0, -1.0),
-                              wall_temperature={"bottom": kT}, seed=seed, cell_size=1.0)
+        disc = sim.Simulation(
+            [[0.5, 0.5]],
+            [[0.3, -0.4]],
+            0.01,
+            m,
+            gravity=(0.0, -1.0),
+            wall_temperature={"bottom": kT},
+            seed=seed,
+            cell_size=1.0,
+        )
         out = []
         while len(out) < 3000:
             before = disc.wall_collisions
@@ -145,8 +152,17 @@ def test_a_thermal_wall_sends_a_disc_off_with_the_flux_weighted_maxwell_law():
 def vibrated_bed(n=150, amplitude=0.01, omega=30.0, seed=3, **kwargs):
     positions = sim.random_positions(2 * n, 0.01, seed=seed)
     positions = positions[positions[:, 1] > 0.02][:n]
-    return sim.Simulation(positions, np.zeros((n, 2)), 0.01, 1.0, gravity=(0.0, -G), restitution=0.9, tc=1e-4,
-                          floor_vibration=(amplitude, omega), **kwargs)
+    return sim.Simulation(
+        positions,
+        np.zeros((n, 2)),
+        0.01,
+        1.0,
+        gravity=(0.0, -G),
+        restitution=0.9,
+        tc=1e-4,
+        floor_vibration=(amplitude, omega),
+        **kwargs,
+    )
 
 
 def test_discs_meet_a_vibrating_floor_where_it_is_and_never_pass_it():
@@ -170,14 +186,18 @@ def test_discs_meet_a_vibrating_floor_where_it_is_and_never_pass_it():
     assert bed.positions[:, 1].mean() > 0.06
 
 
-@pytest.mark.parametrize("physics", [
-    {"gravity": (0.0, -1.0)},
-    {"gravity": (0.0, -1.0), "wall_temperature": {"bottom": 1.5}},
-    {"gravity": (0.0, -1.0), "floor_vibration": (0.005, 40.0)},
-])
+@pytest.mark.parametrize(
+    "physics",
+    [
+        {"gravity": (0.0, -1.0)},
+        {"gravity": (0.0, -1.0), "wall_temperature": {"bottom": 1.5}},
+        {"gravity": (0.0, -1.0), "floor_vibration": (0.005, 40.0)},
+    ],
+)
 def test_gravity_and_driven_walls_continue_bit_for_bit_after_saving(tmp_path, physics):
     """Run straight on, or saved half-way, loaded and run on: the same trajectory, bit for bit, through
     re-basings (which move the vibrating floor's phase) and thermal draws."""
+
     def start():
         return gas(n=300, radius=0.008, restitution=0.9, tc=1e-4, sort_interval=3000, **physics)
 
@@ -197,18 +217,23 @@ def test_gravity_and_driven_walls_continue_bit_for_bit_after_saving(tmp_path, ph
     assert straight.pair_collisions == resumed.pair_collisions
 
 
-@pytest.mark.parametrize("settings, message", [
-    ({"gravity": (1.0, 0.0), "periodic": True}, "gravity must be across the periodic axes"),
-    ({"gravity": (0.0, float("nan"))}, "gravity must be finite"),
-    ({"gravity": 9.8}, "gravity must be (gx, gy)"),
-    ({"wall_temperature": {"floor": 1.0}}, "wall_temperature names walls left, right, bottom, top, got 'floor'"),
-    ({"wall_temperature": {"bottom": -1.0}}, "wall_temperature of the bottom wall must be positive"),
-    ({"wall_temperature": {"left": 1.0}, "periodic": (True, False)}, "the left wall cannot be thermal"),
-    ({"floor_vibration": (0.01, 10.0)}, "a vibrating floor needs gravity towards it"),
-    ({"floor_vibration": (0.01, -10.0), "gravity": (0, -1)}, "must be positive and finite"),
-    ({"floor_vibration": (0.01, 10.0), "gravity": (0, -1), "wall_temperature": {"bottom": 1.0}},
-     "either thermal or vibrating"),
-])
+@pytest.mark.parametrize(
+    "settings, message",
+    [
+        ({"gravity": (1.0, 0.0), "periodic": True}, "gravity must be across the periodic axes"),
+        ({"gravity": (0.0, float("nan"))}, "gravity must be finite"),
+        ({"gravity": 9.8}, "gravity must be (gx, gy)"),
+        ({"wall_temperature": {"floor": 1.0}}, "wall_temperature names walls left, right, bottom, top, got 'floor'"),
+        ({"wall_temperature": {"bottom": -1.0}}, "wall_temperature of the bottom wall must be positive"),
+        ({"wall_temperature": {"left": 1.0}, "periodic": (True, False)}, "the left wall cannot be thermal"),
+        ({"floor_vibration": (0.01, 10.0)}, "a vibrating floor needs gravity towards it"),
+        ({"floor_vibration": (0.01, -10.0), "gravity": (0, -1)}, "must be positive and finite"),
+        (
+            {"floor_vibration": (0.01, 10.0), "gravity": (0, -1), "wall_temperature": {"bottom": 1.0}},
+            "either thermal or vibrating",
+        ),
+    ],
+)
 def test_bad_physics_is_refused_with_a_message_naming_it(settings, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
         sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], 0.01, 1.0, **settings)
@@ -225,8 +250,7 @@ def test_a_disc_at_rest_against_a_wall_gravity_pulls_it_into_is_refused():
         sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_restitution=0.0)
     with pytest.raises(ValueError, match="rest on the left wall"):
         sim.Simulation([[r, 0.5]], [[0.0, 0.0]], r, 1.0, gravity=(-1.0, 0.0), periodic=(False, True))
-    above = sim.Simulation([[0.5, r + 1e-6]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_restitution=0.5,
-                           tc=1e-4)
+    above = sim.Simulation([[0.5, r + 1e-6]], [[0.0, 0.0]], r, 1.0, gravity=(0.0, -1.0), wall_restitution=0.5, tc=1e-4)
     assert above.run(until_time=1.0) == sim.StopReason.TIME
     leaving = sim.Simulation([[0.5, r]], [[0.0, 0.1]], r, 1.0, gravity=(0.0, -1.0))
     with pytest.raises(ValueError, match="rest on the bottom wall"):
@@ -252,9 +276,11 @@ def test_energy_fraction_is_refused_under_gravity_which_trades_kinetic_energy_wi
 
 def test_a_weightless_run_between_plain_walls_compiles_no_kernel_for_gravity_or_driven_walls():
     """In a fresh process, a walled run loads the event loop compiled for neither."""
-    code = ("import numpy as np, sim; from sim import engine\n"
-            "sim.Simulation(sim.random_positions(50, 0.01, seed=0), np.ones((50, 2)), 0.01, 1.0)"
-            ".run(collisions_per_disc=2)\n"
-            "print([str(s[-2:]) for s in engine.advance.signatures])")
+    code = (
+        "import numpy as np, sim; from sim import engine\n"
+        "sim.Simulation(sim.random_positions(50, 0.01, seed=0), np.ones((50, 2)), 0.01, 1.0)"
+        ".run(collisions_per_disc=2)\n"
+        "print([str(s[-2:]) for s in engine.advance.signatures])"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "['(none, none)']"

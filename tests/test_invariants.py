@@ -17,9 +17,12 @@ finite = dict(allow_nan=False, allow_infinity=False)
 
 @settings(max_examples=200, deadline=None)
 @given(
-    m1=st.floats(1e-3, 1e3), m2=st.floats(1e-3, 1e3),
-    r1=st.floats(0.01, 0.1), r2=st.floats(0.01, 0.1),
-    b=st.floats(-0.99, 0.99), xi=st.floats(0.0, 1.0),
+    m1=st.floats(1e-3, 1e3),
+    m2=st.floats(1e-3, 1e3),
+    r1=st.floats(0.01, 0.1),
+    r2=st.floats(0.01, 0.1),
+    b=st.floats(-0.99, 0.99),
+    xi=st.floats(0.0, 1.0),
     v1=st.tuples(st.floats(-2, 2, **finite), st.floats(-2, 2, **finite)),
     v2=st.tuples(st.floats(-2, 2, **finite), st.floats(-2, 2, **finite)),
 )
@@ -47,8 +50,14 @@ def test_a_pair_collision_conserves_momentum_and_loses_the_predicted_energy(m1, 
 
 
 @settings(max_examples=25, deadline=None)
-@given(n=st.integers(2, 60), seed=st.integers(0, 10_000), xi=st.sampled_from([1.0, 0.9, 0.5, 0.0]),
-       fill=st.floats(0.05, 0.5), mass_spread=st.floats(0.0, 3.0), events=st.integers(1, 3000))
+@given(
+    n=st.integers(2, 60),
+    seed=st.integers(0, 10_000),
+    xi=st.sampled_from([1.0, 0.9, 0.5, 0.0]),
+    fill=st.floats(0.05, 0.5),
+    mass_spread=st.floats(0.0, 3.0),
+    events=st.integers(1, 3000),
+)
 def test_random_runs_keep_discs_apart_inside_the_box_with_energy_never_rising(n, seed, xi, fill, mass_spread, events):
     radius = min(np.sqrt(fill / (n * np.pi)) * 0.8, 0.1)  # few large discs can jam random placement
     masses = np.exp(mass_spread * np.random.default_rng(seed).uniform(-1, 1, n))
@@ -148,7 +157,7 @@ def test_runner_up_in_the_top_levels_is_the_best_outside_the_roots_bottom_subtre
         # Leaves sharing the root's node at level `levels` are not searched.
         span = 8 ** (depth - levels)
         outside = np.ones(n, bool)
-        outside[winner // span * span: winner // span * span + span] = False
+        outside[winner // span * span : winner // span * span + span] = False
         expected = np.flatnonzero(outside)[np.argmin(keys[outside])]
         assert runner_up(tree_t, tree_i, offsets, levels) == expected
 
@@ -198,8 +207,9 @@ def test_prefetching_the_next_event_leaves_the_trajectory_unchanged():
     assert np.array_equal(runs[0].velocities, runs[1].velocities)
 
 
-@pytest.mark.parametrize("setting", [dict(cell_size=0.008), dict(cell_size=0.03), dict(sort_interval=0),
-                                     dict(sort_interval=300)])
+@pytest.mark.parametrize(
+    "setting", [dict(cell_size=0.008), dict(cell_size=0.03), dict(sort_interval=0), dict(sort_interval=300)]
+)
 def test_cell_size_and_re_basing_change_the_speed_only(setting):
     """The engine's settings choose how events are found, not which: the same
     gas reaches the same state, to the round-off chaos has grown by then."""

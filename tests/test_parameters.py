@@ -106,8 +106,9 @@ def test_a_quantity_has_one_name_in_every_command_and_the_old_names_still_work_f
         assert CraterScene(energy_left=0.2).energy_fraction == 0.2
 
 
-@pytest.mark.parametrize("command", [[], ["view"], ["figures"], ["tradeoff"], ["run"], ["scan", "crater"],
-                                     *([name] for name in SCENES)])
+@pytest.mark.parametrize(
+    "command", [[], ["view"], ["figures"], ["tradeoff"], ["run"], ["scan", "crater"], *([name] for name in SCENES)]
+)
 def test_flags_show_as_flags_in_the_help(command):
     text = runner.invoke(app, [*command, "--help"], env={"COLUMNS": "200"}).output
     assert "--help" in text and "<bool>" not in text
@@ -132,6 +133,5 @@ def test_a_crater_scan_takes_every_crater_parameter_but_the_seed_and_the_picture
 
 
 def test_a_dissipation_of_one_xi_reports_itself_as_the_command_ran_it(tmp_path):
-    data = summary_of(tmp_path, "dissipation", "--xi", "0.8", "--n", "300", "--collisions-per-disc", "2",
-                      "--no-save")
+    data = summary_of(tmp_path, "dissipation", "--xi", "0.8", "--n", "300", "--collisions-per-disc", "2", "--no-save")
     assert data["scene"] == "dissipation" and data["parameters"]["xis"] == [0.8] and "xi" not in data["parameters"]

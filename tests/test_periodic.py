@@ -49,8 +49,16 @@ def test_an_elastic_periodic_gas_keeps_energy_and_momentum_over_a_million_collis
 
 @pytest.mark.parametrize("periodic", [True, (True, False), (False, True)])
 def test_an_inelastic_periodic_gas_keeps_its_momentum_along_periodic_axes(periodic):
-    s = gas(1500, 0.007, seed=4, masses=np.where(np.arange(1500) % 2, 1.0, 4.0), periodic=periodic,
-            restitution=0.7, wall_restitution=1.0, tc=1e-5)
+    s = gas(
+        1500,
+        0.007,
+        seed=4,
+        masses=np.where(np.arange(1500) % 2, 1.0, 4.0),
+        periodic=periodic,
+        restitution=0.7,
+        wall_restitution=1.0,
+        tc=1e-5,
+    )
     p0, scale = np.array(s.momentum), momentum_scale(s)
     s.run(collisions_per_disc=40)
     assert s.kinetic_energy() < 0.2 * s.initial_kinetic_energy and s.tc_elastic > 0  # cooled, through the TC model
@@ -91,8 +99,9 @@ def test_a_disc_crossing_a_corner_seam_meets_its_partner_on_the_far_side():
     events, pairs = first_collision(s, 0.05)
     gap = math.hypot(0.06, 0.06) - 0.02
     assert len(pairs) == 1 and events.t[pairs[0]] == pytest.approx(gap / (2 * math.sqrt(2)), rel=1e-12)
-    assert np.allclose(events.point[pairs[0]], [0.0, 0.0], atol=1e-12) or \
-        np.allclose(events.point[pairs[0]] % 1.0, [0.0, 0.0], atol=1e-12)
+    assert np.allclose(events.point[pairs[0]], [0.0, 0.0], atol=1e-12) or np.allclose(
+        events.point[pairs[0]] % 1.0, [0.0, 0.0], atol=1e-12
+    )
     assert np.allclose(s.velocities, [(-1.0, -1.0), (1.0, 1.0)])
     assert_apart(s)
 

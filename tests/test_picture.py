@@ -52,8 +52,7 @@ def test_fields_are_cell_values_over_the_box_mean_with_row_zero_at_the_bottom():
     grid = picture.FieldGrid((1.0, 1.0), 64 * 40)
     rows, cols = grid.shape
     # One disc at the centre of every cell, and four more in the bottom-left cell, all fast.
-    centres = np.array([((j + 0.5) * grid.cell[0], (i + 0.5) * grid.cell[1]) for i in range(rows)
-                        for j in range(cols)])
+    centres = np.array([((j + 0.5) * grid.cell[0], (i + 0.5) * grid.cell[1]) for i in range(rows) for j in range(cols)])
     positions = np.vstack([centres, np.tile(centres[0], (4, 1))])
     energies = np.r_[np.ones(len(centres)), np.full(4, 6.0)]
     fields = grid.fields(positions, energies, collision_points=centres[-1:])

@@ -6,10 +6,13 @@ import pytest
 import sim
 
 
-@pytest.mark.parametrize("n, radius, region", [
-    (5000, 0.003, (0.0, 0.0, 1.0, 1.0)),
-    (2000, 0.006, (0.0, 0.2, 1.0, 0.7)),
-])
+@pytest.mark.parametrize(
+    "n, radius, region",
+    [
+        (5000, 0.003, (0.0, 0.0, 1.0, 1.0)),
+        (2000, 0.006, (0.0, 0.2, 1.0, 0.7)),
+    ],
+)
 def test_random_positions_do_not_overlap_and_stay_in_the_region(n, radius, region):
     pos = sim.random_positions(n, radius, region=region, seed=3)
     assert pos.shape == (n, 2)

@@ -61,14 +61,18 @@ def relative_error(t, reference):
 
 # ---- pair_time ----
 
-@pytest.mark.parametrize("a, b", [
-    # Along x, one disc at rest: gap 1.5 closed at 0.75.
-    ((0.0, 0.0, 0.5, 0.0, R), (2.0, 0.0, -0.25, 0.0, R)),
-    # Along y, unequal radii.
-    ((0.3, 0.1, 0.0, 1.0, 0.01), (0.3, 0.9, 0.0, -0.3, 0.02)),
-    # Along a 3-4-5 diagonal, the pair drifting sideways together as well.
-    ((0.0, 0.0, 0.6 + 2.0, 0.8 - 1.0, 0.1), (3.0, 4.0, -0.6 + 2.0, -0.8 - 1.0, 0.15)),
-])
+
+@pytest.mark.parametrize(
+    "a, b",
+    [
+        # Along x, one disc at rest: gap 1.5 closed at 0.75.
+        ((0.0, 0.0, 0.5, 0.0, R), (2.0, 0.0, -0.25, 0.0, R)),
+        # Along y, unequal radii.
+        ((0.3, 0.1, 0.0, 1.0, 0.01), (0.3, 0.9, 0.0, -0.3, 0.02)),
+        # Along a 3-4-5 diagonal, the pair drifting sideways together as well.
+        ((0.0, 0.0, 0.6 + 2.0, 0.8 - 1.0, 0.1), (3.0, 4.0, -0.6 + 2.0, -0.8 - 1.0, 0.15)),
+    ],
+)
 def test_head_on_discs_touch_after_the_gap_over_the_closing_speed(a, b):
     distance = math.hypot(b[0] - a[0], b[1] - a[1])
     closing = math.hypot(b[2] - a[2], b[3] - a[3])
@@ -85,14 +89,17 @@ def test_the_time_counts_from_now_whatever_each_discs_local_time():
     assert pair_time(disc, NO_FIELD, 0, 1, 1.0, None) == 1.0
 
 
-@pytest.mark.parametrize("impact, hits", [
-    (1 - 1e-12, True),
-    (1 - 1e-6, True),
-    # Exactly tangent: they touch without exchanging any impulse, so no event.
-    (1.0, False),
-    (1 + 1e-12, False),
-    (1 + 1e-6, False),
-])
+@pytest.mark.parametrize(
+    "impact, hits",
+    [
+        (1 - 1e-12, True),
+        (1 - 1e-6, True),
+        # Exactly tangent: they touch without exchanging any impulse, so no event.
+        (1.0, False),
+        (1 + 1e-12, False),
+        (1 + 1e-6, False),
+    ],
+)
 def test_a_grazing_pair_collides_only_if_the_impact_parameter_is_below_the_contact_distance(impact, hits):
     # Disc b comes along -x at unit speed, its path offset by impact x contact distance.
     a = (0.0, 0.0, 0.0, 0.0, R)
@@ -106,12 +113,15 @@ def test_a_grazing_pair_collides_only_if_the_impact_parameter_is_below_the_conta
         assert t == np.inf
 
 
-@pytest.mark.parametrize("a, b", [
-    ((0.0, 0.0, 0.0, 0.0, R), (2.0, 0.0, 1.0, 0.0, R)),          # head-on, moving apart
-    ((0.0, 0.0, -0.1, 0.3, R), (1.0, 0.7, 0.2, 0.4, R)),         # oblique, moving apart
-    ((0.0, 0.0, 0.3, -0.2, R), (1.0, 0.0, 0.3, -0.2, R)),        # same velocity
-    ((0.0, 0.0, 0.0, 0.0, R), (1.0, 0.0, 0.0, 1.0, R)),          # passing sideways, never closer
-])
+@pytest.mark.parametrize(
+    "a, b",
+    [
+        ((0.0, 0.0, 0.0, 0.0, R), (2.0, 0.0, 1.0, 0.0, R)),  # head-on, moving apart
+        ((0.0, 0.0, -0.1, 0.3, R), (1.0, 0.7, 0.2, 0.4, R)),  # oblique, moving apart
+        ((0.0, 0.0, 0.3, -0.2, R), (1.0, 0.0, 0.3, -0.2, R)),  # same velocity
+        ((0.0, 0.0, 0.0, 0.0, R), (1.0, 0.0, 0.0, 1.0, R)),  # passing sideways, never closer
+    ],
+)
 def test_a_pair_that_is_not_approaching_never_collides(a, b):
     assert pair_at_zero(a, b) == np.inf
     assert pair_at_zero(b, a) == np.inf
@@ -122,39 +132,49 @@ def test_a_disc_never_collides_with_itself():
     assert pair_time(disc, NO_FIELD, 0, 0, 0.0, None) == np.inf
 
 
-@pytest.mark.parametrize("separation", [
-    2 * R,                     # touching exactly
-    2 * R * (1 - 2 ** -52),    # overlapping by one ulp, as round-off leaves pairs after a collision
-    2 * R * (1 - 1e-9),        # overlapping by more than round-off: still no negative time
-])
+@pytest.mark.parametrize(
+    "separation",
+    [
+        2 * R,  # touching exactly
+        2 * R * (1 - 2**-52),  # overlapping by one ulp, as round-off leaves pairs after a collision
+        2 * R * (1 - 1e-9),  # overlapping by more than round-off: still no negative time
+    ],
+)
 def test_a_touching_pair_that_approaches_collides_now(separation):
     assert pair_at_zero((0.0, 0.0, 0.3, 0.0, R), (separation, 0.0, -0.2, 0.1, R)) == 0.0
 
 
-@pytest.mark.parametrize("separation", [2 * R, 2 * R * (1 - 2 ** -52)])
+@pytest.mark.parametrize("separation", [2 * R, 2 * R * (1 - 2**-52)])
 @pytest.mark.parametrize("velocity", [(0.2, 0.1), (0.0, 0.5)], ids=["receding", "sliding past"])
 def test_a_touching_pair_that_does_not_approach_never_collides(separation, velocity):
     assert pair_at_zero((0.0, 0.0, 0.0, 0.0, R), (separation, 0.0, *velocity, R)) == np.inf
 
 
-@pytest.mark.parametrize("a, b", [
-    # 10 apart closing at 1e-9: touch after ~1e10.
-    ((0.0, 0.0, 0.0, 0.0, 0.01), (10.0, 0.013, -1e-9, 0.0, 0.01)),
-    ((0.1, 0.2, 3e-10, 1e-10, 0.01), (10.3, -4.1, -7.2e-10, 5.3e-10, 0.012)),
-])
+@pytest.mark.parametrize(
+    "a, b",
+    [
+        # 10 apart closing at 1e-9: touch after ~1e10.
+        ((0.0, 0.0, 0.0, 0.0, 0.01), (10.0, 0.013, -1e-9, 0.0, 0.01)),
+        ((0.1, 0.2, 3e-10, 1e-10, 0.01), (10.3, -4.1, -7.2e-10, 5.3e-10, 0.012)),
+    ],
+)
 def test_a_far_slow_pair_is_predicted_to_full_precision(a, b):
     reference = reference_time(a, b)
     assert reference > 1e9
     assert relative_error(pair_at_zero(a, b), reference) < 1e-15
 
 
-@pytest.mark.parametrize("a, b", [
-    # Nearly touching: -b and sqrt(b^2 - ac) nearly cancel. The gap 2^-26 keeps
-    # |dx|^2 exact, so any error is the root's own.
-    ((0.0, 0.0, 0.0, 0.0, R), (2 * R + 2 ** -26, 0.0, -0.7, 0.0, R)),
-    # Far off and nearly grazing: b^2 and ac nearly cancel in the discriminant.
-    ((0.0, 0.0, 0.0, 0.0, 0.01), (1000.0, 0.0199, -0.7, 0.0, 0.01)),
-], ids=["nearly touching", "far and grazing"])
+@pytest.mark.parametrize(
+    "a, b",
+    [
+        # Nearly touching: -b and sqrt(b^2 - ac) nearly cancel. The gap 2^-26 keeps
+        # |dx|^2 exact, so any error is the root's own.
+        ((0.0, 0.0, 0.0, 0.0, R), (2 * R + 2**-26, 0.0, -0.7, 0.0, R)),
+        # Far off and nearly grazing: b^2 and ac nearly cancel in the discriminant.
+        ((0.0, 0.0, 0.0, 0.0, 0.01), (1000.0, 0.0199, -0.7, 0.0, 0.01)),
+    ],
+    ids=["nearly touching", "far and grazing"],
+)
 def test_the_root_keeps_full_precision_where_the_textbook_formula_loses_digits(a, b):
     reference = reference_time(a, b)
     # The case is a hard one: the textbook formula loses at least 4 digits...
@@ -181,14 +201,18 @@ def grid_with_one_disc(x, y, vx, vy, cx, cy, t=0.0):
 SIDE_LEFT, SIDE_RIGHT, SIDE_DOWN, SIDE_UP = 0, 1, 2, 3
 
 
-@pytest.mark.parametrize("velocity, side, boundary", [
-    ((0.5, 0.0), SIDE_RIGHT, 0.5),
-    ((-0.5, 0.0), SIDE_LEFT, 0.25),
-    ((0.0, 0.25), SIDE_UP, 0.75),
-    ((0.0, -2.0), SIDE_DOWN, 0.5),
-    # Diagonal: the nearer side in time wins (y: 0.0625 / 0.25 before x: 0.125 / 0.25).
-    ((0.25, 0.25), SIDE_UP, 0.75),
-], ids=["right", "left", "up", "down", "diagonal"])
+@pytest.mark.parametrize(
+    "velocity, side, boundary",
+    [
+        ((0.5, 0.0), SIDE_RIGHT, 0.5),
+        ((-0.5, 0.0), SIDE_LEFT, 0.25),
+        ((0.0, 0.25), SIDE_UP, 0.75),
+        ((0.0, -2.0), SIDE_DOWN, 0.5),
+        # Diagonal: the nearer side in time wins (y: 0.0625 / 0.25 before x: 0.125 / 0.25).
+        ((0.25, 0.25), SIDE_UP, 0.75),
+    ],
+    ids=["right", "left", "up", "down", "diagonal"],
+)
 def test_a_disc_leaves_its_cell_when_its_centre_reaches_the_side_it_heads_for(velocity, side, boundary):
     # Cell (1, 2) spans [0.25, 0.5] x [0.5, 0.75]; the position is at local time 1.5.
     x, y, t0 = 0.375, 0.6875, 1.5
@@ -211,12 +235,15 @@ def test_a_disc_heading_out_of_the_box_meets_no_cell_side(velocity):
     assert t == np.inf
 
 
-@pytest.mark.parametrize("x, y, vx, vy, side", [
-    (np.nextafter(0.5, 1.0), 0.6, 1e-6, 0.0, SIDE_RIGHT),
-    (np.nextafter(0.25, 0.0), 0.6, -1e-6, 0.0, SIDE_LEFT),
-    (0.3, np.nextafter(0.75, 1.0), 0.0, 1e-6, SIDE_UP),
-    (0.3, np.nextafter(0.5, 0.0), 0.0, -1e-6, SIDE_DOWN),
-])
+@pytest.mark.parametrize(
+    "x, y, vx, vy, side",
+    [
+        (np.nextafter(0.5, 1.0), 0.6, 1e-6, 0.0, SIDE_RIGHT),
+        (np.nextafter(0.25, 0.0), 0.6, -1e-6, 0.0, SIDE_LEFT),
+        (0.3, np.nextafter(0.75, 1.0), 0.0, 1e-6, SIDE_UP),
+        (0.3, np.nextafter(0.5, 0.0), 0.0, -1e-6, SIDE_DOWN),
+    ],
+)
 def test_a_centre_a_hair_past_its_side_leaves_now_not_in_the_past(x, y, vx, vy, side):
     # Still labelled cell (1, 2), as round-off can leave it after a collision.
     # Slow, so the unclamped time (1e-10 before t0) would not round back to t0.

@@ -68,7 +68,6 @@ class Recording:
             return {k: v[0] if len(v) == 1 else v for k, v in values.items()}
         return None
 
-
     def content(self):
         """Every logged value of every entity and component, static or on the
         `frame` and `sim_time` timelines; wall-clock columns left out."""
@@ -82,7 +81,8 @@ class Recording:
                 if name not in wall_clock and name not in chunk.timeline_names:
                     values = batch.column(name).to_pylist()
                     out.setdefault((chunk.entity_path, chunk.is_static, name), []).extend(
-                        zip(keys or [()] * len(values), map(repr, values)))
+                        zip(keys or [()] * len(values), map(repr, values))
+                    )
         return {key: sorted(rows) for key, rows in out.items()}
 
 
@@ -241,8 +241,11 @@ def test_a_frame_draws_at_most_so_many_collisions_spread_over_all_of_them(tmp_pa
 
     monkeypatch.setattr(recording, "COLLISION_POINTS", 40)
     made = []
-    run_scene(CraterScene(n=300), recording.Recorder(tmp_path / "c.rrd"), observer=lambda frame, run, prefix:
-              made.append(frame.events.point[frame.events.kind == sim.Events.PAIR]))
+    run_scene(
+        CraterScene(n=300),
+        recording.Recorder(tmp_path / "c.rrd"),
+        observer=lambda frame, run, prefix: made.append(frame.events.point[frame.events.kind == sim.Events.PAIR]),
+    )
     drawn = [np.asarray(p) for _, p in Recording(tmp_path / "c.rrd").rows("/box/collisions", "Points2D:positions")]
     assert len(drawn) == len(made) and max(len(m) for m in made) > 400
     for points, all_of_them in zip(drawn, made):

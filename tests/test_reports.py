@@ -24,8 +24,19 @@ COMMANDS = {
     "crater": ["crater", "--n", "300"],
     "brazil nut": ["brazil-nut", "--quality", "draft"],
     "atmosphere": ["atmosphere", "--width", "100", "--until-time", "100", "--fps", "1"],
-    "cooling, a mixture": ["cooling", "--n", "300", "--packing", "0.05", "--fraction", "0.5", "--mass-ratio", "4",
-                           "--collisions-per-disc", "40"],
+    "cooling, a mixture": [
+        "cooling",
+        "--n",
+        "300",
+        "--packing",
+        "0.05",
+        "--fraction",
+        "0.5",
+        "--mass-ratio",
+        "4",
+        "--collisions-per-disc",
+        "40",
+    ],
 }
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -44,8 +55,9 @@ def summaries(tmp_path_factory):
         directory = tmp_path_factory.mktemp("summaries")
         out[name] = summary_and_output(directory, *args, "--save", directory / "r.rrd")
     directory = tmp_path_factory.mktemp("file")
-    out["scene file"] = summary_and_output(directory, "run", EXAMPLES / "brownian.toml", "--until-time", "0.05",
-                                           "--no-save")
+    out["scene file"] = summary_and_output(
+        directory, "run", EXAMPLES / "brownian.toml", "--until-time", "0.05", "--no-save"
+    )
     return out
 
 
@@ -84,8 +96,10 @@ def test_each_group_is_reported_from_its_start_to_its_end_and_one_disc_by_its_sp
     summary, output = summaries["mixture"]
     light = run_of(summary)["species"]["light"]
     assert light["start"]["temperature"] == pytest.approx(0.5 * 10 * 5**2)  # every disc at v0 = 5
-    assert f"temperature (mean kinetic energy) {light['start']['temperature']:.4g} -> " \
-           f"{light['end']['temperature']:.4g}" in output
+    assert (
+        f"temperature (mean kinetic energy) {light['start']['temperature']:.4g} -> "
+        f"{light['end']['temperature']:.4g}" in output
+    )
     summary, output = summaries["crater"]
     projectile = run_of(summary)["species"]["projectile"]
     assert set(projectile["start"]) == {"speed", "kinetic_energy"} and projectile["start"]["speed"] == 5.0
@@ -107,8 +121,9 @@ def test_the_reported_throughput_is_the_runs_own_wall_time_recording_included(su
 
 
 def test_a_collapse_names_the_run_that_collapsed(tmp_path):
-    summary, output = summary_and_output(tmp_path, "dissipation", "--n", "500", "--xi", "0.9", "--xi", "0",
-                                         "--tc", "0", "--no-save")
+    summary, output = summary_and_output(
+        tmp_path, "dissipation", "--n", "500", "--xi", "0.9", "--xi", "0", "--tc", "0", "--no-save"
+    )
     assert "collapse" in run_of(summary, "xi_0") and "collapse" not in run_of(summary, "xi_0.9")
     assert "Warning: xi_0: inelastic collapse" in output
 
@@ -143,8 +158,11 @@ def test_the_default_recording_is_named_after_what_distinguishes_the_run(tmp_pat
     assert result.exit_code == 0 and Path("recordings/resume-from-state.rrd").exists(), result.output
     from .test_recording import Recording
 
-    names = [batch.column("RecordingInfo:name").to_pylist()[0][0]
-             for chunk in Recording("recordings/resume-from-state.rrd").store.stream().filter(
-                 content="/__properties", is_static=True)
-             if "RecordingInfo:name" in (batch := chunk.to_record_batch()).schema.names]
+    names = [
+        batch.column("RecordingInfo:name").to_pylist()[0][0]
+        for chunk in Recording("recordings/resume-from-state.rrd")
+        .store.stream()
+        .filter(content="/__properties", is_static=True)
+        if "RecordingInfo:name" in (batch := chunk.to_record_batch()).schema.names
+    ]
     assert names == ["resume · from state.npz · standard"]  # the run that made it, not a seed it never used

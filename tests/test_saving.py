@@ -14,10 +14,23 @@ RADIUS = 0.008
 
 
 def state_of(simulation):
-    return (simulation.positions, simulation.velocities, simulation.time, simulation.events,
-            simulation.pair_collisions, simulation.wall_collisions, simulation.cell_crossings,
-            simulation.stale_events, simulation.tc_elastic, simulation.sorts, simulation.collision_counts,
-            simulation.kinetic_energy(), simulation.wall_impulse, simulation.virial, simulation.max_overlap)
+    return (
+        simulation.positions,
+        simulation.velocities,
+        simulation.time,
+        simulation.events,
+        simulation.pair_collisions,
+        simulation.wall_collisions,
+        simulation.cell_crossings,
+        simulation.stale_events,
+        simulation.tc_elastic,
+        simulation.sorts,
+        simulation.collision_counts,
+        simulation.kinetic_energy(),
+        simulation.wall_impulse,
+        simulation.virial,
+        simulation.max_overlap,
+    )
 
 
 def assert_same(a, b):
@@ -25,11 +38,14 @@ def assert_same(a, b):
         assert np.array_equal(x, y)
 
 
-@pytest.mark.parametrize("settings", [
-    {},  # elastic, default re-basing (none within this run)
-    {"restitution": 0.9, "tc": 1e-3, "sort_interval": 700},  # inelastic, TC model at work, many re-basings
-    {"restitution": 0.95, "wall_restitution": 0.5, "sort_interval": 1},  # re-based at every event
-])
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {},  # elastic, default re-basing (none within this run)
+        {"restitution": 0.9, "tc": 1e-3, "sort_interval": 700},  # inelastic, TC model at work, many re-basings
+        {"restitution": 0.95, "wall_restitution": 0.5, "sort_interval": 1},  # re-based at every event
+    ],
+)
 def test_a_loaded_state_continues_bit_for_bit(tmp_path, settings):
     masses = np.where(np.arange(N) % 2, 1.0, 4.0)
     whole = gas(N, RADIUS, seed=3, masses=masses, **settings)
@@ -66,8 +82,7 @@ def test_a_loaded_state_goes_on_by_frames_as_the_original(tmp_path):
 
 
 def test_the_file_holds_the_state_in_the_callers_order(tmp_path):
-    simulation = gas(N, RADIUS, seed=1, masses=np.linspace(1, 2, N), restitution=0.8, tc=1e-4,
-                     species=np.arange(N) % 3)
+    simulation = gas(N, RADIUS, seed=1, masses=np.linspace(1, 2, N), restitution=0.8, tc=1e-4, species=np.arange(N) % 3)
     simulation.run(collisions_per_disc=3)
     simulation.save(tmp_path / "s.npz")
     with np.load(tmp_path / "s.npz") as data:

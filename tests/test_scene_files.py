@@ -54,8 +54,9 @@ def test_the_crater_file_digs_the_crater_of_gasviz_crater(tmp_path):
 
 
 def test_groups_are_species_in_the_summary_and_the_recording(tmp_path):
-    summary = summary_of(tmp_path, EXAMPLES / "two-temperatures.toml", "--until-time", "0.05",
-                         "--save", tmp_path / "two.rrd")
+    summary = summary_of(
+        tmp_path, EXAMPLES / "two-temperatures.toml", "--until-time", "0.05", "--save", tmp_path / "two.rrd"
+    )
     assert summary["scene"] == "two-temperatures" and run_of(summary)["stop_reason"] == "time"
     hot, cold = run_of(summary)["species"]["hot"], run_of(summary)["species"]["cold"]
     assert hot["discs"] == cold["discs"] == 400
@@ -78,8 +79,12 @@ def test_the_brownian_example_and_its_plot(tmp_path):
     species = run_of(summary_of(tmp_path, EXAMPLES / "brownian.toml", "--until-time", "0.2", "--no-save"))["species"]
     assert species["tracer"]["discs"] == 1 and species["gas"]["discs"] == 3000
     assert set(species["tracer"]["end"]) == {"speed", "kinetic_energy"}  # one disc has no temperature
-    done = subprocess.run([sys.executable, EXAMPLES / "brownian.py", "--until", "1.0", "--out", tmp_path],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, EXAMPLES / "brownian.py", "--until", "1.0", "--out", tmp_path],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     rows = np.loadtxt(tmp_path / "brownian-msd.csv", delimiter=",", skiprows=1)
     lag, msd = rows[:, 0], rows[:, 1]
@@ -113,10 +118,13 @@ until_time = 0.2
 
 
 def test_a_run_resumed_from_its_state_continues_bit_for_bit(tmp_path):
-    (tmp_path / "gas.toml").write_text(GAS.replace("temperature = 1.0", "temperature = 1.0\nmass = 2.0") +
-                                       "\n[physics]\nrestitution = 0.9\ntc = 1e-4\n")
-    code, output = gasviz("run", tmp_path / "gas.toml", "--no-save", "--until-time", "0.1", "--final-state",
-                          tmp_path / "half.npz")
+    (tmp_path / "gas.toml").write_text(
+        GAS.replace("temperature = 1.0", "temperature = 1.0\nmass = 2.0")
+        + "\n[physics]\nrestitution = 0.9\ntc = 1e-4\n"
+    )
+    code, output = gasviz(
+        "run", tmp_path / "gas.toml", "--no-save", "--until-time", "0.1", "--final-state", tmp_path / "half.npz"
+    )
     assert code == 0 and "half.npz" in output, output
     (tmp_path / "resume.toml").write_text('initial_state = "half.npz"\n[stop]\nuntil_time = 0.2\n')
     summary = summary_of(tmp_path, tmp_path / "resume.toml", "--no-save", "--final-state", tmp_path / "resumed.npz")
@@ -132,29 +140,42 @@ BAD = [
     (GAS.replace("radius", "radus"), ["unknown key 'radus'", 'group "gas"']),
     (GAS.replace("0.01", '"big"'), ['group "gas"', 'radius = "big"', "must be a finite number"]),
     (GAS.replace("n = 200", "n = 2.5"), ["n = 2.5", "whole number"]),
-    (GAS.replace("n = 200", "n = 100000"), ['group "gas"', "n = 100000", 'placement = "random" jams near 0.54',
-                                             'give placement = "lattice"']),
-    (GAS.replace("n = 200", 'n = 100000\nplacement = "lattice"'), ['group "gas"', "n = 100000",
-                                                                   'do not fit with placement = "lattice"']),
+    (
+        GAS.replace("n = 200", "n = 100000"),
+        ['group "gas"', "n = 100000", 'placement = "random" jams near 0.54', 'give placement = "lattice"'],
+    ),
+    (
+        GAS.replace("n = 200", 'n = 100000\nplacement = "lattice"'),
+        ['group "gas"', "n = 100000", 'do not fit with placement = "lattice"'],
+    ),
     (GAS.replace("until_time = 0.2", "until_time = -1"), ["[stop]", "until_time = -1", "positive"]),
     (GAS.replace("[stop]\nuntil_time = 0.2", ""), ["[stop] is empty", "--until-time"]),
     (GAS + "\n[physics]\nrestitution = 1.5\n", ["[physics]", "restitution = 1.5", "from 0 to 1"]),
     (GAS + "\n[box]\nsize = [1.0]\n", ["[box]", "size = [1.0]", "2 finite numbers"]),
     (GAS + "\n[record]\ncolour = 'speed'\n", ["[record]", "unknown key 'colour'"]),
-    ('speed = 3\n' + GAS, ["the top level", "unknown key 'speed'"]),
-    (GAS + '\n[[group]]\nname = "pair"\nradius = 0.1\npositions = [[0.3, 0.3], [0.4, 0.3]]\n',
-     ['group "pair"', "positions[0] and positions[1] overlap"]),
-    (GAS + '\n[[group]]\nname = "out"\nradius = 0.1\npositions = [[0.05, 0.5]]\n',
-     ['group "out"', "positions[0] = [0.05, 0.5]", "outside the box"]),
-    ('[[group]]\nname = "a"\nradius = 0.1\npositions = [[0.5, 0.5]]\n[[group]]\nname = "b"\nradius = 0.1\n'
-     'positions = [[0.6, 0.5]]\n[stop]\nuntil_time = 1\n', ['group "b"', "lies on a disc already there"]),
+    ("speed = 3\n" + GAS, ["the top level", "unknown key 'speed'"]),
+    (
+        GAS + '\n[[group]]\nname = "pair"\nradius = 0.1\npositions = [[0.3, 0.3], [0.4, 0.3]]\n',
+        ['group "pair"', "positions[0] and positions[1] overlap"],
+    ),
+    (
+        GAS + '\n[[group]]\nname = "out"\nradius = 0.1\npositions = [[0.05, 0.5]]\n',
+        ['group "out"', "positions[0] = [0.05, 0.5]", "outside the box"],
+    ),
+    (
+        '[[group]]\nname = "a"\nradius = 0.1\npositions = [[0.5, 0.5]]\n[[group]]\nname = "b"\nradius = 0.1\n'
+        "positions = [[0.6, 0.5]]\n[stop]\nuntil_time = 1\n",
+        ['group "b"', "lies on a disc already there"],
+    ),
     (GAS.replace("temperature = 1.0", "temperature = 1.0\nspeed = 2.0"), ["give one of velocity, speed, temperature"]),
     (GAS.replace("n = 200", "n = 200\nregion = [0, 0, 2, 1]"), ["region = [0.0, 0.0, 2.0, 1.0]", "in the box"]),
     (GAS + "\n[[group]]\nn = 3\nradius = 0.01\n", ['group "number 2"', "give it a name"]),
     (GAS.replace('name = "gas"', 'name = "gas"\nstate = 1'), ["unknown key 'state'"]),
     ("[[group]\nname = 1", ["is not valid TOML"]),
-    ('initial_state = "nowhere.npz"\n[stop]\nuntil_time = 1\n', ['initial_state = "nowhere.npz"',
-                                                               "nowhere.npz does not exist"]),
+    (
+        'initial_state = "nowhere.npz"\n[stop]\nuntil_time = 1\n',
+        ['initial_state = "nowhere.npz"', "nowhere.npz does not exist"],
+    ),
 ]
 
 
@@ -208,8 +229,18 @@ def test_every_key_is_documented_with_its_unit_and_default():
 def test_a_files_groups_and_physics_are_parameters_defaulting_to_the_file(tmp_path):
     cls = scene_class(EXAMPLES / "brownian.toml")
     names = {p.name: p for p in cls.PARAMETERS}
-    assert {"tracer_radius", "tracer_mass", "tracer_temperature", "gas_n", "gas_radius", "gas_mass",
-            "gas_temperature", "restitution", "wall_restitution", "tc"} <= set(names)
+    assert {
+        "tracer_radius",
+        "tracer_mass",
+        "tracer_temperature",
+        "gas_n",
+        "gas_radius",
+        "gas_mass",
+        "gas_temperature",
+        "restitution",
+        "wall_restitution",
+        "tc",
+    } <= set(names)
     assert "tracer_n" not in names  # its position fixes it: one disc
     assert (names["gas_n"].default, names["tracer_mass"].default, names["restitution"].default) == (3000, 100.0, 1.0)
     scene = cls(gas_n=500, tracer_mass=20.0, gas_temperature=2.0, restitution=0.8, until_time=0.05)
@@ -241,8 +272,10 @@ def test_a_files_changes_are_made_as_it_runs_and_summarised_in_the_documented_sh
     import jsonschema
 
     schema = json.loads((EXAMPLES.parent / "docs" / "summary.schema.json").read_text())
-    (tmp_path / "changing.toml").write_text(PERIODIC + "\n[[change]]\nat = 0.1\nkick = {disc = 3, factor = 10}\n"
-                                            "\n[[change]]\nat = 0.2\nwall_restitution = 0.5\n")
+    (tmp_path / "changing.toml").write_text(
+        PERIODIC + "\n[[change]]\nat = 0.1\nkick = {disc = 3, factor = 10}\n"
+        "\n[[change]]\nat = 0.2\nwall_restitution = 0.5\n"
+    )
     summary = summary_of(tmp_path, tmp_path / "changing.toml", "--no-save")
     jsonschema.validate(summary, schema)
     kick, wall = run_of(summary)["changes"]

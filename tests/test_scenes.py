@@ -43,8 +43,15 @@ def test_crater_stops_at_a_tenth_of_the_energy_and_its_recording_matches_the_run
         verify = subprocess.run(["rerun", "rrd", "verify", str(save)], capture_output=True, text=True)
         assert verify.returncode == 0, verify.stderr
     paths = RrdReader(str(save)).store().schema().entity_paths()
-    for entity in ("/box/walls", "/box/discs", "/box/collisions", "/energy/total", "/energy/bed",
-                   "/speed/bed", "/crater/displaced"):
+    for entity in (
+        "/box/walls",
+        "/box/discs",
+        "/box/collisions",
+        "/energy/total",
+        "/energy/bed",
+        "/speed/bed",
+        "/crater/displaced",
+    ):
         assert entity in paths
     energy = column(save, "/energy/total", "Scalars:scalars")
     assert len(energy) == summary["frames"]
@@ -69,8 +76,21 @@ def test_the_same_seed_gives_the_same_recording_content(tmp_path):
 
 def test_mixture_reaches_equal_kT(tmp_path):
     summary = tmp_path / "mixture.json"
-    result = runner.invoke(app, ["mixture", "--n", "2000", "--radius", "0.004", "--collisions-per-disc", "40",
-                                 "--no-save", "--summary", str(summary)])
+    result = runner.invoke(
+        app,
+        [
+            "mixture",
+            "--n",
+            "2000",
+            "--radius",
+            "0.004",
+            "--collisions-per-disc",
+            "40",
+            "--no-save",
+            "--summary",
+            str(summary),
+        ],
+    )
     assert result.exit_code == 0, result.output
     s = run_of(json.loads(summary.read_text()))
     assert s["temperature_ratio"] == pytest.approx(1.0, abs=0.1)
@@ -81,8 +101,9 @@ def test_mixture_reaches_equal_kT(tmp_path):
 
 def test_equilibrium_records_its_distance_from_maxwell_and_an_energy_drift_at_round_off(tmp_path):
     save = tmp_path / "eq.rrd"
-    result = runner.invoke(app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions-per-disc", "30",
-                                 "--save", str(save)])
+    result = runner.invoke(
+        app, ["equilibrium", "--n", "2000", "--radius", "0.004", "--collisions-per-disc", "30", "--save", str(save)]
+    )
     assert result.exit_code == 0, result.output
     ks = np.array(column(save, "/quality/maxwell_ks/discs", "Scalars:scalars")).ravel()
     assert ks[0] > 0.3 and ks[-1] < 0.05  # a delta at the start, Maxwell at the end
@@ -90,14 +111,17 @@ def test_equilibrium_records_its_distance_from_maxwell_and_an_energy_drift_at_ro
     assert len(drift) > 10 and np.abs(drift).max() < 1e-13
 
 
-@pytest.mark.parametrize("args, option", [
-    (["crater", "--xi", "1.5"], "--xi"),
-    (["crater", "--speed", "-1"], "--speed"),
-    (["crater", "--energy-fraction", "1"], "--energy-fraction"),
-    (["crater", "--packing", "0.7"], "--packing"),
-    (["equilibrium", "--n", "1"], "--n"),
-    (["mixture", "--mass-ratio", "0"], "--mass-ratio"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["crater", "--xi", "1.5"], "--xi"),
+        (["crater", "--speed", "-1"], "--speed"),
+        (["crater", "--energy-fraction", "1"], "--energy-fraction"),
+        (["crater", "--packing", "0.7"], "--packing"),
+        (["equilibrium", "--n", "1"], "--n"),
+        (["mixture", "--mass-ratio", "0"], "--mass-ratio"),
+    ],
+)
 def test_bad_options_fail_cleanly_naming_the_option(args, option):
     result = runner.invoke(app, args + ["--no-save"])
     assert result.exit_code == 2
@@ -121,8 +145,24 @@ def test_speed_histograms_log_counts_per_frame_and_no_static_values(tmp_path):
 
 def test_dissipation_runs_each_xi_in_its_own_subtree_and_breaks_equipartition(tmp_path):
     save, summary = tmp_path / "d.rrd", tmp_path / "d.json"
-    result = runner.invoke(app, ["dissipation", "--n", "1000", "--collisions-per-disc", "8", "--xi", "1", "--xi", "0.8",
-                                 "--save", str(save), "--summary", str(summary)])
+    result = runner.invoke(
+        app,
+        [
+            "dissipation",
+            "--n",
+            "1000",
+            "--collisions-per-disc",
+            "8",
+            "--xi",
+            "1",
+            "--xi",
+            "0.8",
+            "--save",
+            str(save),
+            "--summary",
+            str(summary),
+        ],
+    )
     assert result.exit_code == 0, result.output
     data = json.loads(summary.read_text())
     elastic, lossy = run_of(data, "xi_1"), run_of(data, "xi_0.8")
@@ -154,8 +194,11 @@ def test_box_every_thins_the_snapshots_but_not_the_scalars_and_keeps_the_end(tmp
     assert len(column(save, "/energy/total", "Scalars:scalars")) == frames
     # The final crater is in the recording whatever the frame count.
     seen = []
-    run_scene(CraterScene(n=400, box_every=7), Recorder(tmp_path / "again.rrd"),
-              observer=lambda frame, run, prefix: seen.append(frame.positions))
+    run_scene(
+        CraterScene(n=400, box_every=7),
+        Recorder(tmp_path / "again.rrd"),
+        observer=lambda frame, run, prefix: seen.append(frame.positions),
+    )
     last = np.array(column(tmp_path / "again.rrd", "/box/discs", "Points2D:positions")[-1])
     assert np.allclose(last, seen[-1], rtol=0, atol=1e-6)
 
@@ -165,8 +208,11 @@ def test_recorded_positions_are_the_engines(tmp_path):
     from gasviz.scenes import CraterScene, run_scene
 
     seen = []
-    summary = run_scene(CraterScene(n=300), Recorder(tmp_path / "c.rrd"),
-                        observer=lambda frame, run, prefix: seen.append(frame.positions))
+    summary = run_scene(
+        CraterScene(n=300),
+        Recorder(tmp_path / "c.rrd"),
+        observer=lambda frame, run, prefix: seen.append(frame.positions),
+    )
     recorded = column(tmp_path / "c.rrd", "/box/discs", "Points2D:positions")
     assert len(recorded) == summary["frames"] == len(seen)
     assert np.allclose(np.array(recorded[-1]), seen[-1], rtol=0, atol=1e-6)  # stored as float32
@@ -197,9 +243,12 @@ def test_spawn_with_a_display_streams_to_the_viewer_and_still_saves_everything(t
         port = s.getsockname()[1]
     # In a process group of its own: `python -m rerun` starts the server binary as a child, and ending
     # the group ends both (killing the wrapper alone left the server running).
-    server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-grpc", "--bind", "127.0.0.1", "--port",
-                               str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              start_new_session=True)
+    server = subprocess.Popen(
+        [sys.executable, "-m", "rerun", "--serve-grpc", "--bind", "127.0.0.1", "--port", str(port)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 20
         while socket.socket().connect_ex(("127.0.0.1", port)) != 0:
@@ -258,8 +307,10 @@ def test_a_killed_run_leaves_its_target_as_it_was_and_a_readable_partial_recordi
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "no footer": expected after a kill
         store = RrdReader(str(save)).stream().collect()
-    frames = sum(c.to_record_batch().num_rows
-                 for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False))
+    frames = sum(
+        c.to_record_batch().num_rows
+        for c in store.stream().filter(content="/box/discs", components="Points2D:positions", is_static=False)
+    )
     # Everything up to the last flush (here after every frame the recorder's thread logged), which is
     # at most the pipeline's depth (8) behind the 25 frames handed over.
     assert frames >= 25 - 8 - 1
@@ -304,8 +355,12 @@ def test_view_web_serves_on_loopback_only_and_ends_its_server(tmp_path):
 
     save, _ = crater(tmp_path)
     web, grpc = free_port(), free_port()
-    view = subprocess.Popen([sys.executable, "-m", "gasviz", "view", str(save), "--web", "--port", str(web),
-                             "--grpc-port", str(grpc)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    view = subprocess.Popen(
+        [sys.executable, "-m", "gasviz", "view", str(save), "--web", "--port", str(web), "--grpc-port", str(grpc)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         url = view.stdout.readline().strip()
         assert url.startswith(f"http://127.0.0.1:{web}/?url=") and f"127.0.0.1%3A{grpc}" in url

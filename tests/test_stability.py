@@ -102,6 +102,7 @@ def lattice_gas(n, eta, seed=0, **kwargs):
 
 # ---- dense packings ----
 
+
 @pytest.mark.parametrize("eta", [0.80, 0.85])
 @pytest.mark.parametrize("xi, tc", [(1.0, 0.0), (0.9, 1e-4)])
 @pytest.mark.parametrize("pairs", [100_000, pytest.param(1_000_000, marks=pytest.mark.slow)])
@@ -116,6 +117,7 @@ def test_dense_packing_keeps_discs_apart_and_energy(eta, xi, tc, pairs):
 
 
 # ---- extreme mass ratios ----
+
 
 @pytest.mark.parametrize("mass_ratio", [1e6, 1e-6])
 @pytest.mark.parametrize("u1, u2", [(1.0, 0.0), (0.0, -1.0), (0.7, -0.3), (2.0, 1.5)])
@@ -168,6 +170,7 @@ def test_mixture_at_extreme_mass_ratio_keeps_energy_and_discs_apart(mass_ratio, 
 
 
 # ---- zero and tiny restitution ----
+
 
 @pytest.mark.parametrize("xi", [0.0, 0.01])
 def test_disc_onto_a_wall_at_low_restitution_is_scaled_by_xi_and_the_run_ends_by_itself(xi):
@@ -226,6 +229,7 @@ def test_dense_bed_at_low_restitution_finishes_with_the_tc_model(eta, xi):
 
 # ---- speeds and masses across their whole range ----
 
+
 @pytest.mark.parametrize("speeds, masses", [(-332, 0), (332, 0), (0, -332), (0, 332), (-332, 332)])
 def test_speeds_and_masses_from_1e_100_to_1e100_give_the_same_gas_scaled(speeds, masses):
     # Hard discs have no scale of speed or mass: velocities times 2^k run the same trajectory 2^k times
@@ -248,6 +252,7 @@ def test_speeds_and_masses_from_1e_100_to_1e100_give_the_same_gas_scaled(speeds,
 
 
 # ---- tiny discs and discs nearly as large as the box ----
+
 
 def test_tiny_discs_in_a_tiny_box_behave_like_a_scaled_gas():
     # r = 1e-7 in a 1e-5 box: nothing in the engine may assume lengths of order 1.
@@ -284,7 +289,7 @@ def test_tiny_discs_among_large_ones():
     radii = np.r_[np.full(len(large), 0.03), np.full(len(tiny), 1e-7)]
     s = sim.Simulation(pos, rng.normal(size=(len(pos), 2)), radii, 1.0)
     assert run_checked(s, [dict(collisions_per_disc=10 * k) for k in range(1, 6)]) == [StopReason.COLLISIONS] * 5
-    tiny_collided = s.collision_counts[len(large):]
+    tiny_collided = s.collision_counts[len(large) :]
     assert (tiny_collided > 0).mean() > 0.9
 
 
@@ -330,10 +335,13 @@ def test_one_disc_nearly_as_large_as_the_box_stays_on_its_exact_path():
     assert np.abs(s.velocities[0]).tolist() == list(v)
 
 
-@pytest.mark.parametrize("box, r, pos", [
-    ((1.0, 1.0), 0.2925, [(0.2925, 0.2925), (0.7075, 0.7075)]),  # the largest pair that fits is 0.2929
-    ((2.0, 1.0), 0.499, [(0.5, 0.5), (1.5, 0.5)]),
-])
+@pytest.mark.parametrize(
+    "box, r, pos",
+    [
+        ((1.0, 1.0), 0.2925, [(0.2925, 0.2925), (0.7075, 0.7075)]),  # the largest pair that fits is 0.2929
+        ((2.0, 1.0), 0.499, [(0.5, 0.5), (1.5, 0.5)]),
+    ],
+)
 @pytest.mark.parametrize("xi, tc", [(1.0, 0.0), (0.9, 1e-3)])
 def test_two_discs_nearly_filling_the_box(box, r, pos, xi, tc):
     s = sim.Simulation(pos, [(0.3, 0.7), (-0.5, 0.2)], r, [1.0, 2.0], box=box, restitution=xi, tc=tc)
@@ -344,6 +352,7 @@ def test_two_discs_nearly_filling_the_box(box, r, pos, xi, tc):
 
 
 # ---- contacts at the start ----
+
 
 @pytest.mark.parametrize("wall", [0, 1, 2, 3])
 @pytest.mark.parametrize("xi", [1.0, 0.01, 0.0])
@@ -412,6 +421,7 @@ def test_touching_discs_sliding_past_each_other_do_not_stall(velocities):
 
 # ---- grazing collisions ----
 
+
 @pytest.mark.parametrize("offset", [-1e-12, -1e-13, -1e-15, 0.0, 1e-15, 1e-13, 1e-12])
 @pytest.mark.parametrize("angle", [0.0, 0.3, 1.0])
 def test_grazing_pair_touches_with_a_tiny_deflection_or_misses_never_overlaps(offset, angle):
@@ -455,6 +465,7 @@ def test_grazing_pair_touches_with_a_tiny_deflection_or_misses_never_overlaps(of
 
 
 # ---- exactly simultaneous events ----
+
 
 def assert_mirrored(pos, vel, axis, centre=0.5, pairs=((0, 1),)):
     """Discs i and j are mirror images across the line `axis` = centre."""
@@ -515,6 +526,7 @@ def test_two_discs_striking_a_resting_one_from_both_sides_at_once_bounce_back_sy
 
 # ---- large times: re-basing the clock ----
 
+
 @pytest.mark.parametrize("sort_interval", [64, None])
 def test_one_disc_to_a_large_time_stays_on_its_exact_path(sort_interval):
     v, t_end = (0.3, 0.7), 1e5
@@ -570,8 +582,9 @@ def test_one_disc_at_rest_or_moving_stops_cleanly():
     assert rest.run(until_time=1.0) is StopReason.NO_EVENTS
     moving = sim.Simulation([(0.5, 0.5)], [(0.3, 0.7)], 0.1, 1.0)
     assert moving.run(until_time=10.0) is StopReason.TIME
-    assert moving.positions[0] == pytest.approx([fold(0.5, 0.3, 10.0, 0.1, 0.9), fold(0.5, 0.7, 10.0, 0.1, 0.9)],
-                                                abs=1e-14)
+    assert moving.positions[0] == pytest.approx(
+        [fold(0.5, 0.3, 10.0, 0.1, 0.9), fold(0.5, 0.7, 10.0, 0.1, 0.9)], abs=1e-14
+    )
     assert moving.run(max_events=50) is StopReason.MAX_EVENTS
     # A lone disc has no partner: a pair target stops only at the event limit.
     assert moving.run(collisions_per_disc=1, max_events=10_000) is StopReason.MAX_EVENTS

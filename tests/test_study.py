@@ -29,8 +29,15 @@ def quick_figures(tmp_path_factory):
 
 @pytest.mark.slow  # gasviz figures --quick, once per suite: 10-20 s
 def test_every_figure_comes_with_its_caption_parameters_and_seeds(quick_figures):
-    for name in ("speeds-equilibrium", "kde-deviation", "speeds-mixture", "dissipation", "temperature-ratio",
-                 "crater-snapshots", "crater-mass-ratio"):
+    for name in (
+        "speeds-equilibrium",
+        "kde-deviation",
+        "speeds-mixture",
+        "dissipation",
+        "temperature-ratio",
+        "crater-snapshots",
+        "crater-mass-ratio",
+    ):
         for suffix in (".png", ".pdf"):
             assert (quick_figures / f"{name}{suffix}").stat().st_size > 1000
         side = json.loads((quick_figures / f"{name}.json").read_text())
@@ -52,8 +59,10 @@ def test_table1_matches_kinetic_theory_within_its_errors(quick_figures):
     md = (quick_figures / "table1-mixture.md").read_text().splitlines()
     assert len(md) == 4 and md[0].startswith("| species")
     for row in rows:
-        speed, speed_error, speed_theory, energy, energy_error, energy_theory = (float(row[k]) for k in (
-            "mean speed", "speed error", "speed theory", "mean kinetic energy", "energy error", "kT (theory)"))
+        speed, speed_error, speed_theory, energy, energy_error, energy_theory = (
+            float(row[k])
+            for k in ("mean speed", "speed error", "speed theory", "mean kinetic energy", "energy error", "kT (theory)")
+        )
         assert 0 < speed_error < 0.01 * speed and 0 < energy_error < 0.01 * energy
         assert abs(speed - speed_theory) < 4 * speed_error
         assert abs(energy - energy_theory) < 4 * energy_error
@@ -88,8 +97,25 @@ def test_dissipation_breaks_equipartition_only_when_inelastic(quick_figures):
 
 
 def test_crater_scan_in_xi_stops_at_one_time_and_writes_its_files(tmp_path):
-    result = runner.invoke(app, ["scan", "crater", "--vary", "xi", "--values", "0.3,0.9", "--seeds", "2",
-                                 "--n", "300", "--out", str(tmp_path), "--workers", "1"])
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            "crater",
+            "--vary",
+            "xi",
+            "--values",
+            "0.3,0.9",
+            "--seeds",
+            "2",
+            "--n",
+            "300",
+            "--out",
+            str(tmp_path),
+            "--workers",
+            "1",
+        ],
+    )
     assert result.exit_code == 0, result.output
     rows = read_csv(tmp_path / "crater-xi.csv")
     assert list(rows[0]) == ["xi", *COLUMNS] and len(rows) == 4  # the scanned parameter names its column
@@ -107,8 +133,25 @@ def test_crater_scan_in_xi_stops_at_one_time_and_writes_its_files(tmp_path):
 def test_a_scan_varies_a_crater_option_by_its_name_and_takes_the_old_names_for_a_release(tmp_path):
     help_text = " ".join(runner.invoke(app, ["scan", "crater", "--help"], env={"COLUMNS": "300"}).output.split())
     assert "mass-ratio" in help_text and "bed-depth" in help_text  # the choices, from the crater's declaration
-    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "200",
-                                 "--out", str(tmp_path), "--workers", "1"])
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            "crater",
+            "--vary",
+            "mass",
+            "--values",
+            "10",
+            "--seeds",
+            "1",
+            "--n",
+            "200",
+            "--out",
+            str(tmp_path),
+            "--workers",
+            "1",
+        ],
+    )
     assert result.exit_code == 0 and "--vary mass is now --vary mass-ratio" in result.output, result.output
     assert (tmp_path / "crater-mass-ratio.csv").exists() and "--mass-ratio 10 bed disc masses" in result.output
 
@@ -131,8 +174,7 @@ def test_local_processes_dask_and_one_process_give_the_same_results():
     crater = dict(n=150, fps=100.0)
     serial, _ = scan_crater("mass", [10.0, 30.0], 2, workers=1, **crater)
     done = []
-    parallel, _ = scan_crater("mass", [10.0, 30.0], 2, workers=2, progress=lambda d, t: done.append((d, t)),
-                              **crater)
+    parallel, _ = scan_crater("mass", [10.0, 30.0], 2, workers=2, progress=lambda d, t: done.append((d, t)), **crater)
     assert done == [(1, 4), (2, 4), (3, 4), (4, 4)]  # one tick per finished run
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         on_dask, _ = scan_crater("mass", [10.0, 30.0], 2, scheduler=cluster.scheduler_address, **crater)
@@ -155,15 +197,41 @@ def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
     from gasviz.study import ensemble
 
     monkeypatch.setattr(ensemble, "CONNECT_SECONDS", 0.5)
-    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
-                                 "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)])
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            "crater",
+            "--vary",
+            "mass",
+            "--values",
+            "10",
+            "--seeds",
+            "1",
+            "--n",
+            "300",
+            "--scheduler",
+            "tcp://127.0.0.1:1",
+            "--out",
+            str(tmp_path),
+        ],
+    )
     assert result.exit_code == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:1" in result.output
 
 
 def scan_rows(values, sizes, finished=None):
-    return [dict(mass=v, seed=k, finished=True if finished is None else finished[i], size=s, depth=0.1 * s,
-                 area=0.01 * s, reached_floor=False) for i, (v, k, s) in enumerate(zip(values, range(len(values)),
-                                                                                        sizes))]
+    return [
+        dict(
+            mass=v,
+            seed=k,
+            finished=True if finished is None else finished[i],
+            size=s,
+            depth=0.1 * s,
+            area=0.01 * s,
+            reached_floor=False,
+        )
+        for i, (v, k, s) in enumerate(zip(values, range(len(values)), sizes))
+    ]
 
 
 def test_scan_statistics_leave_out_stalled_runs_and_fits_find_a_line():
@@ -199,6 +267,23 @@ def test_a_scheduler_without_dask_installed_says_which_extra_to_install(monkeypa
     import sys
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # as if the cluster extra were not installed
-    result = runner.invoke(app, ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300",
-                                 "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)])
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            "crater",
+            "--vary",
+            "mass",
+            "--values",
+            "10",
+            "--seeds",
+            "1",
+            "--n",
+            "300",
+            "--scheduler",
+            "tcp://127.0.0.1:1",
+            "--out",
+            str(tmp_path),
+        ],
+    )
     assert result.exit_code == 2 and "pip install -e .[cluster]" in result.output

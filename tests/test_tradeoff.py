@@ -16,8 +16,9 @@ runner = CliRunner()
 
 def table(out, knob):
     with open(out / f"{knob}.csv", newline="") as f:
-        return [{k: float(v) if k not in ("setting", "value") else v for k, v in row.items()}
-                for row in csv.DictReader(f)]
+        return [
+            {k: float(v) if k not in ("setting", "value") else v for k, v in row.items()} for row in csv.DictReader(f)
+        ]
 
 
 @pytest.fixture(scope="module")

@@ -13,28 +13,31 @@ def make(**changes):
     return sim.Simulation(**{**GOOD, **changes})
 
 
-@pytest.mark.parametrize("changes, message", [
-    (dict(positions=[(0.2, 0.2, 0.0), (0.6, 0.6, 0.0)]), r"positions must have shape \(N, 2\)"),
-    (dict(velocities=[(1.0, 0.0)]), "velocities has 1 rows but positions has 2"),
-    (dict(positions=[(0.2, np.nan), (0.6, 0.6)]), r"positions must be finite; not so for disc\(s\) 0 "),
-    (dict(velocities=[(1.0, 0.0), (np.inf, 1.0)]), r"velocities must be finite; not so for disc\(s\) 1 "),
-    (dict(radii=[0.05, -0.01]), r"radii must be positive; not so for disc\(s\) 1 "),
-    (dict(radii=[0.05, 0.05, 0.05]), r"radii must be a scalar or have shape \(2,\)"),
-    (dict(masses=0.0), r"masses must be positive; not so for disc\(s\) 0, 1 "),
-    (dict(box=(1.0, -1.0)), "box sides must be positive"),
-    (dict(box=3.0), "box must be"),
-    (dict(restitution=1.5), "restitution must be between 0 and 1, got 1.5"),
-    (dict(wall_restitution=-0.1), "wall_restitution must be between 0 and 1, got -0.1"),
-    (dict(tc=-1e-3), "tc must be non-negative"),
-    (dict(positions=[(0.02, 0.2), (0.6, 0.6)]), r"disc\(s\) 0 .* reach outside the box"),
-    (dict(positions=[(0.2, 0.2), (0.2, 0.29)]), r"overlapping pair\(s\) of discs, e.g. \(0, 1\)"),
-    (dict(cell_size=0.05), "cell_size must be at least the largest contact distance 0.1"),
-    (dict(sort_interval=-1), "sort_interval must be >= 0"),
-    (dict(lookahead=-1), "lookahead must be a whole number of tree levels from 0 to 1, got -1"),
-    (dict(lookahead=2.5), "lookahead must be a whole number of tree levels from 0 to 1, got 2.5"),
-    (dict(lookahead=2), "lookahead must be a whole number of tree levels from 0 to 1, got 2"),
-    (dict(lookahead=True), "lookahead must be a whole number of tree levels from 0 to 1, got True"),
-])
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        (dict(positions=[(0.2, 0.2, 0.0), (0.6, 0.6, 0.0)]), r"positions must have shape \(N, 2\)"),
+        (dict(velocities=[(1.0, 0.0)]), "velocities has 1 rows but positions has 2"),
+        (dict(positions=[(0.2, np.nan), (0.6, 0.6)]), r"positions must be finite; not so for disc\(s\) 0 "),
+        (dict(velocities=[(1.0, 0.0), (np.inf, 1.0)]), r"velocities must be finite; not so for disc\(s\) 1 "),
+        (dict(radii=[0.05, -0.01]), r"radii must be positive; not so for disc\(s\) 1 "),
+        (dict(radii=[0.05, 0.05, 0.05]), r"radii must be a scalar or have shape \(2,\)"),
+        (dict(masses=0.0), r"masses must be positive; not so for disc\(s\) 0, 1 "),
+        (dict(box=(1.0, -1.0)), "box sides must be positive"),
+        (dict(box=3.0), "box must be"),
+        (dict(restitution=1.5), "restitution must be between 0 and 1, got 1.5"),
+        (dict(wall_restitution=-0.1), "wall_restitution must be between 0 and 1, got -0.1"),
+        (dict(tc=-1e-3), "tc must be non-negative"),
+        (dict(positions=[(0.02, 0.2), (0.6, 0.6)]), r"disc\(s\) 0 .* reach outside the box"),
+        (dict(positions=[(0.2, 0.2), (0.2, 0.29)]), r"overlapping pair\(s\) of discs, e.g. \(0, 1\)"),
+        (dict(cell_size=0.05), "cell_size must be at least the largest contact distance 0.1"),
+        (dict(sort_interval=-1), "sort_interval must be >= 0"),
+        (dict(lookahead=-1), "lookahead must be a whole number of tree levels from 0 to 1, got -1"),
+        (dict(lookahead=2.5), "lookahead must be a whole number of tree levels from 0 to 1, got 2.5"),
+        (dict(lookahead=2), "lookahead must be a whole number of tree levels from 0 to 1, got 2"),
+        (dict(lookahead=True), "lookahead must be a whole number of tree levels from 0 to 1, got True"),
+    ],
+)
 def test_bad_configuration_is_named(changes, message):
     with pytest.raises(ValueError, match=message):
         make(**changes)
@@ -48,14 +51,17 @@ def test_touching_discs_and_discs_touching_walls_are_allowed():
     assert s.velocities[0, 0] == pytest.approx(-1.0)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(), "give a stop condition"),
-    (dict(until_time=-1.0), "until_time must not be before the current time"),
-    (dict(collisions_per_disc=0), "collisions_per_disc must be positive"),
-    (dict(energy_fraction=1.5), r"energy_fraction must be in \[0, 1\)"),
-    (dict(max_events=0), "max_events must be a positive integer"),
-    (dict(max_events=2.5), "max_events must be a positive integer"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(), "give a stop condition"),
+        (dict(until_time=-1.0), "until_time must not be before the current time"),
+        (dict(collisions_per_disc=0), "collisions_per_disc must be positive"),
+        (dict(energy_fraction=1.5), r"energy_fraction must be in \[0, 1\)"),
+        (dict(max_events=0), "max_events must be a positive integer"),
+        (dict(max_events=2.5), "max_events must be a positive integer"),
+    ],
+)
 def test_bad_stop_conditions_are_named(kwargs, message):
     with pytest.raises(ValueError, match=message):
         make().run(**kwargs)
@@ -68,6 +74,7 @@ def test_bad_frame_interval_is_named():
 
 def test_stop_conditions_each_stop_the_run_and_say_why():
     from .helpers import gas
+
     s = gas(200, 0.01, seed=1, restitution=0.8)
     assert s.run(max_events=100) is StopReason.MAX_EVENTS and s.events == 100
     assert s.run(until_time=0.05) is StopReason.TIME and s.time == pytest.approx(0.05)
@@ -109,6 +116,7 @@ def test_inelastic_collapse_stops_as_stalled_and_the_tc_model_prevents_it():
 
 def test_progress_is_reported_during_long_runs():
     from .helpers import gas
+
     seen = []
     s = gas(2000, 0.004, seed=3)
     s.run(collisions_per_disc=300, progress=lambda sim_: seen.append(sim_.pair_collisions))
@@ -118,4 +126,4 @@ def test_progress_is_reported_during_long_runs():
 
 def test_more_discs_than_int32_cell_lists_hold_is_refused_before_allocating():
     with pytest.raises(ValueError, match="at most 2\\^31 - 1 discs"):
-        sim.state.allocate(2 ** 31, 1)
+        sim.state.allocate(2**31, 1)

@@ -12,8 +12,10 @@ from gasviz.recording import picture, webview
 from .test_recording import record
 
 if importlib.util.find_spec("playwright") is None or not os.path.exists(webview.BROWSER):
-    pytest.skip(f"needs the playwright package and Chromium at {webview.BROWSER} (.ci/run installs both)",
-                allow_module_level=True)
+    pytest.skip(
+        f"needs the playwright package and Chromium at {webview.BROWSER} (.ci/run installs both)",
+        allow_module_level=True,
+    )
 
 pytestmark = pytest.mark.slow  # a software-rendered browser: 25-50 s a screenshot
 
@@ -36,13 +38,13 @@ def inside_walls(image):
     columns = np.nonzero(background.any(axis=0))[0]
     x0 = columns[0]
     x1 = x0 + np.argmax(np.diff(columns) > 1) if (np.diff(columns) > 1).any() else columns[-1]  # first view only
-    rows = np.nonzero(background[:, x0:x1 + 1].any(axis=1))[0]
+    rows = np.nonzero(background[:, x0 : x1 + 1].any(axis=1))[0]
     view = np.zeros_like(background)
-    view[rows[0]:rows[-1] + 1, x0:x1 + 1] = True
+    view[rows[0] : rows[-1] + 1, x0 : x1 + 1] = True
     walls = np.all(np.abs(image - picture.WALL_COLOUR) < 16, axis=-1) & view
     rows = np.nonzero(walls.sum(axis=1) > 0.4 * (x1 - x0))[0]
     top, bottom = rows[0], rows[-1]
-    sides = np.nonzero(walls[top:bottom + 1].sum(axis=0) > 0.4 * (bottom - top))[0]
+    sides = np.nonzero(walls[top : bottom + 1].sum(axis=0) > 0.4 * (bottom - top))[0]
     left, right = sides[0], sides[-1]
     assert right - left > 100 and bottom - top > 100, (left, right, top, bottom)
     box = (slice(top + 4, bottom - 3), slice(left + 4, right - 3))
@@ -57,12 +59,15 @@ def coloured(image, rgb):
     return ((image @ colour) > 0.995 * norm) & (norm > 80)
 
 
-@pytest.mark.parametrize("scene, options", [
-    ("crater", ["--until-time", "0.02"]),  # before the impact: every frame shows the projectile in flight
-    # The mixture at three restitutions: its two species as the mixture draws them (and the equilibrium's
-    # one as they are), in three boxes side by side.
-    ("dissipation", []),
-])
+@pytest.mark.parametrize(
+    "scene, options",
+    [
+        ("crater", ["--until-time", "0.02"]),  # before the impact: every frame shows the projectile in flight
+        # The mixture at three restitutions: its two species as the mixture draws them (and the equilibrium's
+        # one as they are), in three boxes side by side.
+        ("dissipation", []),
+    ],
+)
 def test_the_box_shows_the_species_in_the_legends_colours(tmp_path, scene, options):
     path, summary = record(tmp_path, scene, "--color", "species", *options)
     image = screenshot(path, tmp_path)

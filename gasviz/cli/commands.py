@@ -45,9 +45,16 @@ def show_version(value):
 
 
 @app.callback()
-def gasviz(version: Annotated[bool, typer.Option("--version", **options.FLAG, callback=show_version, is_eager=True,
-                                                 help="print gasviz's version and exit")] = False):
+def gasviz(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", **options.FLAG, callback=show_version, is_eager=True, help="print gasviz's version and exit"
+        ),
+    ] = False,
+):
     """Event-driven hard-disc gas: run a scene of the study, record it for the rerun viewer."""
+
 
 RECORDINGS = Path("recordings")
 OUTPUT = "Output"
@@ -57,10 +64,12 @@ Quality = Enum("Quality", {q: q for q in QUALITIES}, type=str)
 def at_least(low):
     """A check for a whole-number option that is no scene's parameter (the
     scenes check their own, naming the option and the range that works)."""
+
     def check(value):
         if value is not None and value < low:
             raise typer.BadParameter(f"must be at least {low}, got {value}")
         return value
+
     return check
 
 
@@ -95,9 +104,11 @@ def fail(message):
     raise typer.Exit(2)
 
 
-FINAL_STATE_HELP = ("save the simulation's state at the end (or where Ctrl-C stops it) to this .npz file, to "
-                    "continue later: sim.Simulation.load, or initial_state in a scene file (gasviz run). Runs side "
-                    "by side get one file each, named after the run")
+FINAL_STATE_HELP = (
+    "save the simulation's state at the end (or where Ctrl-C stops it) to this .npz file, to "
+    "continue later: sim.Simulation.load, or initial_state in a scene file (gasviz run). Runs side "
+    "by side get one file each, named after the run"
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,26 +124,51 @@ class Outputs:
 
 def scene_command(scene):
     """The command that runs `scene`: an option for each of its parameters, and the output's."""
+
     def command(ctx, save, no_save, summary, final_state, spawn, quality, changes, **values):
         run(scene, quality.value, given(ctx, values), Outputs(save, no_save, summary, final_state, spawn), changes)
 
-    return options.command(command, options.options_of(scene.PARAMETERS) + output_options() + [
-        keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN),
-        keyword("changes", Optional[Path], None, "a file of [[change]] tables (docs/scenes.md): restitution, t_c, "
-                "heat, kick, add or remove discs, each made at the first frame at or after its time", RUN)],
-        inspect.getdoc(scene).split("\n")[0])
+    return options.command(
+        command,
+        options.options_of(scene.PARAMETERS)
+        + output_options()
+        + [
+            keyword("quality", Quality, Quality.standard, scene.preset_help(), RUN),
+            keyword(
+                "changes",
+                Optional[Path],
+                None,
+                "a file of [[change]] tables (docs/scenes.md): restitution, t_c, "
+                "heat, kick, add or remove discs, each made at the first frame at or after its time",
+                RUN,
+            ),
+        ],
+        inspect.getdoc(scene).split("\n")[0],
+    )
 
 
 def output_options():
     """What a scene command writes: the recording, the summary, the final state; and a live viewer."""
     return [
-        keyword("save", Optional[Path], None, "where to write the recording (.rrd); default "
-                "recordings/<scene>-seed<seed>.rrd", OUTPUT),
+        keyword(
+            "save",
+            Optional[Path],
+            None,
+            "where to write the recording (.rrd); default recordings/<scene>-seed<seed>.rrd",
+            OUTPUT,
+        ),
         keyword("no_save", bool, False, "do not write a recording (the run is faster)", OUTPUT, "--no-save"),
         keyword("summary", Optional[Path], None, "write the run's summary as JSON to this file", OUTPUT),
         keyword("final_state", Optional[Path], None, FINAL_STATE_HELP, OUTPUT),
-        keyword("spawn", bool, False, "also show the run live in the rerun viewer (needs a display; without one, "
-                "see gasviz view --web)", OUTPUT, "--spawn")]
+        keyword(
+            "spawn",
+            bool,
+            False,
+            "also show the run live in the rerun viewer (needs a display; without one, see gasviz view --web)",
+            OUTPUT,
+            "--spawn",
+        ),
+    ]
 
 
 def run(scene, quality, given, outputs, changes=None):
@@ -172,15 +208,18 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
     save, summary, spawn = outputs.save, outputs.summary, outputs.spawn
     path = None if outputs.no_save else (save or RECORDINGS / scene.recording_name(quality, given))
     if spawn and not has_display():
-        console.print("No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
-                      + (f"; saving to {path}, then see it in a browser with `gasviz view {path} --web`." if path
-                         else "."))
+        console.print(
+            "No display (DISPLAY and WAYLAND_DISPLAY are unset): not opening a viewer"
+            + (f"; saving to {path}, then see it in a browser with `gasviz view {path} --web`." if path else ".")
+        )
         spawn = False
     recording = path is not None or spawn
     needed, available = memory_needed(scene, recording), memory_available()
     if available is not None and needed > available:
-        fail(f"--n {scene.n}: the run needs about {needed / 1e9:.3g} GB of memory and this machine has "
-             f"{available / 1e9:.3g} GB available")
+        fail(
+            f"--n {scene.n}: the run needs about {needed / 1e9:.3g} GB of memory and this machine has "
+            f"{available / 1e9:.3g} GB available"
+        )
     about = {"command": shlex.join(["gasviz", *sys.argv[1:]])}
     recorder = None
     try:
@@ -200,11 +239,15 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
     if path is not None:
         size, free = recording_size(scene), free_bytes(path)
         if free < 0.5 * size:
-            fail(f"--save {path}: the recording will take about {size / 1e6:.3g} MB and the disk has "
-                 f"{free / 1e6:.3g} MB free")
+            fail(
+                f"--save {path}: the recording will take about {size / 1e6:.3g} MB and the disk has "
+                f"{free / 1e6:.3g} MB free"
+            )
     if path is not None and path.exists():
-        console.print(f"replacing {path} ({path.stat().st_size / 1e6:.3g} MB, written "
-                      f"{datetime.datetime.fromtimestamp(path.stat().st_mtime):%Y-%m-%d %H:%M}) once the run ends")
+        console.print(
+            f"replacing {path} ({path.stat().st_size / 1e6:.3g} MB, written "
+            f"{datetime.datetime.fromtimestamp(path.stat().st_mtime):%Y-%m-%d %H:%M}) once the run ends"
+        )
     load = load_engine(scene.kernels())
     fraction, goal = progress_of(scene)
     with progress_line(f"{scene.name} to {goal}") as show:
@@ -221,9 +264,14 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
             fail(str(error))
     result.update(command=about["command"], engine_load_time=load)
     if path is not None and path.exists() and (stopped is None or result["frames"]):
-        result["recording"].update(path=str(path), bytes=path.stat().st_size, frames=recorder.frames,
-                                   box_every=recorder.every, frames_beyond_timeline=recorder.beyond,
-                                   loading_time=opening)
+        result["recording"].update(
+            path=str(path),
+            bytes=path.stat().st_size,
+            frames=recorder.frames,
+            box_every=recorder.every,
+            frames_beyond_timeline=recorder.beyond,
+            loading_time=opening,
+        )
     else:
         result.pop("recording", None)  # nothing was saved (a live viewer alone, or an interrupt before any frame)
     tc = "--tc" if declared(scene_class.PARAMETERS, "tc") else "[physics] tc"
@@ -238,8 +286,11 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
         where = result["interrupted"]
         at = f" at t = {where['simulated_time']:.4g}" if where["simulated_time"] is not None else ""
         part = f" in {where['run']}" if where["run"] and len(result["runs"]) > 1 else ""
-        kept = (f"; the recording {path} holds the run so far ({where['frames']} frames of this part)"
-                if "recording" in result else "")
+        kept = (
+            f"; the recording {path} holds the run so far ({where['frames']} frames of this part)"
+            if "recording" in result
+            else ""
+        )
         console.print(f"Interrupted ({stopped.name}){part}{at}{kept}.")
         raise typer.Exit(stopped.exit_code)
 
@@ -262,8 +313,10 @@ def load_engine(kernels):
 
     def notice():
         if not loaded.wait(COMPILING_AFTER):
-            console.print("compiling the engine (first run only: 7 s on 2 cores on 18 December 2026, up to 20 s on a "
-                          "slow day; cached afterwards)")
+            console.print(
+                "compiling the engine (first run only: 7 s on 2 cores on 18 December 2026, up to 20 s on a "
+                "slow day; cached afterwards)"
+            )
 
     threading.Thread(target=notice, daemon=True).start()
     try:
@@ -286,8 +339,14 @@ def progress_line(label):
     """A progress bar on a terminal, else a plain line every PLAIN_PROGRESS_SECONDS;
     yields show(fraction done)."""
     if console.is_terminal:
-        with Progress(TextColumn(label), BarColumn(), TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(),
-                      console=console, transient=True) as bar:
+        with Progress(
+            TextColumn(label),
+            BarColumn(),
+            TextColumn("{task.percentage:>3.0f}%"),
+            TimeElapsedColumn(),
+            console=console,
+            transient=True,
+        ) as bar:
             task = bar.add_task("run", total=1.0)
             yield lambda done: bar.update(task, completed=min(max(done, 0.0), 1.0))
         return
@@ -332,8 +391,13 @@ def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn
 def file_options():
     from ..scenes.from_file import options as overrides
 
-    scene_file = inspect.Parameter("scene_file", inspect.Parameter.KEYWORD_ONLY, annotation=Annotated[
-        Path, typer.Argument(help="the scene file (TOML; see docs/scenes.md and examples/)", dir_okay=False)])
+    scene_file = inspect.Parameter(
+        "scene_file",
+        inspect.Parameter.KEYWORD_ONLY,
+        annotation=Annotated[
+            Path, typer.Argument(help="the scene file (TOML; see docs/scenes.md and examples/)", dir_okay=False)
+        ],
+    )
     return [scene_file, *options.options_of(overrides()), *output_options()]
 
 
@@ -341,8 +405,9 @@ app.command("run", cls=options.Command)(options.command(run_file_command, file_o
 
 
 # Ensembles: several independent runs, on local processes or a Dask cluster.
-SCHEDULER_HELP = ("address of a Dask scheduler (tcp://host:8786) to run on; needs pip install -e .[cluster]. "
-                  "Default: local processes")
+SCHEDULER_HELP = (
+    "address of a Dask scheduler (tcp://host:8786) to run on; needs pip install -e .[cluster]. Default: local processes"
+)
 WORKERS_HELP = "local processes (default: one per core; not used with --scheduler)"
 Scheduler = Annotated[Optional[str], typer.Option(help=escape(SCHEDULER_HELP))]
 Workers = Annotated[Optional[int], typer.Option(callback=at_least(1), help=WORKERS_HELP)]
@@ -356,8 +421,14 @@ def run_ensemble(label, out, job):
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         fail(f"--out {out}: {error}")
-    bar = Progress(TextColumn(label), BarColumn(), TextColumn("{task.completed}/{task.total} runs"),
-                   TimeElapsedColumn(), console=console, transient=True)
+    bar = Progress(
+        TextColumn(label),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total} runs"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+    )
     task = bar.add_task("runs", total=None)
     from ..scenes.checks import ParameterError
 
@@ -372,30 +443,54 @@ def run_ensemble(label, out, job):
 
 @app.command(cls=options.Command)
 def figures(
-    out: Annotated[Path, typer.Option(help="directory for the figures (PNG, PDF), tables (Markdown, CSV) and "
-                                      "their side-car JSON")] = Path("figures"),
-    quick: Annotated[bool, typer.Option("--quick", **options.FLAG, help="small sizes and few seeds (under a minute); "
-                                        "the sizes are stated in every caption")] = False,
-    scheduler: Scheduler = None, workers: Workers = None,
+    out: Annotated[
+        Path, typer.Option(help="directory for the figures (PNG, PDF), tables (Markdown, CSV) and their side-car JSON")
+    ] = Path("figures"),
+    quick: Annotated[
+        bool,
+        typer.Option(
+            "--quick",
+            **options.FLAG,
+            help="small sizes and few seeds (under a minute); the sizes are stated in every caption",
+        ),
+    ] = False,
+    scheduler: Scheduler = None,
+    workers: Workers = None,
 ):
     """The study's figures and tables: Maxwell, the mixture's Table 1, dissipation, the crater."""
     from ..study.figures import make_figures
 
-    run_ensemble("figures", out, lambda progress: make_figures(out, quick=quick, scheduler=scheduler, workers=workers,
-                                                               progress=progress))
+    run_ensemble(
+        "figures",
+        out,
+        lambda progress: make_figures(out, quick=quick, scheduler=scheduler, workers=workers, progress=progress),
+    )
     console.print(f"figures and tables in {out}/ (captions: {out}/README.md)")
 
 
 @app.command(cls=options.Command)
 def tradeoff(
-    out: Annotated[Path, typer.Option(help="directory for each knob's CSV (every run), Markdown table (means), "
-                                      "plot (PNG, PDF) and side-car JSON")] = Path("tradeoffs"),
-    quick: Annotated[bool, typer.Option("--quick", **options.FLAG,
-                                        help="small sizes and two seeds (about 15 s)")] = False,
-    knob: Annotated[Optional[list[str]], typer.Option(help="measure only this knob (repeatable): gas-size, stop, "
-                                                      "tc, cooling-tc, crater-n, recording")] = None,
-    workers: Annotated[int, typer.Option(callback=at_least(1), help="local processes; the default 1 keeps the timings "
-                                         "undisturbed (no cluster: its timings would measure the cluster)")] = 1,
+    out: Annotated[
+        Path,
+        typer.Option(
+            help="directory for each knob's CSV (every run), Markdown table (means), plot (PNG, PDF) and side-car JSON"
+        ),
+    ] = Path("tradeoffs"),
+    quick: Annotated[
+        bool, typer.Option("--quick", **options.FLAG, help="small sizes and two seeds (about 15 s)")
+    ] = False,
+    knob: Annotated[
+        Optional[list[str]],
+        typer.Option(help="measure only this knob (repeatable): gas-size, stop, tc, cooling-tc, crater-n, recording"),
+    ] = None,
+    workers: Annotated[
+        int,
+        typer.Option(
+            callback=at_least(1),
+            help="local processes; the default 1 keeps the timings "
+            "undisturbed (no cluster: its timings would measure the cluster)",
+        ),
+    ] = 1,
 ):
     """Wall time (and file size) against accuracy for every knob a user can turn."""
     from ..study.tradeoff import KNOBS, make_tradeoffs
@@ -403,8 +498,11 @@ def tradeoff(
     unknown = [k for k in knob or () if k not in KNOBS]
     if unknown:
         fail(f"--knob: unknown {', '.join(unknown)}; choose from {', '.join(KNOBS)}")
-    run_ensemble("trade-offs", out, lambda progress: make_tradeoffs(out, quick=quick, knobs=knob, workers=workers,
-                                                                    progress=progress))
+    run_ensemble(
+        "trade-offs",
+        out,
+        lambda progress: make_tradeoffs(out, quick=quick, knobs=knob, workers=workers, progress=progress),
+    )
     console.print(f"trade-offs in {out}/ (captions: {out}/README.md)")
 
 
@@ -422,8 +520,11 @@ def values_list(text):
 def scan_options(scene, **helps):
     """A scene's parameters a scan can hold fixed: all but the seed (the scan's own) and the picture; `helps`
     adds to some their help's words for a scan."""
-    held = [p.but(help=p.help + helps[p.name]) if p.name in helps else p
-            for p in scene.PARAMETERS if p.name != "seed" and p.name not in PICTURE_NAMES]
+    held = [
+        p.but(help=p.help + helps[p.name]) if p.name in helps else p
+        for p in scene.PARAMETERS
+        if p.name != "seed" and p.name not in PICTURE_NAMES
+    ]
     return options.options_of(held)
 
 
@@ -435,8 +536,10 @@ def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **cra
     crater = given(ctx, crater)
     try:
         if scanned(vary) != vary.replace("_", "-"):
-            console.print(f"[yellow]Note:[/yellow] --vary {escape(vary)} is now --vary {scanned(vary)}, the crater's "
-                          f"option; the old name goes in the next release")
+            console.print(
+                f"[yellow]Note:[/yellow] --vary {escape(vary)} is now --vary {scanned(vary)}, the crater's "
+                f"option; the old name goes in the next release"
+            )
         vary = scanned(vary)
         with notes(SCENES["crater"]):
             check_scan(vary, values, seeds, crater)  # before the output directory is made
@@ -446,8 +549,9 @@ def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **cra
     def job(progress):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", Renamed)  # said once, above
-            rows, fixed = scan_crater(vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress,
-                                      **crater)
+            rows, fixed = scan_crater(
+                vary, values, seeds, scheduler=scheduler, workers=workers, progress=progress, **crater
+            )
         return write_scan(rows, fixed, out, vary)
 
     result = run_ensemble(f"crater scan in --{vary}", out, job)
@@ -461,20 +565,26 @@ def scan_crater_command(ctx, vary, values, seeds, out, scheduler, workers, **cra
             console.print(f"{at}: no run finished ({entry['stalled']} stalled)")
             continue
         spread = f" ± {size['std']:.1f}" if entry["runs"] > 1 else " (one run: no spread)"
-        console.print(f"{at}: size {size['mean']:.1f}{spread} bed discs, depth {entry['depth']['mean']:.3g}, "
-                      f"area {entry['area']['mean']:.3g} ({entry['runs']} runs{stalled}{floor})")
+        console.print(
+            f"{at}: size {size['mean']:.1f}{spread} bed discs, depth {entry['depth']['mean']:.3g}, "
+            f"area {entry['area']['mean']:.3g} ({entry['runs']} runs{stalled}{floor})"
+        )
     floored = sum(entry["reached_floor"] for entry in result["statistics"])
     if floored:
-        console.print(f"[yellow]Warning:[/yellow] {floored} run{'s' if floored > 1 else ''} came within "
-                      f"{FLOOR_RADII:g} projectile radii of "
-                      f"the box's floor: their craters are the floor's as much as the bed's (left out of the fit; "
-                      f"crosses in the plot). A deeper bed: --bed-depth, with --n raised in proportion")
+        console.print(
+            f"[yellow]Warning:[/yellow] {floored} run{'s' if floored > 1 else ''} came within "
+            f"{FLOOR_RADII:g} projectile radii of "
+            f"the box's floor: their craters are the floor's as much as the bed's (left out of the fit; "
+            f"crosses in the plot). A deeper bed: --bed-depth, with --n raised in proportion"
+        )
     fit = result["fits"].get("size")
     if fit:
         r2 = f"R² {fit['r2']:.3f}, " if fit["r2"] is not None else "constant, "
         change = f"change over the scan {fit['relative_change']:.0%}" if fit["relative_change"] is not None else ""
-        console.print(f"size against --{vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g} bed discs per "
-                      f"unit, {r2}{change}")
+        console.print(
+            f"size against --{vary}: slope {fit['slope']:.3g} ± {fit['slope_error']:.2g} bed discs per "
+            f"unit, {r2}{change}"
+        )
     console.print(f"written: {out}/crater-{vary}.csv, .json, .png, .pdf")
 
 
@@ -485,11 +595,23 @@ def scan_keywords(scene, scanned, example, **helps):
     """A scan command's options: what it varies (one of `scanned`, by option name) and over which values and
     seeds, where it writes, the scene's parameters it holds fixed (see scan_options) and where it runs."""
     return [
-        keyword("vary", str, ..., f"the {scene.name} parameter to scan, by its option's name: {', '.join(scanned)}",
-                SCAN, metavar="|".join(scanned)),
+        keyword(
+            "vary",
+            str,
+            ...,
+            f"the {scene.name} parameter to scan, by its option's name: {', '.join(scanned)}",
+            SCAN,
+            metavar="|".join(scanned),
+        ),
         keyword("values", str, ..., f"comma-separated values, e.g. {example}", SCAN, callback=values_list),
-        keyword("seeds", int, 3, "runs per value, seeds 0 to K-1 (the same beds for every value)", SCAN,
-                callback=at_least(1)),
+        keyword(
+            "seeds",
+            int,
+            3,
+            "runs per value, seeds 0 to K-1 (the same beds for every value)",
+            SCAN,
+            callback=at_least(1),
+        ),
         keyword("out", Path, Path("scan"), f"directory for {scene.name}-<vary>.csv, .json, .png and .pdf", OUTPUT),
         *scan_options(scene, **helps),
         keyword("scheduler", Optional[str], None, SCHEDULER_HELP, RUN),
@@ -497,9 +619,13 @@ def scan_keywords(scene, scanned, example, **helps):
     ]
 
 
-scan.command("crater", cls=options.Command)(options.command(scan_crater_command, scan_keywords(
-    SCENES["crater"], SCANNED, "5,10,20", until_time="; a scan in xi: 0.3 where not given"),
-    scan_crater_command.__doc__))
+scan.command("crater", cls=options.Command)(
+    options.command(
+        scan_crater_command,
+        scan_keywords(SCENES["crater"], SCANNED, "5,10,20", until_time="; a scan in xi: 0.3 where not given"),
+        scan_crater_command.__doc__,
+    )
+)
 
 
 def scan_rise_command(ctx, vary, values, seeds, out, scheduler, workers, **bed):
@@ -528,32 +654,44 @@ def scan_rise_command(ctx, vary, values, seeds, out, scheduler, workers, **bed):
             console.print(at)
             continue
         spread = f" ± {rise['std']:.1f}" if entry["risen"] > 1 else ""
-        console.print(f"{at}, after {rise['mean']:.1f}{spread} floor cycles (t = "
-                      f"{entry['rise_time']['mean']:.3g})")
+        console.print(f"{at}, after {rise['mean']:.1f}{spread} floor cycles (t = {entry['rise_time']['mean']:.3g})")
     console.print(f"written: {out}/brazil-nut-{vary}.csv, .json, .png, .pdf")
 
 
-scan.command("brazil-nut", cls=options.Command)(options.command(scan_rise_command, scan_keywords(
-    SCENES["brazil-nut"], RISE_SCANNED, "2,3,4"), scan_rise_command.__doc__))
+scan.command("brazil-nut", cls=options.Command)(
+    options.command(
+        scan_rise_command, scan_keywords(SCENES["brazil-nut"], RISE_SCANNED, "2,3,4"), scan_rise_command.__doc__
+    )
+)
 
 
 @app.command(cls=options.Command)
 def view(
     path: Path = typer.Argument(..., exists=True, dir_okay=False, help="a recording (.rrd)"),
-    web: Annotated[bool, typer.Option("--web", **options.FLAG, help="serve it to a browser on 127.0.0.1 instead of "
-                                      "opening the viewer (for a machine without a display); Ctrl-C stops the "
-                                      "server")] = False,
+    web: Annotated[
+        bool,
+        typer.Option(
+            "--web",
+            **options.FLAG,
+            help="serve it to a browser on 127.0.0.1 instead of "
+            "opening the viewer (for a machine without a display); Ctrl-C stops the "
+            "server",
+        ),
+    ] = False,
     port: Annotated[int, typer.Option(callback=port_number, help="with --web: the web viewer's port")] = 9090,
-    grpc_port: Annotated[int, typer.Option(callback=port_number, help="with --web: the port the viewer reads the "
-                                           "recording from")] = 9876,
+    grpc_port: Annotated[
+        int, typer.Option(callback=port_number, help="with --web: the port the viewer reads the recording from")
+    ] = 9876,
 ):
     """Open a recording in the rerun viewer, or with --web serve it to a browser."""
     if web:
         serve(path, port, grpc_port)
         return
     if not has_display():
-        fail(f"no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset). Serve it to a browser "
-             f"instead: gasviz view {path} --web")
+        fail(
+            f"no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset). Serve it to a browser "
+            f"instead: gasviz view {path} --web"
+        )
     viewer = shutil.which("rerun")
     if viewer is None:
         fail("the rerun viewer is not on PATH; install rerun-sdk")
@@ -582,4 +720,3 @@ def serve(path, port, grpc_port):
             console.print("Stopped the viewer's server.")
         finally:
             viewer.stop()
-

@@ -45,25 +45,33 @@ def option(parameter, name=None, flag=None, hidden=False):
     flag = flag or parameter.flag
     names = (f"{flag}/--no-{flag[2:]}",) if parameter.kind == "flag" else (flag,)
     # escape(): the [unit; range] of the help is text, not rich's markup.
-    info = typer.Option(*names, help=escape(parameter.described()), rich_help_panel=parameter.group, show_default=show,
-                        hidden=hidden, **FLAG if parameter.kind == "flag" else {})
-    return inspect.Parameter(name or parameter.name, inspect.Parameter.KEYWORD_ONLY, default=default,
-                             annotation=Annotated[annotation, info])
+    info = typer.Option(
+        *names,
+        help=escape(parameter.described()),
+        rich_help_panel=parameter.group,
+        show_default=show,
+        hidden=hidden,
+        **FLAG if parameter.kind == "flag" else {},
+    )
+    return inspect.Parameter(
+        name or parameter.name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=Annotated[annotation, info]
+    )
 
 
 def options_of(parameters):
     """The options of declared parameters: one each, and a hidden one for each old name (see Parameter.aliases)."""
     return [option(p) for p in parameters] + [
-        option(p, alias, "--" + alias.replace("_", "-"), hidden=True) for p in parameters for alias in p.aliases]
+        option(p, alias, "--" + alias.replace("_", "-"), hidden=True) for p in parameters for alias in p.aliases
+    ]
 
 
 def keyword(name, annotation, default, help, panel, *names, **extra):
     """A command option that is no scene's parameter."""
     # escape(): brackets in the help ([[change]] tables) are text, not rich's markup.
-    info = typer.Option(*names, help=escape(help), rich_help_panel=panel, **FLAG if annotation is bool else {},
-                        **extra)
-    return inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default,
-                             annotation=Annotated[annotation, info])
+    info = typer.Option(*names, help=escape(help), rich_help_panel=panel, **FLAG if annotation is bool else {}, **extra)
+    return inspect.Parameter(
+        name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=Annotated[annotation, info]
+    )
 
 
 class PlainHelp:
@@ -89,6 +97,7 @@ CONTEXT = inspect.Parameter("ctx", inspect.Parameter.POSITIONAL_OR_KEYWORD, anno
 
 def command(function, options, doc):
     """`function(ctx, **values)` as a typer command taking `options` (inspect.Parameters)."""
+
     def run(ctx, **values):
         return function(ctx, **values)
 
@@ -108,4 +117,3 @@ def given(ctx, values):
     """The values given on the command line, not left at their defaults."""
     # By name: typer 0.29 carries its own copy of click's ParameterSource.
     return {name: plain(value) for name, value in values.items() if ctx.get_parameter_source(name).name != "DEFAULT"}
-

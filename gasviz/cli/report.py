@@ -21,8 +21,10 @@ def lines(result, tc_option="the TC model"):
         out += recording_lines(result)
     states = [run["final_state"] for run in result["runs"] if "final_state" in run]
     if states:
-        out.append(f"final state: {', '.join(states)} (continue from it with initial_state in a scene file, or "
-                   f"sim.Simulation.load)")
+        out.append(
+            f"final state: {', '.join(states)} (continue from it with initial_state in a scene file, or "
+            f"sim.Simulation.load)"
+        )
     return out
 
 
@@ -30,13 +32,19 @@ def run_lines(run, scene, name, tc_option):
     title = f"{scene} {name}" if name else scene
     start = run["start"]
     resumed = start["events"] > 0
-    began = (f"from the saved state at t = {start['simulated_time']:.4g} ({start['pair_collisions']:,} pair "
-             f"collisions before), " if resumed else "")
+    began = (
+        f"from the saved state at t = {start['simulated_time']:.4g} ({start['pair_collisions']:,} pair "
+        f"collisions before), "
+        if resumed
+        else ""
+    )
     more = " more" if resumed else ""
-    out = [f"[bold]{escape(title)}[/bold]: {began}stopped on {run['stop_reason']} at t = {run['simulated_time']:.4g} "
-           f"after {run['pair_collisions']:,}{more} pair collisions ({run['collisions_per_disc']:.1f} per disc) and "
-           f"{run['events']:,} events in {run['wall_time']:.2f} s: {run['pair_collisions_per_second'] / 1e6:.2f} M "
-           f"pair collisions/s" + (" with the recording" if run["recording_time"] else "")]
+    out = [
+        f"[bold]{escape(title)}[/bold]: {began}stopped on {run['stop_reason']} at t = {run['simulated_time']:.4g} "
+        f"after {run['pair_collisions']:,}{more} pair collisions ({run['collisions_per_disc']:.1f} per disc) and "
+        f"{run['events']:,} events in {run['wall_time']:.2f} s: {run['pair_collisions_per_second'] / 1e6:.2f} M "
+        f"pair collisions/s" + (" with the recording" if run["recording_time"] else "")
+    ]
     energy = run["energy"]
     change = f" ({energy['fraction'] - 1:+.3e} relative)" if energy["fraction"] is not None else ""
     out.append(f"kinetic energy {energy['initial']:.6g} -> {energy['final']:.6g}{change}")
@@ -46,8 +54,10 @@ def run_lines(run, scene, name, tc_option):
         out.append("  " + maxwell_line(species, distance, run["kT"]))
     if "temperature_ratio" in run:
         ratio = run["temperature_ratio"]
-        out.append("  heavy / light temperature: " + (f"{ratio:.4f}" if ratio is not None else
-                                                       "undefined (the light discs are at rest)"))
+        out.append(
+            "  heavy / light temperature: "
+            + (f"{ratio:.4f}" if ratio is not None else "undefined (the light discs are at rest)")
+        )
     if "crater" in run:
         out += crater_lines(run)
     if "cooling" in run:
@@ -56,15 +66,20 @@ def run_lines(run, scene, name, tc_option):
         out += atmosphere_lines(run["atmosphere"])
     if "brazil_nut" in run:
         b = run["brazil_nut"]
-        out.append(f"  the intruder reached the surface at t = {b['rise_time']:.4g} ({b['rise_cycles']:.3g} cycles of "
-                   f"the floor) and stayed at {b['height_after_rise']:.2f} of its height on average" if b["risen"]
-                   else f"  the intruder did not reach the surface: it ended at {b['final_height']:.2f} of its height")
+        out.append(
+            f"  the intruder reached the surface at t = {b['rise_time']:.4g} ({b['rise_cycles']:.3g} cycles of "
+            f"the floor) and stayed at {b['height_after_rise']:.2f} of its height on average"
+            if b["risen"]
+            else f"  the intruder did not reach the surface: it ended at {b['final_height']:.2f} of its height"
+        )
     if "collapse" in run:
         c = run["collapse"]
         where = f"{escape(name)}: " if name else ""
-        out.append(f"{WARNING}{where}inelastic collapse at t = {c['simulated_time']:.4g} ({escape(c['sign'])}): a "
-                   f"cluster colliding ever faster at almost one instant; what comes after is not physics. Give "
-                   f"{tc_option} a contact time to run through it.")
+        out.append(
+            f"{WARNING}{where}inelastic collapse at t = {c['simulated_time']:.4g} ({escape(c['sign'])}): a "
+            f"cluster colliding ever faster at almost one instant; what comes after is not physics. Give "
+            f"{tc_option} a contact time to run through it."
+        )
     return out
 
 
@@ -74,38 +89,51 @@ def cooling_lines(c):
     if "cooling_rate_over_theory" in c:
         a2 = ", ".join(f"{escape(name)} {value:.3f}" for name, value in c["a2"].items())
         sonine = f" (Sonine: {c['sonine_a2']:.3f})" if "sonine_a2" in c else ""
-        out.append(f"  homogeneous over {c['homogeneous_frames']} frames: cooling rate "
-                   f"{c['cooling_rate_over_theory']:.3f} of Enskog's; a2 {a2}{sonine}")
+        out.append(
+            f"  homogeneous over {c['homogeneous_frames']} frames: cooling rate "
+            f"{c['cooling_rate_over_theory']:.3f} of Enskog's; a2 {a2}{sonine}"
+        )
         if "temperature_ratio" in c:
             t = c["temperature_ratio"]
             out.append(f"  temperature ratio {t['measured']:.4f} (Garzó and Dufty: {t['theory']:.4f})")
     else:
         out.append(f"  homogeneous over {c['homogeneous_frames']} frames: too few to fit Haff's law")
     shear = c["shear"]
-    growth = (f", growing {shear['growth']:.3f} per ln(T0 / T) (theory {shear['growth_theory']:.3f})"
-              if shear["growth"] is not None and shear["growth_theory"] > 0 else "")
-    out.append(f"  longest shear wave up to {shear['largest']:.3g} x its noise{growth}; density variance up "
-               f"{c['density_variance_rise']:.3g} x")
+    growth = (
+        f", growing {shear['growth']:.3f} per ln(T0 / T) (theory {shear['growth_theory']:.3f})"
+        if shear["growth"] is not None and shear["growth_theory"] > 0
+        else ""
+    )
+    out.append(
+        f"  longest shear wave up to {shear['largest']:.3g} x its noise{growth}; density variance up "
+        f"{c['density_variance_rise']:.3g} x"
+    )
     return out
 
 
 def atmosphere_lines(a):
     """An atmosphere's profiles against theory (elastic), or where its densest layer floats (inelastic)."""
-    out = [f"  {a['layers']:.3g} layers, scale height {a['scale_height']:.3g}: packing {a['floor_packing']:.3g} at "
-           f"the floor, centre of mass at {a['height']:.4g}" + (f" (hydrostatics: {a['theory_height']:.4g})"
-                                                               if "theory_height" in a else "")
-           + f", averaged over {a['frames_averaged']} frames"]
+    out = [
+        f"  {a['layers']:.3g} layers, scale height {a['scale_height']:.3g}: packing {a['floor_packing']:.3g} at "
+        f"the floor, centre of mass at {a['height']:.4g}"
+        + (f" (hydrostatics: {a['theory_height']:.4g})" if "theory_height" in a else "")
+        + f", averaged over {a['frames_averaged']} frames"
+    ]
     if "density_deviation" in a:
         d = a["density_deviation"]
         low, high = a["compared_heights"]
-        out.append(f"  density from {low:.3g} to {high:.3g}: within {d['henderson']:.2%} of Henderson's hydrostatics, "
-                   f"{d['barometric']:.2%} of the barometric law (fitted scale height {a['fitted_scale_height']:.4g}); "
-                   f"temperature within {a['temperature_deviation']:.2%} of the floor's")
+        out.append(
+            f"  density from {low:.3g} to {high:.3g}: within {d['henderson']:.2%} of Henderson's hydrostatics, "
+            f"{d['barometric']:.2%} of the barometric law (fitted scale height {a['fitted_scale_height']:.4g}); "
+            f"temperature within {a['temperature_deviation']:.2%} of the floor's"
+        )
     else:
         state = "a Leidenfrost state: " if a["leidenfrost"] else ""
-        out.append(f"  {state}densest layer at {a['densest_height']:.3g} (the floor's density "
-                   f"{a['floor_over_densest']:.2f} of it), temperature {a['temperature_at_floor']:.3g} at the floor, "
-                   f"{a['temperature_at_densest']:.3g} there")
+        out.append(
+            f"  {state}densest layer at {a['densest_height']:.3g} (the floor's density "
+            f"{a['floor_over_densest']:.2f} of it), temperature {a['temperature_at_floor']:.3g} at the floor, "
+            f"{a['temperature_at_densest']:.3g} there"
+        )
     return out
 
 
@@ -115,51 +143,75 @@ def species_line(name, entry):
     if not start:
         return f"{escape(name)}: {entry['discs']:,} discs added as it ran"
     if "speed" in start and "speed" in end:
-        return (f"{escape(name)}: one disc, speed {start['speed']:.4g} -> {end['speed']:.4g}, kinetic energy "
-                f"{start['kinetic_energy']:.4g} -> {end['kinetic_energy']:.4g}")
+        return (
+            f"{escape(name)}: one disc, speed {start['speed']:.4g} -> {end['speed']:.4g}, kinetic energy "
+            f"{start['kinetic_energy']:.4g} -> {end['kinetic_energy']:.4g}"
+        )
     # One disc at one end and a group at the other (discs added or removed): its energy is their mean.
-    start, end = ({"temperature": side.get("temperature", side.get("kinetic_energy")),
-                   "mean_speed": side.get("mean_speed", side.get("speed"))} for side in (start, end))
+    start, end = (
+        {
+            "temperature": side.get("temperature", side.get("kinetic_energy")),
+            "mean_speed": side.get("mean_speed", side.get("speed")),
+        }
+        for side in (start, end)
+    )
     who = f"{entry['discs']:,} discs" if name == "discs" else f"{escape(name)}: {entry['discs']:,} discs"
-    return (f"{who}, temperature (mean kinetic energy) {start['temperature']:.4g} "
-            f"-> {end['temperature']:.4g}, mean speed {start['mean_speed']:.4g} -> {end['mean_speed']:.4g}")
+    return (
+        f"{who}, temperature (mean kinetic energy) {start['temperature']:.4g} "
+        f"-> {end['temperature']:.4g}, mean speed {start['mean_speed']:.4g} -> {end['mean_speed']:.4g}"
+    )
 
 
 def maxwell_line(name, distance, kT):
     """A species' distance from the Maxwell law beside what sampling noise alone gives."""
-    verdict = ("within the sampling noise" if distance["p_value"] >= 0.01 else
-               "beyond the sampling noise: not Maxwellian (yet)")
+    verdict = (
+        "within the sampling noise"
+        if distance["p_value"] >= 0.01
+        else "beyond the sampling noise: not Maxwellian (yet)"
+    )
     who = "" if name == "discs" else f"{escape(name)}: "
-    return (f"{who}distance from Maxwell-Boltzmann at kT = {kT:.4g}: KS {distance['ks']:.2g}; exact "
-            f"samples of the law give {distance['noise']:.2g} ± {distance['noise_std']:.1g} (p = "
-            f"{distance['p_value']:.2g}): {verdict}")
+    return (
+        f"{who}distance from Maxwell-Boltzmann at kT = {kT:.4g}: KS {distance['ks']:.2g}; exact "
+        f"samples of the law give {distance['noise']:.2g} ± {distance['noise_std']:.1g} (p = "
+        f"{distance['p_value']:.2g}): {verdict}"
+    )
 
 
 def crater_lines(run):
     c, p = run["crater"], run["parameters"]
     radii = "radius" if p["threshold"] == 1 else "radii"
-    out = [f"crater: {c['size']:,} bed discs displaced by more than {p['threshold']:g} bed {radii}, depth "
-           f"{c['depth']:.3g}, excavated area {c['area']:.3g}; {run['tc_elastic']:,} collisions made elastic by "
-           f"the TC model"]
+    out = [
+        f"crater: {c['size']:,} bed discs displaced by more than {p['threshold']:g} bed {radii}, depth "
+        f"{c['depth']:.3g}, excavated area {c['area']:.3g}; {run['tc_elastic']:,} collisions made elastic by "
+        f"the TC model"
+    ]
     if c.get("impact"):
-        out.append(f"impact on the settled bed at speed {c['impact']['speed']:.3g}: Froude number v^2 / (g D) "
-                   f"{c['impact']['froude']:.3g}")
+        out.append(
+            f"impact on the settled bed at speed {c['impact']['speed']:.3g}: Froude number v^2 / (g D) "
+            f"{c['impact']['froude']:.3g}"
+        )
     if c["reached_floor"]:
-        out.append(f"{WARNING}the projectile came within {max(c['floor_clearance'], 0.0):.2g} of its radii of the "
-                   f"box's floor: the floor, not only the bed, stopped it. A deeper bed keeps the crater the bed's: "
-                   f"--bed-depth, with --n raised in proportion to keep the discs' size")
+        out.append(
+            f"{WARNING}the projectile came within {max(c['floor_clearance'], 0.0):.2g} of its radii of the "
+            f"box's floor: the floor, not only the bed, stopped it. A deeper bed keeps the crater the bed's: "
+            f"--bed-depth, with --n raised in proportion to keep the discs' size"
+        )
     return out
 
 
 def recording_lines(result):
     r = result["recording"]
     wall = sum(run["wall_time"] for run in result["runs"])
-    out = [f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; it added at least "
-           f"{r['added_time']:.2g} s to the run's {wall:.2g} s (the run's time beyond the engine's own; sharing the "
-           f"machine with the recorder slows the engine too: --no-save shows how much), and "
-           f"{r.get('loading_time', 0.0) + r['opening_time'] + r['closing_time']:.2g} s loading rerun, opening and "
-           f"closing it"]
+    out = [
+        f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; it added at least "
+        f"{r['added_time']:.2g} s to the run's {wall:.2g} s (the run's time beyond the engine's own; sharing the "
+        f"machine with the recorder slows the engine too: --no-save shows how much), and "
+        f"{r.get('loading_time', 0.0) + r['opening_time'] + r['closing_time']:.2g} s loading rerun, opening and "
+        f"closing it"
+    ]
     if r["frames_beyond_timeline"]:
-        out.append(f"{WARNING}the last {r['frames_beyond_timeline']} frames came after t = 9.2e9, where the "
-                   f"recording's sim_time timeline ends: they are on its frame timeline alone")
+        out.append(
+            f"{WARNING}the last {r['frames_beyond_timeline']} frames came after t = 9.2e9, where the "
+            f"recording's sim_time timeline ends: they are on its frame timeline alone"
+        )
     return out

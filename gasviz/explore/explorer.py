@@ -70,6 +70,7 @@ def in_background(button, status, job, name):
     """Run `job` on a thread of its own (the kernel stays free for the viewer's
     events; the engine's kernels release the GIL) with `button` disabled; what
     it returns, or the error it raises, goes into `status`, where the user looks."""
+
     def work():
         button.disabled = True
         try:
@@ -93,8 +94,7 @@ def scene_of(scene):
         from ..scenes.from_file import scene_class
 
         return scene_class(path)
-    raise ValueError(f"scene must be one of {', '.join(SCENES)}, a scene file (.toml) or a Scene class, "
-                     f"got {scene!r}")
+    raise ValueError(f"scene must be one of {', '.join(SCENES)}, a scene file (.toml) or a Scene class, got {scene!r}")
 
 
 LABELLED = dict(style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
@@ -122,17 +122,20 @@ def control(parameter, value):
             return widgets.IntSlider(value=value, min=low, max=high, **common)
         return widgets.BoundedIntText(value=value, min=low, max=high, **common)
     low, high = parameter.low, parameter.high
-    if math.isfinite(high) and (low < 0 or (low == 0 and parameter.low_included) or
-                                (low > 0 and high / low <= 10 ** SLIDER_DECADES)):
+    if math.isfinite(high) and (
+        low < 0 or (low == 0 and parameter.low_included) or (low > 0 and high / low <= 10**SLIDER_DECADES)
+    ):
         # A closed range of a few decades (restitution 0 to 1): the whole of it, linear.
         low = min(low + (0.0 if parameter.low_included else (high - low) / SLIDER_STEPS), value)
-        slider = widgets.FloatSlider(min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g",
-                                     **common)
+        slider = widgets.FloatSlider(
+            min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g", **common
+        )
     elif value > 0 and low >= 0:
         # Decades either side of the value, on a logarithmic scale (a mass ratio, a speed).
         low, high = log_span(parameter, value)
-        slider = widgets.FloatLogSlider(base=10, min=low, max=high, step=(high - low) / SLIDER_STEPS,
-                                        readout_format=".3g", **common)
+        slider = widgets.FloatLogSlider(
+            base=10, min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g", **common
+        )
     else:
         # A value no logarithmic scale reaches (t_c = 0: off): typed.
         return widgets.BoundedFloatText(value=value, min=max(low, -1e300), max=min(high, 1e300), **common)
@@ -142,8 +145,10 @@ def control(parameter, value):
 
 def log_span(parameter, value):
     """A logarithmic slider's ends (as exponents): SLIDER_DECADES either side of `value`, within the range."""
-    return (math.log10(max(parameter.low, value * 10.0 ** -SLIDER_DECADES)),
-            math.log10(min(parameter.high, value * 10.0 ** SLIDER_DECADES)))
+    return (
+        math.log10(max(parameter.low, value * 10.0**-SLIDER_DECADES)),
+        math.log10(min(parameter.high, value * 10.0**SLIDER_DECADES)),
+    )
 
 
 def as_text(value):
@@ -244,15 +249,21 @@ class Explorer:
         # Now, not when Run is pressed (compiled once, on the first use after installing).
         sim.load_kernels(**first.kernels())
         self.given = renamed(self.scene_class.PARAMETERS, parameters)
-        self.quality = widgets.Dropdown(options=list(QUALITIES), value=quality, description="quality",
-                                        tooltip=self.scene_class.preset_help(), **LABELLED)
+        self.quality = widgets.Dropdown(
+            options=list(QUALITIES),
+            value=quality,
+            description="quality",
+            tooltip=self.scene_class.preset_help(),
+            **LABELLED,
+        )
         shown = self.scene_class.resolved(quality, self.given)
         self.controls = {p.name: control(p, shown[p.name]) for p in self.scene_class.PARAMETERS}
         self.quality.observe(self._preset, names="value")
         self.button = widgets.Button(description="Run", button_style="primary", icon="play")
         self.button.on_click(lambda _: in_background(self.button, self.status, self._run_for_button, "gasviz-run"))
-        self.progress = widgets.FloatProgress(value=0.0, min=0.0, max=1.0, description="progress",
-                                              layout=widgets.Layout(width="460px"))
+        self.progress = widgets.FloatProgress(
+            value=0.0, min=0.0, max=1.0, description="progress", layout=widgets.Layout(width="460px")
+        )
         self.status = widgets.HTML()
         self.viewer = rrn.Viewer(width=width, height=height)
         self.viewer.on_event(self._on_event)
@@ -305,8 +316,12 @@ class Explorer:
         change["where"] = f"the change ({what})"
         scene, run = self.current.scene, self.current.run
         # Checked against the run as it stands (discs added or removed so far), not as it began.
-        check([change], types.SimpleNamespace(name=scene.name, species=dict(run.species), n=run.simulation.n,
-                                              no_removal=scene.no_removal))
+        check(
+            [change],
+            types.SimpleNamespace(
+                name=scene.name, species=dict(run.species), n=run.simulation.n, no_removal=scene.no_removal
+            ),
+        )
         live.put({**{key: change[key] for key in ("what", "value", "given", "where")}, "refused": self.live.failed})
 
     def pause(self):
@@ -334,8 +349,10 @@ class Explorer:
         told. Returns the change asked for, as `change` takes it: (what, value)."""
         self._live_run()
         if part != self._running:
-            raise ValueError(f"a click acts on the simulation running ({self._running.strip('/') or 'the scene'}),"
-                             f" not on {part.strip('/') or 'the scene'}")
+            raise ValueError(
+                f"a click acts on the simulation running ({self._running.strip('/') or 'the scene'}),"
+                f" not on {part.strip('/') or 'the scene'}"
+            )
         table = self.current.part(part).scene.added_at(x, y)
         if table is not None:
             self.change("add", table)
@@ -363,13 +380,19 @@ class Explorer:
         runs = log.summary["runs"]
         if len(runs) > 1 and any("changes" in run for run in runs):
             # Live, a change acts on the simulation running; a session's change acts on each one.
-            raise ValueError(f"the {log.scene.name} scene runs {len(runs)} simulations, and a change made live "
-                             f"acted on one of them: no session replays that")
+            raise ValueError(
+                f"the {log.scene.name} scene runs {len(runs)} simulations, and a change made live "
+                f"acted on one of them: no session replays that"
+            )
         lines = [f"scene = {json.dumps(log.scene.name)}", "", "[parameters]"]
         lines += [f"{name} = {toml_value(value)}" for name, value in log.parameters.items() if value is not None]
         for change in log.made:
-            lines += ["", "[[change]]", f"at = {toml_value(change['at'])}",
-                      f"{change['what']} = {toml_value(change['given'])}"]
+            lines += [
+                "",
+                "[[change]]",
+                f"at = {toml_value(change['at'])}",
+                f"{change['what']} = {toml_value(change['given'])}",
+            ]
         return "\n".join(lines) + "\n"
 
     def select(self, disc, part=""):
@@ -384,8 +407,9 @@ class Explorer:
         if isinstance(disc, str):
             if disc not in tracked:
                 names = ", ".join(repr(name) for name in tracked) or "none"
-                raise ValueError(f"disc must be a disc's index or the name of one the scene follows ({names}), "
-                                 f"got {disc!r}")
+                raise ValueError(
+                    f"disc must be a disc's index or the name of one the scene follows ({names}), got {disc!r}"
+                )
             disc = tracked[disc]
         if not (isinstance(disc, (int, np.integer)) and 0 <= disc < n):
             raise ValueError(f"disc must be a whole number from 0 to {n - 1}, got {disc!r}")
@@ -419,24 +443,40 @@ class Explorer:
         velocity = np.array([v[i] for v in record.velocities[frames]], dtype=float)
         speed = np.hypot(velocity[:, 0], velocity[:, 1])
         collisions = np.array([c[i] for c in record.collisions[frames]], dtype=np.int64)
-        energy = 0.5 * float(record.masses[i]) * speed ** 2
+        energy = 0.5 * float(record.masses[i]) * speed**2
         times = np.array(record.times[frames], dtype=float)
-        return {"disc": i, "part": part, "species": record.scene.species[int(record.species[i])],
-                "mass": float(record.masses[i]), "radius": float(record.radii[i]),
-                "now": {"time": float(times[-1]), "speed": float(speed[-1]), "kinetic_energy": float(energy[-1]),
-                        "collisions": int(collisions[-1])},
-                "time": times, "path": np.array([p[i] for p in record.positions[frames]]),
-                "speed": speed, "kinetic_energy": energy, "collisions": collisions}
+        return {
+            "disc": i,
+            "part": part,
+            "species": record.scene.species[int(record.species[i])],
+            "mass": float(record.masses[i]),
+            "radius": float(record.radii[i]),
+            "now": {
+                "time": float(times[-1]),
+                "speed": float(speed[-1]),
+                "kinetic_energy": float(energy[-1]),
+                "collisions": int(collisions[-1]),
+            },
+            "time": times,
+            "path": np.array([p[i] for p in record.positions[frames]]),
+            "speed": speed,
+            "kinetic_energy": energy,
+            "collisions": collisions,
+        }
 
     # ---- the app ----
     def _ipython_display_(self):
         from IPython.display import display
 
-        grid = widgets.GridBox([self.quality, *self.controls.values()],
-                               layout=widgets.Layout(grid_template_columns="repeat(2, 480px)"))
+        grid = widgets.GridBox(
+            [self.quality, *self.controls.values()], layout=widgets.Layout(grid_template_columns="repeat(2, 480px)")
+        )
         title = f"<b>{self.scene_class.name}</b>: {(self.scene_class.__doc__ or '').splitlines()[0]}"
-        display(widgets.VBox([widgets.HTML(title), grid, widgets.HBox([self.button, self.progress]), self.status,
-                              self.live.box]))
+        display(
+            widgets.VBox(
+                [widgets.HTML(title), grid, widgets.HBox([self.button, self.progress]), self.status, self.live.box]
+            )
+        )
         self.viewer.display()
         display(self.panel)
 
@@ -450,7 +490,7 @@ class Explorer:
         log.parameters = values
         scene.live = queue.Queue()
         parts = dict(scene.parts())
-        self.runs = [*self.runs[-(KEPT_RUNS - 1):], log]
+        self.runs = [*self.runs[-(KEPT_RUNS - 1) :], log]
         fraction = progress_of(scene)[0]
         self.progress.value = 0.0
         self.status.value = f"running {scene.name} ({self.started})…"
@@ -502,8 +542,7 @@ class Explorer:
         ended = "" if stopped is None else f"stopped at t = {stopped['simulated_time']:.4g}, "
         late = scene.live.qsize()  # asked for after the last frame: never made
         ended += f"{late} change{'s' * (late > 1)} asked for after its last frame not made, " if late else ""
-        self.status.value = (f"run {self.started}: {ended}{pairs:,} pair collisions, "
-                             f"{log.summary['wall_time']:.1f} s")
+        self.status.value = f"run {self.started}: {ended}{pairs:,} pair collisions, {log.summary['wall_time']:.1f} s"
         self._refresh()
         return log.summary
 
@@ -528,8 +567,12 @@ class Explorer:
                 if not (isinstance(item, rrn.EntitySelectionItem) and inside and prefix in log.parts):
                     continue
                 disc = item.instance_id if path == f"{prefix}box/discs" else followed(log.part(prefix), path)
-                if self._live is not None and log is self.current and prefix == self._running and \
-                        item.position is not None:
+                if (
+                    self._live is not None
+                    and log is self.current
+                    and prefix == self._running
+                    and item.position is not None
+                ):
                     try:
                         self.click(*box_point(item.position), disc=disc, part=prefix)
                     except (ValueError, RuntimeError) as error:
@@ -600,16 +643,19 @@ class Explorer:
             rec.set_time("frame", sequence=k)
             rec.set_time("sim_time", duration=t)
             rec.log(f"{entity}/path", rr.LineStrips2D([path[: k + 1]], colors=[[255, 255, 255]], radii=[-1.5]))
-            rec.log(f"{entity}/disc", rr.Points2D([path[k]], radii=[float(record.radii[i]) * 1.6],
-                                                  colors=[colour], labels=[f"disc {i}"]))
+            rec.log(
+                f"{entity}/disc",
+                rr.Points2D([path[k]], radii=[float(record.radii[i]) * 1.6], colors=[colour], labels=[f"disc {i}"]),
+            )
         rec.disconnect()
 
     def _refresh(self):
         record = self._panel_part()
         k = record.index_at(self.time)
         where = f" of {record.prefix.strip('/')}" if record.prefix else ""
-        self.frame_numbers.value = (f"<b>t = {record.times[k]:.4g}</b> (frame {k}{where}): " + ", ".join(
-            f"{name} {value:.4g}" for name, value in record.scalars[k].items()))
+        self.frame_numbers.value = f"<b>t = {record.times[k]:.4g}</b> (frame {k}{where}): " + ", ".join(
+            f"{name} {value:.4g}" for name, value in record.scalars[k].items()
+        )
         story = self.story()
         if story is None:
             self.facts.value = "<i>Pick a disc in the viewer to read its story.</i>"
@@ -620,14 +666,15 @@ class Explorer:
             f"{story['species']}, mass {story['mass']:.4g}, radius {story['radius']:.4g}; at t = "
             f"{story['time'][-1]:.4g}: speed {story['speed'][-1]:.4g}, kinetic energy "
             f"{story['kinetic_energy'][-1]:.4g}, <b>{story['collisions'][-1]}</b> collisions so far "
-            f"(with discs and walls)")
+            f"(with discs and walls)"
+        )
         self.plot.value = story_plot(story)
 
 
 def followed(part, path):
     """The disc whose drawing `path` is (a followed disc's path, arrow or label: the crater's projectile,
     or a kicked disc, record.FOLLOWED + its number), if it is one."""
-    name = path[len(part.prefix):].removeprefix("box/").partition("/")[0]
+    name = path[len(part.prefix) :].removeprefix("box/").partition("/")[0]
     if name in part.scene.tracked:
         return part.scene.tracked[name]
     number = name.removeprefix(FOLLOWED)
@@ -677,8 +724,9 @@ class CraterScan:
         self.values_text = widgets.Text(value=as_text(values), description="values")
         self.seeds = widgets.BoundedIntText(value=seeds, min=1, max=100, description="seeds")
         self.button = widgets.Button(description="Scan", button_style="primary", icon="play")
-        self.button.on_click(lambda _: in_background(self.button, self.status,
-                                                     lambda: f"{len(self.scan())} runs", "gasviz-scan"))
+        self.button.on_click(
+            lambda _: in_background(self.button, self.status, lambda: f"{len(self.scan())} runs", "gasviz-scan")
+        )
         self.progress = widgets.IntProgress(value=0, min=0, max=1, description="runs")
         self.status = widgets.HTML()
         self.plot = widgets.Image(format="png")
@@ -712,8 +760,15 @@ class CraterScan:
     def _ipython_display_(self):
         from IPython.display import display
 
-        display(widgets.VBox([widgets.HBox([self.vary, self.values_text, self.seeds]),
-                              widgets.HBox([self.button, self.progress, self.status]), self.plot]))
+        display(
+            widgets.VBox(
+                [
+                    widgets.HBox([self.vary, self.values_text, self.seeds]),
+                    widgets.HBox([self.button, self.progress, self.status]),
+                    self.plot,
+                ]
+            )
+        )
 
 
 def scan_plot(rows, vary):

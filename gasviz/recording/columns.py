@@ -29,11 +29,16 @@ def time_columns(frames, times):
     timed = int(np.searchsorted(times, LATEST_TIME, side="left"))
     runs = []
     if timed:
-        runs.append((slice(0, timed), [rr.TimeColumn("frame", sequence=frames[:timed]),
-                                       rr.TimeColumn("sim_time", duration=times[:timed])]))
+        runs.append(
+            (
+                slice(0, timed),
+                [rr.TimeColumn("frame", sequence=frames[:timed]), rr.TimeColumn("sim_time", duration=times[:timed])],
+            )
+        )
     if timed < len(frames):
         runs.append((slice(timed, len(frames)), [rr.TimeColumn("frame", sequence=frames[timed:])]))
     return runs
+
 
 # Instances per column sent: rerun's cost per instance grows with a chunk's
 # size (16 rows of 50 000 points in one send cost 5x sending them one by one).
@@ -89,12 +94,14 @@ class Tensors:
         values = np.ascontiguousarray(values, self.dtype)
         n = len(values)
         children = list(self.empty)
-        children[self.child] = pa.ListArray.from_arrays(pa.array([0, n], pa.int32()), pa.array(values),
-                                                        type=self.union.field(self.child).type)
+        children[self.child] = pa.ListArray.from_arrays(
+            pa.array([0, n], pa.int32()), pa.array(values), type=self.union.field(self.child).type
+        )
         buffer = pa.Array.from_buffers(self.union, 1, [None, self.type_ids, self.offsets], children=children)
         shape = pa.array([[n]], type=self.struct.field("shape").type)
-        return _Described(self.descriptor, pa.StructArray.from_arrays([shape, self.names, buffer],
-                                                                      fields=list(self.struct)))
+        return _Described(
+            self.descriptor, pa.StructArray.from_arrays([shape, self.names, buffer], fields=list(self.struct))
+        )
 
 
 class Bars:
@@ -119,9 +126,10 @@ class Bars:
 
     def bars_at(self, left, width):
         """Abscissa and widths of bars `width` wide from each of `left`."""
-        return [self.abscissa(np.asarray(left, float)),
-                rr.components.LengthBatch(np.full(len(left), width, np.float32)).described(
-                    rr.BarChart.descriptor_widths())]
+        return [
+            self.abscissa(np.asarray(left, float)),
+            rr.components.LengthBatch(np.full(len(left), width, np.float32)).described(rr.BarChart.descriptor_widths()),
+        ]
 
 
 class Images:
@@ -130,12 +138,18 @@ class Images:
     buffer 0.015 ms)."""
 
     def __init__(self, shape):
-        self.format = [b for b in rr.Image(np.zeros((*shape, 4), np.uint8)).as_component_batches()
-                       if b.component_descriptor() == rr.Image.descriptor_format()]
+        self.format = [
+            b
+            for b in rr.Image(np.zeros((*shape, 4), np.uint8)).as_component_batches()
+            if b.component_descriptor() == rr.Image.descriptor_format()
+        ]
 
     def __call__(self, image):
-        return [rr.components.ImageBufferBatch(np.ascontiguousarray(image, np.uint8).ravel()).described(
-            rr.Image.descriptor_buffer())]
+        return [
+            rr.components.ImageBufferBatch(np.ascontiguousarray(image, np.uint8).ravel()).described(
+                rr.Image.descriptor_buffer()
+            )
+        ]
 
 
 class Rows:
@@ -166,8 +180,13 @@ class Rows:
                 stop = max(start + 1, int(np.searchsorted(sizes, base + SEND_INSTANCES, side="right")))
                 for rows, indexes in time_columns(frames[start:stop], times[start:stop]):
                     chunk = [c[start:stop][rows] for c in columns]
-                    rec.send_columns(entity, indexes=indexes, columns=[
-                        rr.ComponentColumn(d, _Arrow(pa.concat_arrays(c)), lengths=[len(a) for a in c])
-                        for d, c in zip(descriptors, chunk)])
+                    rec.send_columns(
+                        entity,
+                        indexes=indexes,
+                        columns=[
+                            rr.ComponentColumn(d, _Arrow(pa.concat_arrays(c)), lengths=[len(a) for a in c])
+                            for d, c in zip(descriptors, chunk)
+                        ],
+                    )
                 start = stop
         self.pending = {}

@@ -24,26 +24,48 @@ def box_views(part):
     origin = f"/{p}" if p else "/"
     bounds = box_bounds(part.box)
     scale = "" if part.to_scale else " (drawn larger than to scale)"
-    views = [rrb.Spatial2DView(origin=origin, contents=[f"+ /{p}box/**", f"- /{p}box/fields/**", f"- /{p}box/flow"],
-                               name=f"{title}discs, coloured by {part.color}{scale}", visual_bounds=bounds,
-                               background=BOX_BACKGROUND)]
+    views = [
+        rrb.Spatial2DView(
+            origin=origin,
+            contents=[f"+ /{p}box/**", f"- /{p}box/fields/**", f"- /{p}box/flow"],
+            name=f"{title}discs, coloured by {part.color}{scale}",
+            visual_bounds=bounds,
+            background=BOX_BACKGROUND,
+        )
+    ]
     for name in part.fields:
-        views.append(rrb.Spatial2DView(origin=origin, contents=[f"+ /{p}box/walls", f"+ /{p}box/fields/{name}",
-                                                                f"+ /{p}box/fields/legend/**"],
-                                       name=f"{title}{FIELDS[name]} / box mean", visual_bounds=bounds,
-                                       background=BOX_BACKGROUND))
+        views.append(
+            rrb.Spatial2DView(
+                origin=origin,
+                contents=[f"+ /{p}box/walls", f"+ /{p}box/fields/{name}", f"+ /{p}box/fields/legend/**"],
+                name=f"{title}{FIELDS[name]} / box mean",
+                visual_bounds=bounds,
+                background=BOX_BACKGROUND,
+            )
+        )
     if part.flow:
-        views.append(rrb.Spatial2DView(origin=origin, contents=[f"+ /{p}box/walls", f"+ /{p}box/fields/density",
-                                                                f"+ /{p}box/flow", f"+ /{p}box/fields/legend/**"],
-                                       name=f"{title}flow (arrows: {FLOW_CELLS:g} cell at the thermal speed) over "
-                                       "the density", visual_bounds=bounds, background=BOX_BACKGROUND))
+        views.append(
+            rrb.Spatial2DView(
+                origin=origin,
+                contents=[
+                    f"+ /{p}box/walls",
+                    f"+ /{p}box/fields/density",
+                    f"+ /{p}box/flow",
+                    f"+ /{p}box/fields/legend/**",
+                ],
+                name=f"{title}flow (arrows: {FLOW_CELLS:g} cell at the thermal speed) over the density",
+                visual_bounds=bounds,
+                background=BOX_BACKGROUND,
+            )
+        )
     return views
 
 
 # The plots span the whole run so far, from its start to its last frame (rerun's own default follows the
 # time cursor with a window of its own width: a live run's start scrolls out of view).
-WHOLE_RUN = rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
-                                                  end=rrb.TimeRangeBoundary.infinite()))
+WHOLE_RUN = rrb.TimeAxis(
+    view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(), end=rrb.TimeRangeBoundary.infinite())
+)
 
 
 def plot_views(part, scene):
@@ -53,23 +75,40 @@ def plot_views(part, scene):
     p, title = part.prefix, part.title
     kinds = {change["what"] for change in scene.changes}
     top = None if kinds & {"heat", "kick", "add"} or part.resizable or scene.driven else 1.05 * part.initial_energy
-    views = [rrb.TimeSeriesView(origin=f"/{p}energy", name=f"{title}kinetic energy" + (" (markers: changes)"
-                                                                                        if kinds or part.live else ""),
-                                axis_y=None if top is None else rrb.ScalarAxis(range=[0.0, top]), axis_x=WHOLE_RUN)]
+    views = [
+        rrb.TimeSeriesView(
+            origin=f"/{p}energy",
+            name=f"{title}kinetic energy" + (" (markers: changes)" if kinds or part.live else ""),
+            axis_y=None if top is None else rrb.ScalarAxis(range=[0.0, top]),
+            axis_x=WHOLE_RUN,
+        )
+    ]
     # No legend (it hides the peak in a narrow view): the title says which bars are which.
-    speeds = [rrb.BarChartView(origin=f"/{p}speed/{name}", plot_legend=rrb.PlotLegend(visible=False),
-                               name=f"{title}{name}: speeds" + (" (bars), Maxwell-Boltzmann (dark)" if scene.maxwell
-                                                                 else " of the moving discs"))
-              for _, name, _ in part.histograms]
+    speeds = [
+        rrb.BarChartView(
+            origin=f"/{p}speed/{name}",
+            plot_legend=rrb.PlotLegend(visible=False),
+            name=f"{title}{name}: speeds"
+            + (" (bars), Maxwell-Boltzmann (dark)" if scene.maxwell else " of the moving discs"),
+        )
+        for _, name, _ in part.histograms
+    ]
     if speeds:
         views.append(rrb.Horizontal(*speeds))
-    views += [rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}", axis_x=WHOLE_RUN)
-              for root, name in scene.plots.items()]
-    views += [rrb.BarChartView(origin=f"/{p}profiles/{profile}", name=f"{title}{name}",
-                               plot_legend=rrb.PlotLegend(visible=False)) for profile, name in scene.profiles.items()]
+    views += [
+        rrb.TimeSeriesView(origin=f"/{p}{root}", name=f"{title}{name}", axis_x=WHOLE_RUN)
+        for root, name in scene.plots.items()
+    ]
+    views += [
+        rrb.BarChartView(
+            origin=f"/{p}profiles/{profile}", name=f"{title}{name}", plot_legend=rrb.PlotLegend(visible=False)
+        )
+        for profile, name in scene.profiles.items()
+    ]
     if kinds & set(SETTINGS) or part.settings:  # (a live run's: once one is changed, see Recorder.log_change)
-        views.append(rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set",
-                                        axis_x=WHOLE_RUN))
+        views.append(
+            rrb.TimeSeriesView(origin=f"/{p}parameters", name=f"{title}settings the changes set", axis_x=WHOLE_RUN)
+        )
     if kinds or part.live:
         views.append(rrb.TextLogView(origin=f"/{p}changes", name=f"{title}changes"))
     return views
@@ -81,8 +120,11 @@ def blueprint(scene, parts):
         part = parts[0]
         box, *fields = box_views(part)
         plots = rrb.Vertical(*plot_views(part, scene))
-        layout = (rrb.Horizontal(box, rrb.Vertical(*fields), plots, column_shares=[3, 1.3, 2]) if fields
-                  else rrb.Horizontal(box, plots, column_shares=[3, 2]))
+        layout = (
+            rrb.Horizontal(box, rrb.Vertical(*fields), plots, column_shares=[3, 1.3, 2])
+            if fields
+            else rrb.Horizontal(box, plots, column_shares=[3, 2])
+        )
     else:  # parts side by side, each a column
         columns = []
         for part in parts:
@@ -92,5 +134,6 @@ def blueprint(scene, parts):
             columns.append(rrb.Vertical(top, *plots, row_shares=[3] + [2] * len(plots)))
         layout = rrb.Horizontal(*columns)
     # The selection panel stays open: with nothing selected it shows the recording's properties.
-    return rrb.Blueprint(layout, rrb.TimePanel(state="collapsed", timeline=scene.timeline),
-                         rrb.BlueprintPanel(state="collapsed"))
+    return rrb.Blueprint(
+        layout, rrb.TimePanel(state="collapsed", timeline=scene.timeline), rrb.BlueprintPanel(state="collapsed")
+    )

@@ -57,8 +57,12 @@ FIELD_CELLS = (8, 64)
 FIELD_TOP = 2.0  # fields are drawn from 0 to twice the box's mean
 
 COLORINGS = ("species", "speed", "displacement")
-FIELDS = {"density": "density", "energy": "kinetic energy per disc",
-          "temperature": "temperature (kinetic energy per disc, the cell's flow taken out)", "collisions": "collisions"}
+FIELDS = {
+    "density": "density",
+    "energy": "kinetic energy per disc",
+    "temperature": "temperature (kinetic energy per disc, the cell's flow taken out)",
+    "collisions": "collisions",
+}
 FLOW_COLOUR = (255, 255, 255, 230)
 CHANGE_COLOUR = (255, 80, 80, 255)  # a change's marker on the energy plot
 FLOW_CELLS = 1.0  # a cell's flow arrow at the thermal speed, in cells: thermal noise shows short, vortices long
@@ -71,8 +75,12 @@ def box_sides(box, periodic):
     lx, ly = box
     if not any(periodic):
         return [[[0, 0], [lx, 0], [lx, ly], [0, ly], [0, 0]]], [WALL_COLOUR]
-    sides = [([[0, 0], [lx, 0]], periodic[1]), ([[0, ly], [lx, ly]], periodic[1]),
-             ([[0, 0], [0, ly]], periodic[0]), ([[lx, 0], [lx, ly]], periodic[0])]
+    sides = [
+        ([[0, 0], [lx, 0]], periodic[1]),
+        ([[0, ly], [lx, ly]], periodic[1]),
+        ([[0, 0], [0, ly]], periodic[0]),
+        ([[lx, 0], [lx, ly]], periodic[0]),
+    ]
     return [strip for strip, _ in sides], [SEAM_COLOUR if seam else WALL_COLOUR for _, seam in sides]
 
 
@@ -91,11 +99,38 @@ def packed(rgba):
 # (within 6 of 255 of the full table anywhere), for speeds and displacements;
 # ColorBrewer's RdBu, reversed, for fields: blue below the box's mean, white
 # at it, red above.
-VIRIDIS = ((68, 1, 84), (72, 24, 106), (71, 45, 123), (66, 64, 134), (59, 82, 139), (51, 99, 141), (44, 114, 142),
-           (38, 130, 142), (33, 145, 140), (31, 160, 136), (40, 174, 128), (63, 188, 115), (94, 201, 98),
-           (132, 212, 75), (173, 220, 48), (216, 226, 25), (253, 231, 37))
-RED_BLUE = ((5, 48, 97), (32, 101, 171), (67, 147, 195), (144, 196, 221), (209, 229, 240), (247, 246, 246),
-            (253, 219, 199), (243, 164, 129), (214, 96, 77), (177, 24, 43), (103, 0, 31))
+VIRIDIS = (
+    (68, 1, 84),
+    (72, 24, 106),
+    (71, 45, 123),
+    (66, 64, 134),
+    (59, 82, 139),
+    (51, 99, 141),
+    (44, 114, 142),
+    (38, 130, 142),
+    (33, 145, 140),
+    (31, 160, 136),
+    (40, 174, 128),
+    (63, 188, 115),
+    (94, 201, 98),
+    (132, 212, 75),
+    (173, 220, 48),
+    (216, 226, 25),
+    (253, 231, 37),
+)
+RED_BLUE = (
+    (5, 48, 97),
+    (32, 101, 171),
+    (67, 147, 195),
+    (144, 196, 221),
+    (209, 229, 240),
+    (247, 246, 246),
+    (253, 219, 199),
+    (243, 164, 129),
+    (214, 96, 77),
+    (177, 24, 43),
+    (103, 0, 31),
+)
 DISC_COLORMAP, FIELD_COLORMAP = VIRIDIS, RED_BLUE
 
 
@@ -210,8 +245,10 @@ class FieldGrid:
         average: the energy of an empty cell; collisions in a frame with none)."""
         discs = self.counts(positions)
         with np.errstate(invalid="ignore", divide="ignore"):
-            out = {"density": discs / discs.mean(),
-                   "energy": self.counts(positions, kinetic_energies) / discs / kinetic_energies.mean()}
+            out = {
+                "density": discs / discs.mean(),
+                "energy": self.counts(positions, kinetic_energies) / discs / kinetic_energies.mean(),
+            }
             if collision_points is not None:
                 hits = self.counts(collision_points)
                 out["collisions"] = hits / hits.mean() if len(collision_points) else np.full(self.shape, np.nan)

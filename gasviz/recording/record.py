@@ -98,8 +98,11 @@ def frame_scalars(scene, species, frame, run):
     each species in `species` (label -> name), the collisions per disc and the
     scene's own scalars (Scene.observe)."""
     energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(species) + 1)
-    scalars = {"energy/total": energy.sum(), "collisions_per_disc": 2.0 * frame.pair_collisions / len(frame.masses),
-               **scene.observe(frame, run)}
+    scalars = {
+        "energy/total": energy.sum(),
+        "collisions_per_disc": 2.0 * frame.pair_collisions / len(frame.masses),
+        **scene.observe(frame, run),
+    }
     for s, name in species.items():
         scalars[f"energy/{name}"] = energy[s]
     return scalars
@@ -112,9 +115,12 @@ def launch_viewer(port=VIEWER_PORT, timeout=20.0):
     from .webview import port_in_use
 
     if not port_in_use(port):
-        subprocess.Popen([sys.executable, "-m", "rerun", "--bind", "127.0.0.1", "--port", str(port),
-                          "--expect-data-soon"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         start_new_session=True)
+        subprocess.Popen(
+            [sys.executable, "-m", "rerun", "--bind", "127.0.0.1", "--port", str(port), "--expect-data-soon"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         deadline = time.monotonic() + timeout
         while not port_in_use(port):
             if time.monotonic() > deadline:
@@ -160,19 +166,23 @@ class Part:
         masses = simulation.masses
         present = {int(s): float(masses[self.labels == s][0]) for s in np.unique(self.labels)}
         self.species = {s: (name, present[s]) for s, name in scene.species.items() if s in present}
-        self.histograms = [(s, name, m) for s, (name, m) in self.species.items()
-                           if (self.labels == s).sum() >= MIN_HISTOGRAM]
+        self.histograms = [
+            (s, name, m) for s, (name, m) in self.species.items() if (self.labels == s).sum() >= MIN_HISTOGRAM
+        ]
         self.start = simulation.positions
         self.radius = float(simulation.radii.min())
         self.to_scale = self.radius >= picture.SMALLEST_TO_SCALE * max(self.box)
         velocities = simulation.velocities
-        kT = picture.temperatures(scene.temperature, sim.kinetic_energies(velocities, masses), self.labels,
-                                  list(self.species))
+        kT = picture.temperatures(
+            scene.temperature, sim.kinetic_energies(velocities, masses), self.labels, list(self.species)
+        )
         self.speed_range = max(picture.speed_top(m, kT[s]) for s, (_, m) in self.species.items())
         self.tracked = dict(scene.tracked)
         self.paths = {name: [] for name in self.tracked}
-        self.arrow_scale = {name: ARROW_LENGTH * self.box[0] / (np.hypot(*velocities[i]) or self.speed_range)
-                            for name, i in self.tracked.items()}
+        self.arrow_scale = {
+            name: ARROW_LENGTH * self.box[0] / (np.hypot(*velocities[i]) or self.speed_range)
+            for name, i in self.tracked.items()
+        }
         self.tops, self.laws = {}, {}  # last logged histogram range and law temperature per species
         self.images = None  # the fields' image builder
         self.unrecorded = None  # the last frame, if it got no snapshot
@@ -195,8 +205,9 @@ class Recorder:
     The file is written beside `path` and moved there by `end()`: a run that
     fails, or whose recording cannot be written, leaves `path` as it was."""
 
-    def __init__(self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS, viewer=None, name=None,
-                 clickable=False):
+    def __init__(
+        self, path=None, spawn=False, about=None, flush_seconds=FLUSH_SECONDS, viewer=None, name=None, clickable=False
+    ):
         self.path = None if path is None else Path(path)
         # A notebook's viewer (rerun.notebook.Viewer) to stream to, in place of
         # a file and a spawned viewer; `name` tells the recording apart from
@@ -206,8 +217,9 @@ class Recorder:
         # clicks on empty space: rerun's viewer gives a position only where something was picked.
         self.clickable = clickable
         if viewer is not None and (path is not None or spawn):
-            raise ValueError("a recording streamed to a notebook's viewer is neither saved nor spawned: give "
-                             "viewer alone")
+            raise ValueError(
+                "a recording streamed to a notebook's viewer is neither saved nor spawned: give viewer alone"
+            )
         if self.path is not None:
             check_target(self.path, "the recording")  # before the run, so that a bad path costs nothing
         self.partial = None
@@ -227,8 +239,10 @@ class Recorder:
         drawing = scene.drawing()
         self.every = drawing.pop("box_every")
         self.drawing = drawing
-        self.parts = {prefix: Part(prefix, part, run, changes=scene.changes, live=scene.live is not None, **drawing)
-                      for prefix, part, run in parts}
+        self.parts = {
+            prefix: Part(prefix, part, run, changes=scene.changes, live=scene.live is not None, **drawing)
+            for prefix, part, run in parts
+        }
         if self.path is not None:
             self.partial = Partial(self.path, "the recording")
         self.rec = None
@@ -239,8 +253,9 @@ class Recorder:
         self.flushed = -math.inf  # the first frame goes out at once: a live viewer shows the start without waiting
         self.urgent = False  # whether the next frame goes out at once (see log_change)
         discs = max(part.n for part in self.parts.values())
-        self.pipeline = Pipeline(self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs),
-                                                            PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1]))
+        self.pipeline = Pipeline(
+            self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs), PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1])
+        )
         self.pipeline.put(("open", None, None))
         self.started = True
 
@@ -281,9 +296,13 @@ class Recorder:
         simulation = run.simulation
         resized = None
         if "discs" in entry:
-            resized = {"radii": simulation.radii, "species": simulation.species, "masses": simulation.masses,
-                       "names": dict(run.species),
-                       "positions": simulation.positions[entry["discs"]] if entry["to"] > entry["from"] else None}
+            resized = {
+                "radii": simulation.radii,
+                "species": simulation.species,
+                "masses": simulation.masses,
+                "names": dict(run.species),
+                "positions": simulation.positions[entry["discs"]] if entry["to"] > entry["from"] else None,
+            }
         # The energy after it: the run's last noted (gasviz.scenes.base.Run.energies), not summed again.
         self.pipeline.put(("change", prefix, (frame, entry, run.energies[-1][1], resized)))
 
@@ -346,8 +365,10 @@ class Recorder:
         """What went wrong writing the recording, in one line."""
         folder, written = self.path.absolute().parent, self.partial.size()
         if free_bytes(self.path) < max(1 << 20, written // 100):
-            return (f"the disk holding {folder} is full: the recording had written {written / 1e6:.1f} MB; it "
-                    f"was removed, and {self.path} is as it was")
+            return (
+                f"the disk holding {folder} is full: the recording had written {written / 1e6:.1f} MB; it "
+                f"was removed, and {self.path} is as it was"
+            )
         return f"could not write the recording {self.path}: {error}"
 
     # ---- the recording's fixed content ----
@@ -356,14 +377,21 @@ class Recorder:
         scene, rec = self.scene, self.rec
         parameters = scene.parameters()
         rec.send_recording_name(" · ".join([scene.name, scene.started_from(), scene.quality]))
-        rec.send_property("scene", rr.AnyValues(name=scene.name, **{k: counted(scene.PARAMETERS, k, v)
-                                                                       for k, v in parameters.items()}))
-        run = {"command": " ".join(sys.argv), "quality": scene.quality, **self.about,
-               "disc_colors": self.drawing["color"],
-               "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
-               "collision_points": "drawn" if self.drawing["collisions"] else "not drawn", "box_every": self.every,
-               "gasviz": gasviz.__version__,
-               "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+        rec.send_property(
+            "scene",
+            rr.AnyValues(name=scene.name, **{k: counted(scene.PARAMETERS, k, v) for k, v in parameters.items()}),
+        )
+        run = {
+            "command": " ".join(sys.argv),
+            "quality": scene.quality,
+            **self.about,
+            "disc_colors": self.drawing["color"],
+            "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
+            "collision_points": "drawn" if self.drawing["collisions"] else "not drawn",
+            "box_every": self.every,
+            "gasviz": gasviz.__version__,
+            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        }
         rec.send_property("run", rr.AnyValues(**run))
 
     def statics(self, part):
@@ -377,40 +405,70 @@ class Recorder:
             rec.log(f"{p}box/discs", rr.Points2D.from_fields(**disc_looks(part)), static=True)
         if self.clickable:  # two pixels a side, under everything drawn in the box
             rec.log(f"{p}box/background", rr.Transform3D(scale=[lx / 2.0, ly / 2.0, 1.0]), static=True)
-            rec.log(f"{p}box/background", rr.Image(np.full((2, 2, 3), picture.BOX_BACKGROUND, np.uint8),
-                                                   draw_order=BACKGROUND_ORDER), static=True)
+            rec.log(
+                f"{p}box/background",
+                rr.Image(np.full((2, 2, 3), picture.BOX_BACKGROUND, np.uint8), draw_order=BACKGROUND_ORDER),
+                static=True,
+            )
         if part.floor is not None:
-            rec.log(f"{p}box/floor", rr.LineStrips2D.from_fields(colors=[picture.FLOOR_COLOUR],
-                                                               radii=rr.components.Radius.ui_points(2.0)), static=True)
+            rec.log(
+                f"{p}box/floor",
+                rr.LineStrips2D.from_fields(colors=[picture.FLOOR_COLOUR], radii=rr.components.Radius.ui_points(2.0)),
+                static=True,
+            )
         if part.collisions:
-            rec.log(f"{p}box/collisions", rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6),
-                                                                  colors=[picture.COLLISION_COLOUR]), static=True)
+            rec.log(
+                f"{p}box/collisions",
+                rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6), colors=[picture.COLLISION_COLOUR]),
+                static=True,
+            )
         for name in part.tracked:
             self.track_style(part, name)
         if part.color == "species":
             names = list(part.species.items())
             xs = [lx * (k + 0.5) / len(names) for k in range(len(names))]
-            rec.log(f"{p}box/legend/swatches", rr.Points2D([[x, -0.25 * LEGEND_DEPTH * ly] for x in xs],
-                                                           radii=rr.components.Radius.ui_points(5.0),
-                                                           class_ids=[s for s, _ in names], show_labels=False),
-                    static=True)
+            rec.log(
+                f"{p}box/legend/swatches",
+                rr.Points2D(
+                    [[x, -0.25 * LEGEND_DEPTH * ly] for x in xs],
+                    radii=rr.components.Radius.ui_points(5.0),
+                    class_ids=[s for s, _ in names],
+                    show_labels=False,
+                ),
+                static=True,
+            )
             self.labels(f"{p}box/legend/labels", part, xs, [name for _, (name, _) in names])
         elif part.color == "speed":
-            self.scale(f"{p}box/legend", part, picture.colormap(picture.DISC_COLORMAP),
-                       ["0", "speed / rms now", f"{picture.RANGE_RMS:g}"])
+            self.scale(
+                f"{p}box/legend",
+                part,
+                picture.colormap(picture.DISC_COLORMAP),
+                ["0", "speed / rms now", f"{picture.RANGE_RMS:g}"],
+            )
         else:
-            self.scale(f"{p}box/legend", part, picture.colormap(picture.DISC_COLORMAP),
-                       ["0", "displacement in radii", f"{picture.DISPLACEMENT_RADII:g}"])
+            self.scale(
+                f"{p}box/legend",
+                part,
+                picture.colormap(picture.DISC_COLORMAP),
+                ["0", "displacement in radii", f"{picture.DISPLACEMENT_RADII:g}"],
+            )
         if part.grid is not None:
             part.images = Images(part.grid.shape)
             for name in part.fields:
                 rec.log(f"{p}box/fields/{name}", rr.Transform3D(scale=[*part.grid.cell, 1.0]), static=True)
                 rec.log(f"{p}box/fields/{name}", part.images.format, static=True)
-            self.scale(f"{p}box/fields/legend", part, picture.colormap(picture.FIELD_COLORMAP),
-                       ["0", "mean", f"{picture.FIELD_TOP:g} x"])
+            self.scale(
+                f"{p}box/fields/legend",
+                part,
+                picture.colormap(picture.FIELD_COLORMAP),
+                ["0", "mean", f"{picture.FIELD_TOP:g} x"],
+            )
         if part.flow:
-            rec.log(f"{p}box/flow", rr.Arrows2D.from_fields(colors=[picture.FLOW_COLOUR],
-                                                          radii=rr.components.Radius.ui_points(0.8)), static=True)
+            rec.log(
+                f"{p}box/flow",
+                rr.Arrows2D.from_fields(colors=[picture.FLOW_COLOUR], radii=rr.components.Radius.ui_points(0.8)),
+                static=True,
+            )
         for s, name, _ in part.histograms:
             rec.log(f"{p}speed/{name}", self.bars.color(picture.species_colour(s)), static=True)
             if part.scene.maxwell:
@@ -419,9 +477,16 @@ class Recorder:
     def annotate(self, species):
         """Each species label's name and colour, for the whole recording."""
         self.annotated = set(species)
-        self.rec.log("/", rr.AnnotationContext([
-            rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
-            for label, name in species.items()]), static=True)
+        self.rec.log(
+            "/",
+            rr.AnnotationContext(
+                [
+                    rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
+                    for label, name in species.items()
+                ]
+            ),
+            static=True,
+        )
 
     def start_following(self, part, name, disc, arrow_scale):
         """Follow disc number `disc` as `name` from the next frame on: its path and velocity (its arrow at
@@ -432,9 +497,11 @@ class Recorder:
     def track_style(self, part, name):
         """How a tracked disc's path and velocity are drawn."""
         p = part.prefix
-        self.rec.log(f"{p}box/{name}/path", rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR],
-                                                                        radii=rr.components.Radius.ui_points(1.0)),
-                     static=True)
+        self.rec.log(
+            f"{p}box/{name}/path",
+            rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR], radii=rr.components.Radius.ui_points(1.0)),
+            static=True,
+        )
         self.rec.log(f"{p}box/{name}/velocity", rr.Arrows2D.from_fields(colors=[picture.ARROW_COLOUR]), static=True)
 
     def scale(self, entity, part, colormap, labels):
@@ -443,9 +510,14 @@ class Recorder:
         rec = self.rec
         # Two rows: rerun reads an image of one row as a column.
         strip = colormap.image(np.tile(np.linspace(0.0, 1.0, colormap.levels), (2, 1)), 1.0)
-        rec.log(f"{entity}/bar", rr.Transform3D(translation=[0.0, -0.3 * LEGEND_DEPTH * ly, 0.0],
-                                               scale=[lx / colormap.levels, 0.1 * LEGEND_DEPTH * ly, 1.0]),
-                static=True)
+        rec.log(
+            f"{entity}/bar",
+            rr.Transform3D(
+                translation=[0.0, -0.3 * LEGEND_DEPTH * ly, 0.0],
+                scale=[lx / colormap.levels, 0.1 * LEGEND_DEPTH * ly, 1.0],
+            ),
+            static=True,
+        )
         rec.log(f"{entity}/bar", rr.Image(strip), static=True)
         # The end labels a little inside: a label is centred on its point, and views sit side by side.
         self.labels(f"{entity}/labels", part, [0.03 * lx, 0.5 * lx, 0.97 * lx], labels)
@@ -453,8 +525,17 @@ class Recorder:
     def labels(self, entity, part, xs, texts):
         """Texts under the box's legend, at `xs` (points of no size carry them)."""
         ly = part.box[1]
-        self.rec.log(entity, rr.Points2D([[x, -0.55 * LEGEND_DEPTH * ly] for x in xs], radii=0.0, labels=texts,
-                                         show_labels=True, colors=[picture.WALL_COLOUR]), static=True)
+        self.rec.log(
+            entity,
+            rr.Points2D(
+                [[x, -0.55 * LEGEND_DEPTH * ly] for x in xs],
+                radii=0.0,
+                labels=texts,
+                show_labels=True,
+                colors=[picture.WALL_COLOUR],
+            ),
+            static=True,
+        )
 
     # ---- on the recorder's thread ----
     def handle(self, item):
@@ -525,8 +606,13 @@ class Recorder:
             for name, i in list(part.tracked.items()):
                 if not keep[i]:  # its path stays drawn to where it went; its arrow goes with it
                     del part.tracked[name]
-                    self.rows.add(f"{part.prefix}box/{name}/velocity", frame, rr.Arrows2D.from_fields(
-                        origins=np.zeros((0, 2)), vectors=np.zeros((0, 2))).as_component_batches())
+                    self.rows.add(
+                        f"{part.prefix}box/{name}/velocity",
+                        frame,
+                        rr.Arrows2D.from_fields(
+                            origins=np.zeros((0, 2)), vectors=np.zeros((0, 2))
+                        ).as_component_batches(),
+                    )
                 else:
                     part.tracked[name] = int(number[i])
         else:
@@ -540,8 +626,9 @@ class Recorder:
         named = resized["names"]
         if set(named) - self.annotated:
             self.annotate(named)
-        part.species = {s: (name, float(resized["masses"][part.labels == s][0])) for s, name in named.items()
-                        if s in present}
+        part.species = {
+            s: (name, float(resized["masses"][part.labels == s][0])) for s, name in named.items() if s in present
+        }
         part.restyle = True
 
     def frame_scalars(self, part, frame):
@@ -551,8 +638,9 @@ class Recorder:
         """The discs, the collisions since the previous frame (not since the
         previous snapshot), the tracked discs, the fields and the histograms."""
         p, rows = part.prefix, self.rows
-        kT = picture.temperatures(part.scene.temperature, frame.kinetic_energies, frame.species,
-                                  [s for s, _, _ in part.histograms])
+        kT = picture.temperatures(
+            part.scene.temperature, frame.kinetic_energies, frame.species, [s for s, _, _ in part.histograms]
+        )
         moved_bins = self.move_bins(part, kT)
         discs = {"positions": frame.positions}
         if part.restyle:  # the discs there are now (see Part.resizable)
@@ -576,20 +664,35 @@ class Recorder:
         if part.floor is not None:
             amplitude, omega = part.floor
             y = amplitude * math.sin(omega * frame.time)
-            rows.add(f"{p}box/floor", frame, rr.LineStrips2D.from_fields(strips=[[[0.0, y], [part.box[0], y]]])
-                     .as_component_batches())
+            rows.add(
+                f"{p}box/floor",
+                frame,
+                rr.LineStrips2D.from_fields(strips=[[[0.0, y], [part.box[0], y]]]).as_component_batches(),
+            )
         for name, i in part.tracked.items():
-            rows.add(f"{p}box/{name}/path", frame,
-                     rr.LineStrips2D.from_fields(strips=[np.array(part.paths[name])]).as_component_batches())
+            rows.add(
+                f"{p}box/{name}/path",
+                frame,
+                rr.LineStrips2D.from_fields(strips=[np.array(part.paths[name])]).as_component_batches(),
+            )
             v = frame.velocities[i]
-            rows.add(f"{p}box/{name}/velocity", frame, rr.Arrows2D.from_fields(
-                origins=[frame.positions[i]], vectors=[v * part.arrow_scale[name]],
-                labels=[f"{name}: speed {np.hypot(*v):.3g}"]).as_component_batches())
+            rows.add(
+                f"{p}box/{name}/velocity",
+                frame,
+                rr.Arrows2D.from_fields(
+                    origins=[frame.positions[i]],
+                    vectors=[v * part.arrow_scale[name]],
+                    labels=[f"{name}: speed {np.hypot(*v):.3g}"],
+                ).as_component_batches(),
+            )
         if part.grid is not None:
             grid = part.grid
             fields = grid.fields(frame.positions, frame.kinetic_energies, points)
-            flow = (grid.flow(frame.positions, frame.velocities, frame.masses)
-                    if part.flow or "temperature" in part.fields else None)
+            flow = (
+                grid.flow(frame.positions, frame.velocities, frame.masses)
+                if part.flow or "temperature" in part.fields
+                else None
+            )
             if "temperature" in part.fields:
                 fields["temperature"] = grid.temperature(frame.positions, frame.kinetic_energies, flow)
             for name in part.fields:
@@ -598,8 +701,11 @@ class Recorder:
             if part.flow:
                 thermal = picture.rms_speed(frame.masses.mean(), frame.kinetic_energies.mean())
                 origins, vectors = grid.arrows(flow, thermal)
-                rows.add(f"{p}box/flow", frame, rr.Arrows2D.from_fields(origins=origins, vectors=vectors)
-                         .as_component_batches())
+                rows.add(
+                    f"{p}box/flow",
+                    frame,
+                    rr.Arrows2D.from_fields(origins=origins, vectors=vectors).as_component_batches(),
+                )
         self.histograms(part, frame, kT, moved_bins)
         self.profiles(part, frame)
 
@@ -612,13 +718,17 @@ class Recorder:
             left, width = np.asarray(profile["left"]), float(profile["width"])
             if entity not in part.placed:
                 part.placed.add(entity)
-                self.rec.log(entity, [*bars.color(picture.species_colour(0)), *bars.bars_at(left, width)],
-                             static=True)
+                self.rec.log(entity, [*bars.color(picture.species_colour(0)), *bars.bars_at(left, width)], static=True)
                 for k, law in enumerate(profile["laws"]):  # each thinner than the one before, centred
                     fraction = STEM / (1 + k)
-                    self.rec.log(f"{entity}/{law}", [*bars.color(picture.LAW_COLOURS[k % len(picture.LAW_COLOURS)]),
-                                                     *bars.bars_at(left + 0.5 * (1.0 - fraction) * width,
-                                                                   fraction * width)], static=True)
+                    self.rec.log(
+                        f"{entity}/{law}",
+                        [
+                            *bars.color(picture.LAW_COLOURS[k % len(picture.LAW_COLOURS)]),
+                            *bars.bars_at(left + 0.5 * (1.0 - fraction) * width, fraction * width),
+                        ],
+                        static=True,
+                    )
             rows.add(entity, frame, [bars.expected(np.asarray(profile["values"], float))])
             for law, values in profile["laws"].items():
                 rows.add(f"{entity}/{law}", frame, [bars.expected(np.asarray(values, float))])
@@ -698,12 +808,22 @@ class Recorder:
         self.styled.add((part.prefix, key))
         last = key.rpartition("/")[2]
         if key == "energy/changes":
-            self.rec.log(part.prefix + key, rr.SeriesPoints(names=["changes"], markers=["diamond"],
-                                                            colors=[picture.CHANGE_COLOUR], marker_sizes=[6.0]),
-                         static=True)
+            self.rec.log(
+                part.prefix + key,
+                rr.SeriesPoints(
+                    names=["changes"], markers=["diamond"], colors=[picture.CHANGE_COLOUR], marker_sizes=[6.0]
+                ),
+                static=True,
+            )
             return
         labels = {name: s for s, (name, _) in part.species.items()}
-        colour = picture.species_colour(labels[last]) if last in labels else (
-            picture.TOTAL_COLOUR if last == "total" else None)
-        self.rec.log(part.prefix + key, rr.SeriesLines(names=[part.scene.series.get(key, last)],
-                                                       colors=None if colour is None else [colour]), static=True)
+        colour = (
+            picture.species_colour(labels[last])
+            if last in labels
+            else (picture.TOTAL_COLOUR if last == "total" else None)
+        )
+        self.rec.log(
+            part.prefix + key,
+            rr.SeriesLines(names=[part.scene.series.get(key, last)], colors=None if colour is None else [colour]),
+            static=True,
+        )

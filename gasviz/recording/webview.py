@@ -13,8 +13,16 @@ import urllib.parse
 WEB_PORT, GRPC_PORT = 9090, 9876  # rerun's defaults
 BROWSER = "/usr/bin/chromium"
 # Software WebGL: this is how the viewer draws in a browser without a GPU.
-BROWSER_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-gpu-sandbox",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
+BROWSER_FLAGS = [
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--no-sandbox",
+    "--disable-gpu-sandbox",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 
 
 def port_in_use(port):
@@ -47,9 +55,23 @@ class WebViewer:
 
     def start(self, timeout=30.0):
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port",
-             str(self.web_port), "--port", str(self.grpc_port), str(self.path)],
-            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+            [
+                sys.executable,
+                "-m",
+                "rerun",
+                "--serve-web",
+                "--bind",
+                "127.0.0.1",
+                "--web-viewer-port",
+                str(self.web_port),
+                "--port",
+                str(self.grpc_port),
+                str(self.path),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            start_new_session=True,
+        )
         deadline = time.monotonic() + timeout
         while not (port_in_use(self.web_port) and port_in_use(self.grpc_port)):
             if self.process.poll() is not None:

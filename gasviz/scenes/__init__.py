@@ -7,8 +7,29 @@ from .cooling import CoolingScene
 from .crater import CraterScene
 from .gas import DissipationScene, EquilibriumScene, MixtureScene
 
-SCENES = {scene.name: scene for scene in (EquilibriumScene, MixtureScene, DissipationScene, CraterScene,
-                                          CoolingScene, AtmosphereScene, BrazilNutScene)}
+SCENES = {
+    scene.name: scene
+    for scene in (
+        EquilibriumScene,
+        MixtureScene,
+        DissipationScene,
+        CraterScene,
+        CoolingScene,
+        AtmosphereScene,
+        BrazilNutScene,
+    )
+}
 
-__all__ = ["SCENES", "AtmosphereScene", "BrazilNutScene", "CoolingScene", "CraterScene", "DissipationScene",
-           "EquilibriumScene", "MixtureScene", "RunInterrupted", "Scene", "run_scene"]
+__all__ = [
+    "SCENES",
+    "AtmosphereScene",
+    "BrazilNutScene",
+    "CoolingScene",
+    "CraterScene",
+    "DissipationScene",
+    "EquilibriumScene",
+    "MixtureScene",
+    "RunInterrupted",
+    "Scene",
+    "run_scene",
+]

@@ -59,42 +59,93 @@ class AtmosphereScene(Scene):
 
     name = "atmosphere"
     PARAMETERS = (
-        N.but(default=None, optional=True, low=1, help="number of discs (default: --layers x --width; give one of "
-              "the two)"), SEED,
-        Parameter("width", 400.0, "the box's width, periodic from side to side", unit="disc diameters", low=3.0,
-                  high=1e5),
-        Parameter("layers", None, f"rows of discs the gas would make resting on the floor (n = layers x width; "
-                  f"default {LAYERS:g}, where --n is not given)", unit="rows", optional=True, high=1e4, group=PHYSICS),
-        Parameter("scale_height", 10.0, "the scale height kT / m g at the floor's temperature: gravity is "
-                  "1 / scale_height", unit="disc diameters", low=0.01, high=1e5, group=PHYSICS),
-        Parameter("height", None, f"the box's height (default: {HEADROOM:g} scale heights above 2 x the resting "
-                  "layers, and at least twice the height the discs are placed in)", unit="disc diameters",
-                  optional=True, low=2.0, high=1e6),
+        N.but(
+            default=None,
+            optional=True,
+            low=1,
+            help="number of discs (default: --layers x --width; give one of the two)",
+        ),
+        SEED,
+        Parameter(
+            "width", 400.0, "the box's width, periodic from side to side", unit="disc diameters", low=3.0, high=1e5
+        ),
+        Parameter(
+            "layers",
+            None,
+            f"rows of discs the gas would make resting on the floor (n = layers x width; "
+            f"default {LAYERS:g}, where --n is not given)",
+            unit="rows",
+            optional=True,
+            high=1e4,
+            group=PHYSICS,
+        ),
+        Parameter(
+            "scale_height",
+            10.0,
+            "the scale height kT / m g at the floor's temperature: gravity is 1 / scale_height",
+            unit="disc diameters",
+            low=0.01,
+            high=1e5,
+            group=PHYSICS,
+        ),
+        Parameter(
+            "height",
+            None,
+            f"the box's height (default: {HEADROOM:g} scale heights above 2 x the resting "
+            "layers, and at least twice the height the discs are placed in)",
+            unit="disc diameters",
+            optional=True,
+            low=2.0,
+            high=1e6,
+        ),
         XI.but(help="restitution coefficient of pair collisions (the floor is thermal, the ceiling elastic)"),
-        TC.but(default=1e-4, help=TC.help.replace("(0: off)", "(0: off; an inelastic gas in gravity then collapses "
-               "onto the floor)")),
+        TC.but(
+            default=1e-4,
+            help=TC.help.replace("(0: off)", "(0: off; an inelastic gas in gravity then collapses onto the floor)"),
+        ),
         Parameter("until_time", 2000.0, "simulated time of the run", unit="diameters / thermal speed", low=0.0),
-        Parameter("settle", None, "the profiles are averaged from this time on (default: a quarter of the run)",
-                  unit="diameters / thermal speed", optional=True, low_included=True),
+        Parameter(
+            "settle",
+            None,
+            "the profiles are averaged from this time on (default: a quarter of the run)",
+            unit="diameters / thermal speed",
+            optional=True,
+            low_included=True,
+        ),
         FPS.but(default=0.5, help="frames per unit of simulated time (recorded, and where the profiles are sampled)"),
-        *picture(color="speed"))
-    PRESETS = {"draft": {"width": 200.0, "until_time": 500.0}, "standard": {},
-               "precise": {"width": 1000.0, "until_time": 8000.0, "box_every": 4}}
+        *picture(color="speed"),
+    )
+    PRESETS = {
+        "draft": {"width": 200.0, "until_time": 500.0},
+        "standard": {},
+        "precise": {"width": 1000.0, "until_time": 8000.0, "box_every": 4},
+    }
     # Measured by benchmarks/presets.py: the whole command with its recording, and the density's largest
     # deviation from hydrostatic balance (Henderson) over the heights compared, mean over 3 seeds.
-    MEASURED = {"draft": "2.7 s, 2 MB, density within 8.5 % of Henderson's hydrostatics",
-                "standard": "4.1 s, 12 MB, 2.6 %", "precise": "9.0 s, 29 MB, 1.6 %"}
+    MEASURED = {
+        "draft": "2.7 s, 2 MB, density within 8.5 % of Henderson's hydrostatics",
+        "standard": "4.1 s, 12 MB, 2.6 %",
+        "precise": "9.0 s, 29 MB, 1.6 %",
+    }
     species = {0: "discs"}
     maxwell = True  # at each height the velocities are Maxwell's at T_w, elastic
     periodic = (True, False)
     in_gravity = True
     driven = True
-    plots = {"height": "centre of mass height: measured, and theory's (elastic)",
-             "temperature": "temperature: the gas's, and the floor's"}
-    series = {"height/measured": "measured", "height/theory": "hydrostatic, Henderson",
-              "temperature/gas": "gas (mean kinetic energy per disc)", "temperature/floor": "floor"}
-    profiles = {"density": "density by height: averaged (bars), barometric (dark), Henderson (orange)",
-                "temperature": "temperature by height: averaged (bars), the floor's (dark)"}
+    plots = {
+        "height": "centre of mass height: measured, and theory's (elastic)",
+        "temperature": "temperature: the gas's, and the floor's",
+    }
+    series = {
+        "height/measured": "measured",
+        "height/theory": "hydrostatic, Henderson",
+        "temperature/gas": "gas (mean kinetic energy per disc)",
+        "temperature/floor": "floor",
+    }
+    profiles = {
+        "density": "density by height: averaged (bars), barometric (dark), Henderson (orange)",
+        "temperature": "temperature by height: averaged (bars), the floor's (dark)",
+    }
 
     def prepare(self):
         self.n = checks.discs_in_rows(self.n, self.layers, LAYERS, self.width)
@@ -103,15 +154,21 @@ class AtmosphereScene(Scene):
         if self.height is None:
             self.height = max(HEADROOM * self.scale_height + 2.0 * self.layers, 2.0 * self.placed_height)
         if self.placed_height > self.height:
-            raise ParameterError(f"{{height}} {self.height:g} is lower than the {self.placed_height:.3g} the discs "
-                                 f"are placed in", "height", "layers")
+            raise ParameterError(
+                f"{{height}} {self.height:g} is lower than the {self.placed_height:.3g} the discs are placed in",
+                "height",
+                "layers",
+            )
         if self.xi < 1.0:  # no law to draw beside the density: the gas is not in equilibrium
             self.profiles = {**type(self).profiles, "density": "density by height: averaged (bars)"}
         if self.settle is None:
             self.settle = 0.25 * self.until_time
         if not self.settle < self.until_time:
-            raise ParameterError(f"{{settle}} {self.settle:g} leaves nothing of the run ({{until_time}} "
-                                 f"{self.until_time:g}) to average", "settle", "until_time")
+            raise ParameterError(
+                f"{{settle}} {self.settle:g} leaves nothing of the run ({{until_time}} {self.until_time:g}) to average",
+                "settle",
+                "until_time",
+            )
         checks.frames(self.fps * self.until_time, ("fps", "until_time"))
         self.gravity = 1.0 / self.scale_height  # kT_w / (m H)
         self.bottom, self.top = RADIUS, self.height - RADIUS  # where a centre can be
@@ -130,9 +187,20 @@ class AtmosphereScene(Scene):
         rng = np.random.default_rng(self.seed)
         positions = sim.random_positions(self.n, RADIUS, region=(0.0, 0.0, self.width, self.placed_height), seed=rng)
         velocities = rng.normal(scale=math.sqrt(KT_FLOOR), size=(self.n, 2))
-        return sim.Simulation(positions, velocities, RADIUS, 1.0, box=(self.width, self.height),
-                              periodic=self.periodic, gravity=(0.0, -self.gravity), restitution=self.xi,
-                              wall_restitution=1.0, tc=self.tc, wall_temperature={"bottom": KT_FLOOR}, seed=self.seed)
+        return sim.Simulation(
+            positions,
+            velocities,
+            RADIUS,
+            1.0,
+            box=(self.width, self.height),
+            periodic=self.periodic,
+            gravity=(0.0, -self.gravity),
+            restitution=self.xi,
+            wall_restitution=1.0,
+            tc=self.tc,
+            wall_temperature={"bottom": KT_FLOOR},
+            seed=self.seed,
+        )
 
     @property
     def stop(self):
@@ -177,8 +245,11 @@ class AtmosphereScene(Scene):
         return self._theory_height
 
     def observe(self, frame, run):
-        out = {"height/measured": float(frame.positions[:, 1].mean()),
-               "temperature/gas": float(frame.kinetic_energies.mean()), "temperature/floor": KT_FLOOR}
+        out = {
+            "height/measured": float(frame.positions[:, 1].mean()),
+            "temperature/gas": float(frame.kinetic_energies.mean()),
+            "temperature/floor": KT_FLOOR,
+        }
         if self.xi == 1.0:
             out["height/theory"] = self.theory_height()
         return out
@@ -201,12 +272,20 @@ class AtmosphereScene(Scene):
         if not hasattr(self, "_laws"):  # they hold at every frame: computed once
             self._laws = {"floor": np.full(len(left), KT_FLOOR)}
             if self.xi == 1.0:
-                self._laws.update(barometric=self.binned(self.barometric_density, left),
-                                  henderson=self.binned(self.theory_density, left))
+                self._laws.update(
+                    barometric=self.binned(self.barometric_density, left),
+                    henderson=self.binned(self.theory_density, left),
+                )
         density_laws = {k: v for k, v in self._laws.items() if k != "floor"}
-        return {"density": {"left": left, "width": self.bin, "values": density, "laws": density_laws},
-                "temperature": {"left": left, "width": self.bin, "values": np.nan_to_num(temperature),
-                                "laws": {"floor": self._laws["floor"]}}}
+        return {
+            "density": {"left": left, "width": self.bin, "values": density, "laws": density_laws},
+            "temperature": {
+                "left": left,
+                "width": self.bin,
+                "values": np.nan_to_num(temperature),
+                "laws": {"floor": self._laws["floor"]},
+            },
+        }
 
     def summary(self, run):
         """The averaged profiles against theory: elastic, the density's largest deviation from
@@ -220,10 +299,17 @@ class AtmosphereScene(Scene):
             return {"atmosphere": out}
         peak = int(np.argmax(density))
         compared = (heights > self.bottom + WALL_LAYERS * DIAMETER) & (density > FEW * density.max())
-        out.update({"floor_packing": float(density[0] * math.pi / 4.0), "densest_height": float(heights[peak]),
-                    "floor_over_densest": float(density[0] / density[peak]), "height": run.heights / run.frames})
-        out["leidenfrost"] = bool(out["densest_height"] - self.bottom > LIFTED * DIAMETER
-                                  and out["floor_over_densest"] < FLOATING)
+        out.update(
+            {
+                "floor_packing": float(density[0] * math.pi / 4.0),
+                "densest_height": float(heights[peak]),
+                "floor_over_densest": float(density[0] / density[peak]),
+                "height": run.heights / run.frames,
+            }
+        )
+        out["leidenfrost"] = bool(
+            out["densest_height"] - self.bottom > LIFTED * DIAMETER and out["floor_over_densest"] < FLOATING
+        )
         warm = counts > 0
         out["temperature_at_floor"] = float(temperature[0])
         out["temperature_at_densest"] = float(temperature[peak])
@@ -234,7 +320,8 @@ class AtmosphereScene(Scene):
             out["theory_height"] = self.theory_height()
             out["density_deviation"] = {
                 "henderson": float(np.max(np.abs(density[compared] / hydrostatic[compared] - 1.0))),
-                "barometric": float(np.max(np.abs(density[compared] / barometric[compared] - 1.0)))}
+                "barometric": float(np.max(np.abs(density[compared] / barometric[compared] - 1.0))),
+            }
             out["compared_heights"] = [float(heights[compared].min()), float(heights[compared].max())]
             # The barometric law's decay length, fitted to ln n over those heights (weighted by the counts).
             slope = np.polyfit(heights[compared], np.log(density[compared]), 1, w=np.sqrt(counts[compared]))[0]

@@ -32,19 +32,50 @@ MEASURED_ON = "measured on 18 December 2026 on a 2-core Xeon (these machines var
 
 # Parameters every scene has; each scene gives its own defaults.
 N = Parameter("n", 2000, "number of discs", kind="count", low=2, high=MOST_DISCS)
-SEED = Parameter("seed", 0, "random seed: the same seed and parameters give the same run and recording",
-                 kind="count", high=math.inf, group=RUN)
+SEED = Parameter(
+    "seed",
+    0,
+    "random seed: the same seed and parameters give the same run and recording",
+    kind="count",
+    high=math.inf,
+    group=RUN,
+)
 FPS = Parameter("fps", None, "frames per unit of simulated time", unit="1 / time", group=RECORDING)
-BOX_EVERY = Parameter("box_every", 1, "record the discs, fields and speed histograms every K-th frame, the "
-                      "energies and other scalars every frame", unit="frames", kind="count", low=1, group=RECORDING)
-COLOR = Parameter("color", "species", "what the discs' colours show: their species, their speed (viridis from 0 to "
-                  "3 rms speeds of their species at that frame: it follows a gas that cools or heats) or how far each "
-                  "has moved (0 to 10 radii)", kind="choice", choices=COLORINGS, group=RECORDING)
-FIELDS = Parameter("fields", False, "record coarse-grained fields as images: density, kinetic energy per disc and "
-                   "collision rate, each over the box's mean", kind="flag", group=RECORDING)
-COLLISIONS = Parameter("collisions", True, "record the pair collisions of each frame as points (at most 50 000, "
-                       "evenly spread over them) and a collision-rate field",
-                       kind="flag", group=RECORDING)
+BOX_EVERY = Parameter(
+    "box_every",
+    1,
+    "record the discs, fields and speed histograms every K-th frame, the energies and other scalars every frame",
+    unit="frames",
+    kind="count",
+    low=1,
+    group=RECORDING,
+)
+COLOR = Parameter(
+    "color",
+    "species",
+    "what the discs' colours show: their species, their speed (viridis from 0 to "
+    "3 rms speeds of their species at that frame: it follows a gas that cools or heats) or how far each "
+    "has moved (0 to 10 radii)",
+    kind="choice",
+    choices=COLORINGS,
+    group=RECORDING,
+)
+FIELDS = Parameter(
+    "fields",
+    False,
+    "record coarse-grained fields as images: density, kinetic energy per disc and "
+    "collision rate, each over the box's mean",
+    kind="flag",
+    group=RECORDING,
+)
+COLLISIONS = Parameter(
+    "collisions",
+    True,
+    "record the pair collisions of each frame as points (at most 50 000, "
+    "evenly spread over them) and a collision-rate field",
+    kind="flag",
+    group=RECORDING,
+)
 PICTURE = (BOX_EVERY, COLOR, FIELDS, COLLISIONS)
 
 
@@ -124,12 +155,15 @@ class Scene:
         flag = spelling(cls.PARAMETERS)
 
         def told(quality):
-            values = ", ".join(f"{flag(name)} {value:g}" for name, value in cls.PRESETS[quality].items()) or \
-                "the defaults"
+            values = (
+                ", ".join(f"{flag(name)} {value:g}" for name, value in cls.PRESETS[quality].items()) or "the defaults"
+            )
             return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
 
-        return ("; ".join(told(quality) for quality in QUALITIES) + f". Parameters given win over it. Times: the "
-                f"whole command with its recording, {MEASURED_ON}")
+        return (
+            "; ".join(told(quality) for quality in QUALITIES) + f". Parameters given win over it. Times: the "
+            f"whole command with its recording, {MEASURED_ON}"
+        )
 
     def recording_name(self, quality, given):
         """The default recording's file name: the scene's name, the quality where
@@ -138,8 +172,11 @@ class Scene:
         differ are named apart (a name past NAME_LENGTH keeps a digest of the rest)."""
         flag = spelling(self.PARAMETERS)
         words = [self.name] + ([quality] if quality != "standard" else [])
-        words += [f"{flag(p.name)[2:]}{file_word(given[p.name])}" for p in self.PARAMETERS
-                  if p.name in given and p.name != "seed" and given[p.name] is not None]
+        words += [
+            f"{flag(p.name)[2:]}{file_word(given[p.name])}"
+            for p in self.PARAMETERS
+            if p.name in given and p.name != "seed" and given[p.name] is not None
+        ]
         return shortened("-".join(words), self.origin()) + ".rrd"
 
     def started_from(self):
@@ -215,8 +252,10 @@ class Scene:
 
         simulation = run.simulation
         if simulation.stop_reason == sim.StopReason.STALLED:
-            return {"simulated_time": simulation.time,
-                    "sign": "2^20 events without the clock moving: the run stopped there"}
+            return {
+                "simulated_time": simulation.time,
+                "sign": "2^20 events without the clock moving: the run stopped there",
+            }
         return None
 
 
@@ -273,8 +312,11 @@ COUNTERS = ("events", "pair_collisions", "wall_collisions", "tc_elastic")
 
 def counters(simulation):
     """Where a simulation's clock and counters stand: its time, kinetic energy and COUNTERS."""
-    return {"simulated_time": simulation.time, "kinetic_energy": simulation.kinetic_energy(),
-            **{name: getattr(simulation, name) for name in COUNTERS}}
+    return {
+        "simulated_time": simulation.time,
+        "kinetic_energy": simulation.kinetic_energy(),
+        **{name: getattr(simulation, name) for name in COUNTERS},
+    }
 
 
 def species_state(species, simulation):
@@ -294,19 +336,26 @@ def species_state(species, simulation):
         if count == 1:
             out[name] = {"discs": 1, "speed": float(speeds[mask][0]), "kinetic_energy": float(energy[mask][0])}
         elif count:
-            out[name] = {"discs": count, "mean_speed": float(speeds[mask].mean()),
-                         "mean_kinetic_energy": float(energy[mask].mean()),
-                         "temperature": float(energy[mask].mean())}
+            out[name] = {
+                "discs": count,
+                "mean_speed": float(speeds[mask].mean()),
+                "mean_kinetic_energy": float(energy[mask].mean()),
+                "temperature": float(energy[mask].mean()),
+            }
     return out
 
 
 def species_summary(run):
     """Each species' discs, and its speeds and energies at the run's start and end (see species_state)."""
     end = species_state(run.species, run.simulation)
-    return {name: {"discs": state["discs"],
-                   "start": {k: v for k, v in run.species_start.get(name, {}).items() if k != "discs"},
-                   "end": {k: v for k, v in state.items() if k != "discs"}}
-            for name, state in end.items()}
+    return {
+        name: {
+            "discs": state["discs"],
+            "start": {k: v for k, v in run.species_start.get(name, {}).items() if k != "discs"},
+            "end": {k: v for k, v in state.items() if k != "discs"},
+        }
+        for name, state in end.items()
+    }
 
 
 def event_budget(simulation):
@@ -325,8 +374,14 @@ def frames_of(scene, simulation, events, progress):
     stop = dict(scene.stop)
     budget = min(event_budget(simulation), stop.pop("max_events", math.inf))
     if scene.frame_collisions is None:
-        yield from simulation.frames(1.0 / scene.fps, events=events, frame_events=FRAME_EVENTS, progress=progress,
-                                     max_events=max(budget - simulation.events, 1), **stop)
+        yield from simulation.frames(
+            1.0 / scene.fps,
+            events=events,
+            frame_events=FRAME_EVENTS,
+            progress=progress,
+            max_events=max(budget - simulation.events, 1),
+            **stop,
+        )
         return
     target = stop["collisions_per_disc"]
     first, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
@@ -337,8 +392,14 @@ def frames_of(scene, simulation, events, progress):
         goal = target if target - goal <= 1e-12 * target else goal
         # One step: frames() yields the state it starts from (already yielded, but for the first), then the
         # step's end with the collisions since its start; its frame interval is beyond any run's length.
-        steps = simulation.frames(FAR, events=events, frame_events=FRAME_EVENTS, progress=progress,
-                                  max_events=max(budget - simulation.events, 1), collisions_per_disc=goal)
+        steps = simulation.frames(
+            FAR,
+            events=events,
+            frame_events=FRAME_EVENTS,
+            progress=progress,
+            max_events=max(budget - simulation.events, 1),
+            collisions_per_disc=goal,
+        )
         start = next(steps)
         if index == 0:
             yield start  # before the step runs: whoever looks at it sees the simulation at that frame
@@ -362,8 +423,10 @@ def progress_of(scene):
         most = stop["max_events"]
         return lambda s: s.events / most, f"{most:,} events"
     left = stop["energy_fraction"]
-    return (lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
-            f"{left:.0%} of the energy left")
+    return (
+        lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
+        f"{left:.0%} of the energy left",
+    )
 
 
 def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=(), live=None):
@@ -418,10 +481,12 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
 
 
 # The units of every quantity a summary gives: the simulation's own.
-UNITS = {"length": "the unit the box's sides are given in (the study's box is 1 x 1; 'box' gives the sides)",
-         "mass": "the unit the scene's masses are given in (the crater's: a bed disc's mass)",
-         "time": "a length over the unit of speed (a disc at speed 1 crosses the study's box in 1)",
-         "energy": "mass x (length / time)^2"}
+UNITS = {
+    "length": "the unit the box's sides are given in (the study's box is 1 x 1; 'box' gives the sides)",
+    "mass": "the unit the scene's masses are given in (the crater's: a bed disc's mass)",
+    "time": "a length over the unit of speed (a disc at speed 1 crosses the study's box in 1)",
+    "energy": "mass x (length / time)^2",
+}
 
 
 def part_name(scene, prefix):
@@ -443,8 +508,11 @@ def part_summary(scene, part, prefix, run, tally, wall, recorded, interrupted=Fa
         "parameters": part.parameters(),
         "discs": simulation.n,
         "box": list(simulation.box),
-        "start": {"simulated_time": run.start["simulated_time"], "pair_collisions": run.start["pair_collisions"],
-                  "events": run.start["events"]},
+        "start": {
+            "simulated_time": run.start["simulated_time"],
+            "pair_collisions": run.start["pair_collisions"],
+            "events": run.start["events"],
+        },
         "simulated_time": simulation.time,
         "duration": simulation.time - run.start["simulated_time"],
         "wall_time": wall,
@@ -481,7 +549,8 @@ def interrupt(error):
     """Whether `error` is an interrupt: a KeyboardInterrupt, or the SystemError
     Numba turns one into when it arrives while a kernel loads."""
     return isinstance(error, KeyboardInterrupt) or (
-        isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt))
+        isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt)
+    )
 
 
 def state_paths(scene, path):
@@ -540,8 +609,9 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
         for prefix, part, run in built:
             current = (prefix, part, run, time.perf_counter(), {"frames": 0, "engine": 0.0, "measures": 0.0})
             run_part(part, run, recorder, observer, prefix, progress, current[4], scene.changes, scene.live)
-            summaries[prefix] = part_summary(scene, part, prefix, run, current[4], time.perf_counter() - current[3],
-                                             recorder is not None)
+            summaries[prefix] = part_summary(
+                scene, part, prefix, run, current[4], time.perf_counter() - current[3], recorder is not None
+            )
             current = None
     except BaseException as error:
         stopped = interrupt(error)
@@ -554,8 +624,9 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
         where = {"run": None, "simulated_time": None, "frames": 0}
         if current is not None:
             prefix, part, run, began, tally = current
-            summaries[prefix] = part_summary(scene, part, prefix, run, tally, time.perf_counter() - began,
-                                             recorder is not None, interrupted=True)
+            summaries[prefix] = part_summary(
+                scene, part, prefix, run, tally, time.perf_counter() - began, recorder is not None, interrupted=True
+            )
             where = {"run": part_name(scene, prefix), "simulated_time": run.simulation.time, "frames": tally["frames"]}
         summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recorded, date)
         summary["interrupted"] = where
@@ -577,9 +648,18 @@ def assemble(scene, built, summaries, wall, setup, recorded, date):
     With a recorder, `recorded` holds the seconds its opening and closing took; "recording" adds what
     it added to the runs (see part_summary)."""
     runs = [summaries[prefix] for prefix, _, _ in built if prefix in summaries]
-    summary = {"gasviz": gasviz.__version__, "date": date, "scene": scene.name, "quality": scene.quality,
-               "units": UNITS, "parameters": scene.parameters(), "wall_time": wall, "setup_time": setup,
-               "frames": sum(r["frames"] for r in runs), "runs": runs}
+    summary = {
+        "gasviz": gasviz.__version__,
+        "date": date,
+        "scene": scene.name,
+        "quality": scene.quality,
+        "units": UNITS,
+        "parameters": scene.parameters(),
+        "wall_time": wall,
+        "setup_time": setup,
+        "frames": sum(r["frames"] for r in runs),
+        "runs": runs,
+    }
     if recorded is not None:
         summary["recording"] = {**recorded, "added_time": sum(r["recording_time"] for r in runs)}
     return summary

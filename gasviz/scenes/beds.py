@@ -31,9 +31,13 @@ def settled(positions, radius, settle_time, **physics):
     `settle_time`: read from the folder where this very pour was settled before, else settled and kept."""
     import sim
 
-    pour = {"positions": hashlib.sha256(np.ascontiguousarray(positions, dtype=float).tobytes()).hexdigest(),
-            "radius": radius, "settle_time": settle_time, "engine": sim.jit.EngineSources.digest,
-            **physics}
+    pour = {
+        "positions": hashlib.sha256(np.ascontiguousarray(positions, dtype=float).tobytes()).hexdigest(),
+        "radius": radius,
+        "settle_time": settle_time,
+        "engine": sim.jit.EngineSources.digest,
+        **physics,
+    }
     path = folder() / (hashlib.sha256(json.dumps(pour, sort_keys=True).encode()).hexdigest()[:24] + ".npz")
     if path.exists():
         try:
@@ -43,20 +47,31 @@ def settled(positions, radius, settle_time, **physics):
             pass  # unreadable: settled again, and replaced
     bed = sim.Simulation(positions, np.zeros_like(positions), radius, 1.0, **physics)
     told = sys.stderr.isatty()  # a terminal sees it go; a log gets one line
-    print(f"Settling the bed under gravity to t = {settle_time:.3g}, once (kept in {path.parent})",
-          end="" if told else "\n", file=sys.stderr, flush=True)
+    print(
+        f"Settling the bed under gravity to t = {settle_time:.3g}, once (kept in {path.parent})",
+        end="" if told else "\n",
+        file=sys.stderr,
+        flush=True,
+    )
     for step in range(1, STEPS + 1):
         bed.run(until_time=settle_time * step / STEPS)
         if told:
-            print(f"\rSettling the bed under gravity: t = {bed.time:.3g} of {settle_time:.3g}, "
-                  f"{bed.pair_collisions:,} pair collisions (once: kept in {path.parent})", end="", file=sys.stderr,
-                  flush=True)
+            print(
+                f"\rSettling the bed under gravity: t = {bed.time:.3g} of {settle_time:.3g}, "
+                f"{bed.pair_collisions:,} pair collisions (once: kept in {path.parent})",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
     if told:
         print(file=sys.stderr)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         bed.save(path)
     except OSError as error:
-        print(f"The settled bed could not be kept in {path.parent} ({error.strerror or error}): the next run settles "
-              "it again.", file=sys.stderr)
+        print(
+            f"The settled bed could not be kept in {path.parent} ({error.strerror or error}): the next run settles "
+            "it again.",
+            file=sys.stderr,
+        )
     return bed.positions, bed.velocities

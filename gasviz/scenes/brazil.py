@@ -38,25 +38,59 @@ class BrazilNutScene(Scene):
 
     name = "brazil-nut"
     PARAMETERS = (
-        N.but(default=None, optional=True, help="number of small discs (default: --layers rows across --width; "
-              "give one of the two)"), SEED,
+        N.but(
+            default=None,
+            optional=True,
+            help="number of small discs (default: --layers rows across --width; give one of the two)",
+        ),
+        SEED,
         Parameter("width", 20.0, "the box's width", unit="small diameters", low=2.0, high=1e4),
-        Parameter("layers", None, f"rows the small discs make at rest across the box (default {LAYERS:g}, where --n "
-                  f"is not given)", unit="rows", optional=True, high=1e4),
-        Parameter("size_ratio", 4.0, "the intruder's diameter over a small disc's", unit="small diameters",
-                  low=1.0, high=100.0, low_included=True),
-        Parameter("mass_ratio", None, "the intruder's mass over a small disc's (default: as dense, size_ratio^2)",
-                  unit="small disc masses", optional=True, low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1]),
-        Parameter("gamma", 3.0, "shaking strength A w^2 / g: the floor's greatest acceleration over gravity's",
-                  low=0.0, high=1e4),
+        Parameter(
+            "layers",
+            None,
+            f"rows the small discs make at rest across the box (default {LAYERS:g}, where --n is not given)",
+            unit="rows",
+            optional=True,
+            high=1e4,
+        ),
+        Parameter(
+            "size_ratio",
+            4.0,
+            "the intruder's diameter over a small disc's",
+            unit="small diameters",
+            low=1.0,
+            high=100.0,
+            low_included=True,
+        ),
+        Parameter(
+            "mass_ratio",
+            None,
+            "the intruder's mass over a small disc's (default: as dense, size_ratio^2)",
+            unit="small disc masses",
+            optional=True,
+            low=checks.MASS_RATIOS[0],
+            high=checks.MASS_RATIOS[1],
+        ),
+        Parameter(
+            "gamma",
+            3.0,
+            "shaking strength A w^2 / g: the floor's greatest acceleration over gravity's",
+            low=0.0,
+            high=1e4,
+        ),
         Parameter("amplitude", 1.0, "the floor's amplitude A", unit="small diameters", low=0.0, high=100.0),
-        XI.but(default=0.7, help="restitution coefficient of every collision, the floor's included (at 0.9 the bed "
-               "is a gas, and a heavy intruder stays at the bottom)"),
-        TC.but(default=1e-4, help=TC.help.replace("(0: off)", "(0: off; a bed in gravity then collapses onto "
-               "the floor)")),
+        XI.but(
+            default=0.7,
+            help="restitution coefficient of every collision, the floor's included (at 0.9 the bed "
+            "is a gas, and a heavy intruder stays at the bottom)",
+        ),
+        TC.but(
+            default=1e-4, help=TC.help.replace("(0: off)", "(0: off; a bed in gravity then collapses onto the floor)")
+        ),
         Parameter("until_time", 300.0, "simulated time of the run", unit="(small diameter / g)^1/2", low=0.0),
         FPS.but(default=2.0, help="frames per unit of simulated time (recorded, and where the heights are sampled)"),
-        *picture(color="species"))
+        *picture(color="species"),
+    )
     PRESETS = {"draft": {"until_time": 100.0}, "standard": {}, "precise": {"until_time": 1000.0}}
     species = {SMALL: "small", INTRUDER: "intruder"}
     maxwell = False  # a shaken bed is no gas in equilibrium
@@ -69,14 +103,17 @@ class BrazilNutScene(Scene):
     def prepare(self):
         self.intruder_radius = self.size_ratio * RADIUS
         if 2.0 * self.intruder_radius >= self.width:
-            raise ParameterError(f"the intruder ({{size_ratio}} {self.size_ratio:g}) is as wide as the box "
-                                 f"({{width}} {self.width:g})", "size_ratio", "width")
+            raise ParameterError(
+                f"the intruder ({{size_ratio}} {self.size_ratio:g}) is as wide as the box ({{width}} {self.width:g})",
+                "size_ratio",
+                "width",
+            )
         self.n = checks.discs_in_rows(self.n, self.layers, LAYERS, self.width, "small discs")
         self.layers = self.n / self.width
         if self.mass_ratio is None:
-            self.mass_ratio = self.size_ratio ** 2
+            self.mass_ratio = self.size_ratio**2
         self.omega = math.sqrt(self.gamma / self.amplitude)  # Gamma = A w^2 / g, g = 1
-        area = self.n * math.pi * RADIUS ** 2 + math.pi * self.intruder_radius ** 2
+        area = self.n * math.pi * RADIUS**2 + math.pi * self.intruder_radius**2
         self.placed_height = area / (PLACED_PACKING * self.width) + 2.0 * self.intruder_radius
         self.height = HEADROOM * self.placed_height + self.amplitude
         checks.frames(self.fps * self.until_time, ("fps", "until_time"))
@@ -97,17 +134,31 @@ class BrazilNutScene(Scene):
         rng = np.random.default_rng(self.seed)
         # On the floor at its highest reach, so that the floor never starts inside it.
         intruder = np.array([[0.5 * self.width, self.amplitude + self.intruder_radius]])
-        small = sim.random_positions(self.n, RADIUS, region=(0.0, self.amplitude, self.width,
-                                                             self.amplitude + self.placed_height),
-                                     seed=rng, avoid=(intruder, np.array([self.intruder_radius])))
+        small = sim.random_positions(
+            self.n,
+            RADIUS,
+            region=(0.0, self.amplitude, self.width, self.amplitude + self.placed_height),
+            seed=rng,
+            avoid=(intruder, np.array([self.intruder_radius])),
+        )
         positions = np.vstack([small, intruder])
         velocities = 0.1 * rng.normal(size=(self.n + 1, 2))
         velocities[-1] = 0.0
         radii = np.r_[np.full(self.n, RADIUS), self.intruder_radius]
         masses = np.r_[np.ones(self.n), self.mass_ratio]
-        return sim.Simulation(positions, velocities, radii, masses, box=(self.width, self.height),
-                              gravity=(0.0, -1.0), floor_vibration=(self.amplitude, self.omega), restitution=self.xi,
-                              tc=self.tc, species=np.r_[np.full(self.n, SMALL), INTRUDER], seed=self.seed)
+        return sim.Simulation(
+            positions,
+            velocities,
+            radii,
+            masses,
+            box=(self.width, self.height),
+            gravity=(0.0, -1.0),
+            floor_vibration=(self.amplitude, self.omega),
+            restitution=self.xi,
+            tc=self.tc,
+            species=np.r_[np.full(self.n, SMALL), INTRUDER],
+            seed=self.seed,
+        )
 
     @property
     def stop(self):
@@ -131,8 +182,11 @@ class BrazilNutScene(Scene):
 
     def observe(self, frame, run):
         intruder, surface = self.heights(frame)
-        return {"height/intruder": intruder, "height/surface": surface,
-                "height/floor": self.amplitude * math.sin(self.omega * frame.time)}
+        return {
+            "height/intruder": intruder,
+            "height/surface": surface,
+            "height/floor": self.amplitude * math.sin(self.omega * frame.time),
+        }
 
     def summary(self, run):
         """When the intruder's top reached the bed's surface (time and floor cycles; None: it did not),
@@ -140,9 +194,17 @@ class BrazilNutScene(Scene):
         _, intruder, surface = run.heights[-1]
         cycles = None if run.risen is None else run.risen * self.omega / (2.0 * math.pi)
         after = [h / s for t, h, s in run.heights if run.risen is not None and t >= run.risen]
-        return {"brazil_nut": {"risen": run.risen is not None, "rise_time": run.risen, "rise_cycles": cycles,
-                               "final_height": intruder / surface, "height_after_rise": float(np.mean(after))
-                               if after else None, "surface": surface, "omega": self.omega}}
+        return {
+            "brazil_nut": {
+                "risen": run.risen is not None,
+                "rise_time": run.risen,
+                "rise_cycles": cycles,
+                "final_height": intruder / surface,
+                "height_after_rise": float(np.mean(after)) if after else None,
+                "surface": surface,
+                "omega": self.omega,
+            }
+        }
 
 
 SCANNED = scannable(BrazilNutScene.PARAMETERS)  # what a Brazil-nut scan may vary

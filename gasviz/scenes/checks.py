@@ -57,24 +57,32 @@ def span(low, high, low_included, high_included=True):
 def listed(names):
     """{a}, {b} and {c}, and the verb that goes with them."""
     fields = [f"{{{name}}}" for name in names]
-    return (" and ".join([", ".join(fields[:-1]), fields[-1]]) if len(fields) > 1 else fields[0],
-            "give" if len(fields) > 1 else "gives")
+    return (
+        " and ".join([", ".join(fields[:-1]), fields[-1]]) if len(fields) > 1 else fields[0],
+        "give" if len(fields) > 1 else "gives",
+    )
 
 
 def energy(total, names):
     """The total kinetic energy the parameters give, below LARGEST_ENERGY."""
     if not total <= LARGEST_ENERGY:
         fields, verb = listed(names)
-        raise ParameterError(f"{fields} {verb} a kinetic energy of {total:.3g}, beyond what float64 holds in a run "
-                             f"(at most {LARGEST_ENERGY:g}): choose smaller speeds or masses", *names)
+        raise ParameterError(
+            f"{fields} {verb} a kinetic energy of {total:.3g}, beyond what float64 holds in a run "
+            f"(at most {LARGEST_ENERGY:g}): choose smaller speeds or masses",
+            *names,
+        )
 
 
 def frames(expected, names):
     """The frames a run is expected to make, at most MOST_FRAMES."""
     if not expected <= MOST_FRAMES:
         fields, verb = listed(names)
-        raise ParameterError(f"{fields} {verb} about {expected:.3g} frames, more than {MOST_FRAMES:,}: choose a lower "
-                             f"frame rate or a shorter run", *names)
+        raise ParameterError(
+            f"{fields} {verb} about {expected:.3g} frames, more than {MOST_FRAMES:,}: choose a lower "
+            f"frame rate or a shorter run",
+            *names,
+        )
 
 
 def placement(n, radius, area, names):
@@ -82,8 +90,11 @@ def placement(n, radius, area, names):
     packing = n * math.pi * radius**2 / area
     if packing > RANDOM_PACKING:
         fields, _ = listed(names)
-        raise ParameterError(f"{fields}: {n} discs of radius {radius:g} would fill {packing:.3g} of the box; random "
-                             f"placement jams near 0.547, so at most {RANDOM_PACKING}", *names)
+        raise ParameterError(
+            f"{fields}: {n} discs of radius {radius:g} would fill {packing:.3g} of the box; random "
+            f"placement jams near 0.547, so at most {RANDOM_PACKING}",
+            *names,
+        )
 
 
 def discs_in_rows(n, layers, default, width, what="discs"):
@@ -96,4 +107,3 @@ def discs_in_rows(n, layers, default, width, what="discs"):
     if not n <= MOST_DISCS:
         raise ParameterError(f"{{layers}} x {{width}} makes {n:,} discs, more than {MOST_DISCS:,}", "layers", "width")
     return n
-

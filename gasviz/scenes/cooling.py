@@ -66,39 +66,94 @@ class CoolingScene(Scene):
 
     name = "cooling"
     PARAMETERS = (
-        N.but(default=None, optional=True, help="number of discs (default: as many as fill a box --size critical "
-              "lengths wide at the packing; give one of the two)"), SEED,
-        Parameter("size", None, f"the box's side in critical lengths L_c: below 1 the gas stays homogeneous, above "
-                  f"it vortices and then clusters form (default {SIZE:g}, where --n is not given)", unit="L_c",
-                  optional=True, high=1e6),
+        N.but(
+            default=None,
+            optional=True,
+            help="number of discs (default: as many as fill a box --size critical "
+            "lengths wide at the packing; give one of the two)",
+        ),
+        SEED,
+        Parameter(
+            "size",
+            None,
+            f"the box's side in critical lengths L_c: below 1 the gas stays homogeneous, above "
+            f"it vortices and then clusters form (default {SIZE:g}, where --n is not given)",
+            unit="L_c",
+            optional=True,
+            high=1e6,
+        ),
         Parameter("packing", 0.1, "packing fraction", high=checks.RANDOM_PACKING),
-        XI.but(default=0.9, high=1.0, high_included=False, help="restitution coefficient of every collision (below "
-               "1: an elastic gas does not cool)"),
-        Parameter("fraction", 0.0, "number fraction of the second species (0: one species)", low_included=True,
-                  high=1.0, high_included=False),
-        Parameter("mass_ratio", 1.0, "mass of the second species' discs over the first's", unit="first's mass",
-                  low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1], tested=checks.TESTED_MASS_RATIOS),
-        Parameter("radius_ratio", 1.0, "radius of the second species' discs over the first's", unit="first's radius",
-                  low=0.01, high=100.0, low_included=True),
-        TC.but(default=None, optional=True, help=TC.help + f"; default {TC_FRACTION:g} of the mean free time at the "
-               "start, which keeps the clusters from collapsing"),
+        XI.but(
+            default=0.9,
+            high=1.0,
+            high_included=False,
+            help="restitution coefficient of every collision (below 1: an elastic gas does not cool)",
+        ),
+        Parameter(
+            "fraction",
+            0.0,
+            "number fraction of the second species (0: one species)",
+            low_included=True,
+            high=1.0,
+            high_included=False,
+        ),
+        Parameter(
+            "mass_ratio",
+            1.0,
+            "mass of the second species' discs over the first's",
+            unit="first's mass",
+            low=checks.MASS_RATIOS[0],
+            high=checks.MASS_RATIOS[1],
+            tested=checks.TESTED_MASS_RATIOS,
+        ),
+        Parameter(
+            "radius_ratio",
+            1.0,
+            "radius of the second species' discs over the first's",
+            unit="first's radius",
+            low=0.01,
+            high=100.0,
+            low_included=True,
+        ),
+        TC.but(
+            default=None,
+            optional=True,
+            help=TC.help + f"; default {TC_FRACTION:g} of the mean free time at the "
+            "start, which keeps the clusters from collapsing",
+        ),
         PER_DISC.but(default=300.0),
-        FRAME_COUNT, *picture(color="speed", fields=True))
-    PRESETS = {"draft": {"size": 2.0, "collisions_per_disc": 150.0}, "standard": {},
-               "precise": {"size": 8.0, "collisions_per_disc": 400.0}}
+        FRAME_COUNT,
+        *picture(color="speed", fields=True),
+    )
+    PRESETS = {
+        "draft": {"size": 2.0, "collisions_per_disc": 150.0},
+        "standard": {},
+        "precise": {"size": 8.0, "collisions_per_disc": 400.0},
+    }
     # A box wider than L_c is homogeneous only briefly, and its longest waves already slow the cooling:
     # the rate fitted before the vortices is a few per cent below Enskog's at every preset.
-    MEASURED = {"draft": "1.7 s, 3.8 MB, Haff's rate before the vortices 5.0 % below Enskog's",
-                "standard": "2.8 s, 18 MB, 5.5 %", "precise": "10 s, 85 MB, 3.8 %"}
-    plots = {"cooling": "log10 T / T0: measured, and Haff's law at Enskog's rate",
-             "shape": "fourth cumulant a2 of the velocities: measured, and Sonine's",
-             "modes": "log10: shear wave over its noise, its linear growth, density variance over its start",
-             "tail": "log10 of the discs beyond 2 and 2.5 thermal speeds over Maxwell's share (0: Maxwell's tail)",
-             "temperature": "temperature ratio of the species: measured, and Garzó and Dufty's"}
-    series = {"cooling/measured": "measured", "cooling/haff": "Haff's law", "shape/sonine": "Sonine",
-              "modes/shear": "longest shear wave / noise", "modes/linear": "its linear growth",
-              "modes/density": "density variance / its start", "temperature/measured": "measured",
-              "temperature/theory": "Garzó-Dufty"}
+    MEASURED = {
+        "draft": "1.7 s, 3.8 MB, Haff's rate before the vortices 5.0 % below Enskog's",
+        "standard": "2.8 s, 18 MB, 5.5 %",
+        "precise": "10 s, 85 MB, 3.8 %",
+    }
+    plots = {
+        "cooling": "log10 T / T0: measured, and Haff's law at Enskog's rate",
+        "shape": "fourth cumulant a2 of the velocities: measured, and Sonine's",
+        "modes": "log10: shear wave over its noise, its linear growth, density variance over its start",
+        "tail": "log10 of the discs beyond 2 and 2.5 thermal speeds over Maxwell's share (0: Maxwell's tail)",
+        "temperature": "temperature ratio of the species: measured, and Garzó and Dufty's",
+    }
+    series = {
+        "cooling/measured": "measured",
+        "cooling/haff": "Haff's law",
+        "shape/sonine": "Sonine",
+        "modes/shear": "longest shear wave / noise",
+        "modes/linear": "its linear growth",
+        "modes/density": "density variance / its start",
+        "temperature/measured": "measured",
+        "temperature/theory": "Garzó-Dufty",
+    }
     fields_drawn = ("density", "temperature", "collisions")
     flow = True
     timeline = "frame"
@@ -106,16 +161,23 @@ class CoolingScene(Scene):
 
     def prepare(self):
         if self.fraction == 0.0 and (self.mass_ratio != 1.0 or self.radius_ratio != 1.0):
-            raise ParameterError("{mass_ratio} and {radius_ratio} describe the second species: give it a share "
-                                 "of the discs with {fraction}", "mass_ratio", "radius_ratio", "fraction")
+            raise ParameterError(
+                "{mass_ratio} and {radius_ratio} describe the second species: give it a share "
+                "of the discs with {fraction}",
+                "mass_ratio",
+                "radius_ratio",
+                "fraction",
+            )
         if self.n is not None and self.size is not None:
             raise ParameterError("{n} and {size} both set the box: give one of them", "n", "size")
         names = species_names(self.mass_ratio, self.radius_ratio)
         self.species = {FIRST: names[0], SECOND: names[1]} if self.fraction > 0 else {FIRST: "discs"}
         if self.fraction == 0:  # one species: no temperature ratio to plot
             self.plots = {k: v for k, v in type(self).plots.items() if k != "temperature"}
-        self.series = {**type(self).series, **{f"tail/{name}/{tail_key(c)}": f"{name}, beyond {c:g}"
-                                               for name in self.species.values() for c in TAIL}}
+        self.series = {
+            **type(self).series,
+            **{f"tail/{name}/{tail_key(c)}": f"{name}, beyond {c:g}" for name in self.species.values() for c in TAIL},
+        }
         self.temperature = "species" if self.fraction > 0 else "run"
         self.masses_of = (1.0, self.mass_ratio)
         self.diameters = (1.0, self.radius_ratio)
@@ -127,19 +189,29 @@ class CoolingScene(Scene):
             self.size = SIZE if self.size is None else self.size
             self.n = max(2, round(self.density * (self.size * self.critical) ** 2))
             if not self.n <= checks.MOST_DISCS:
-                raise ParameterError(f"{{size}} {self.size:g} takes {self.n:.3g} discs, more than "
-                                     f"{checks.MOST_DISCS:,}", "size")
+                raise ParameterError(
+                    f"{{size}} {self.size:g} takes {self.n:.3g} discs, more than {checks.MOST_DISCS:,}", "size"
+                )
         self.side = math.sqrt(self.n / self.density)
         self.size = self.side / self.critical
         self.second = round(self.fraction * self.n)
         if self.fraction > 0 and not 0 < self.second < self.n:
-            raise ParameterError(f"{{fraction}} {self.fraction:g} of {self.n} discs leaves a species with none: "
-                                 f"give more discs or another fraction", "fraction", "n")
+            raise ParameterError(
+                f"{{fraction}} {self.fraction:g} of {self.n} discs leaves a species with none: "
+                f"give more discs or another fraction",
+                "fraction",
+                "n",
+            )
         widest = max(self.diameters[s] for s in self.species)
         if self.side < 3.0 * widest:  # the engine's cells: 3 along a periodic side, each a contact across
-            raise ParameterError(f"{{n}} {self.n} at {{packing}} {self.packing:g} makes a box {self.side:.3g} wide, "
-                                 f"under 3 of the widest discs ({3 * widest:g}) that a periodic box needs: give "
-                                 f"more discs", "n", "size", "packing")
+            raise ParameterError(
+                f"{{n}} {self.n} at {{packing}} {self.packing:g} makes a box {self.side:.3g} wide, "
+                f"under 3 of the widest discs ({3 * widest:g}) that a periodic box needs: give "
+                f"more discs",
+                "n",
+                "size",
+                "packing",
+            )
         if self.tc is None:
             self.tc = TC_FRACTION / self.collision_frequency()
         self.zeta0 = self.initial_cooling_rate()
@@ -153,8 +225,10 @@ class CoolingScene(Scene):
     def effective(self):
         """(diameter, mass): the one species whose theory stands for the mixture's in the estimates of
         L_c and of the clock (the mean diameter and mass); the first species' where it is alone."""
-        return (sum(x * d for x, d in zip(self.fractions, self.diameters)),
-                sum(x * m for x, m in zip(self.fractions, self.masses_of)))
+        return (
+            sum(x * d for x, d in zip(self.fractions, self.diameters)),
+            sum(x * m for x, m in zip(self.fractions, self.masses_of)),
+        )
 
     def critical_length(self):
         """L_c (theory.critical_length); for a mixture, that of one species of its mean diameter, an estimate."""
@@ -177,8 +251,9 @@ class CoolingScene(Scene):
             return theory.cooling_rate(self.xi, self.density, 1.0, 1.0, 1.0)
         ratio = self.temperature_ratio()
         first = 1.0 / (self.fractions[0] + self.fractions[1] * ratio)
-        return theory.partial_cooling_rates(self.xi, self.density, self.masses_of, self.diameters, self.fractions,
-                                            (first, ratio * first))[0]
+        return theory.partial_cooling_rates(
+            self.xi, self.density, self.masses_of, self.diameters, self.fractions, (first, ratio * first)
+        )[0]
 
     def haff(self, t):
         """The temperature at time t by Haff's law, from 1 at t = 0."""
@@ -206,14 +281,28 @@ class CoolingScene(Scene):
         for label in sorted(self.species, key=lambda s: -self.diameters[s]):  # the larger first: they fit better
             mine = labels == label
             r = 0.5 * self.diameters[label]
-            positions[mine] = sim.random_positions(int(mine.sum()), r, region=(0.0, 0.0, self.side, self.side),
-                                                   seed=rng, avoid=placed if len(placed[1]) else None)
+            positions[mine] = sim.random_positions(
+                int(mine.sum()),
+                r,
+                region=(0.0, 0.0, self.side, self.side),
+                seed=rng,
+                avoid=placed if len(placed[1]) else None,
+            )
             placed = (np.vstack([placed[0], positions[mine]]), np.r_[placed[1], np.full(int(mine.sum()), r)])
         velocities = rng.normal(size=(self.n, 2)) / np.sqrt(masses)[:, None]
         velocities -= (masses[:, None] * velocities).sum(axis=0) / masses.sum()  # no net momentum
         velocities *= math.sqrt(1.0 / analysis.granular_temperature(velocities, masses))  # T = 1 exactly
-        return sim.Simulation(positions, velocities, radii, masses, box=(self.side, self.side), periodic=True,
-                              restitution=self.xi, tc=self.tc, species=labels)
+        return sim.Simulation(
+            positions,
+            velocities,
+            radii,
+            masses,
+            box=(self.side, self.side),
+            periodic=True,
+            restitution=self.xi,
+            tc=self.tc,
+            species=labels,
+        )
 
     @property
     def stop(self):
@@ -228,13 +317,15 @@ class CoolingScene(Scene):
         sim.Frame or the sim.Simulation itself (both have positions, velocities, masses, species, time
         and pair_collisions), `grid` the FieldGrid whose cells the density is counted in."""
         labels, velocities, masses = state.species, state.velocities, state.masses
-        out = {"collisions_per_disc": 2.0 * state.pair_collisions / len(state.masses), "time": state.time,
-               "kT": analysis.granular_temperature(velocities, masses),
-               "shear": analysis.shear_amplitude(state.positions, velocities, masses, (self.side, self.side)),
-               "density": analysis.density_variance(grid.counts(state.positions)),
-               "a2": {name: analysis.fourth_cumulant(velocities[labels == s]) for s, name in self.species.items()},
-               "tail": {name: analysis.beyond_thermal(velocities[labels == s], TAIL)
-                        for s, name in self.species.items()}}
+        out = {
+            "collisions_per_disc": 2.0 * state.pair_collisions / len(state.masses),
+            "time": state.time,
+            "kT": analysis.granular_temperature(velocities, masses),
+            "shear": analysis.shear_amplitude(state.positions, velocities, masses, (self.side, self.side)),
+            "density": analysis.density_variance(grid.counts(state.positions)),
+            "a2": {name: analysis.fourth_cumulant(velocities[labels == s]) for s, name in self.species.items()},
+            "tail": {name: analysis.beyond_thermal(velocities[labels == s], TAIL) for s, name in self.species.items()},
+        }
         if self.fraction > 0:
             energies = 0.5 * masses * np.einsum("ij,ij->i", velocities, velocities)
             out["ratio"] = float(energies[labels == SECOND].mean() / energies[labels == FIRST].mean())
@@ -247,14 +338,22 @@ class CoolingScene(Scene):
         m = run.measures[frame.index]
         first = run.measures[min(run.measures)]
         cooled = math.log(1.0 / m["kT"])
-        out = {"cooling/measured": math.log10(m["kT"]), "cooling/haff": math.log10(self.haff(m["time"])),
-               "modes/shear": math.log10(m["shear"]),
-               "modes/linear": theory.shear_growth(self.xi, self.side, self.critical) * cooled / LN10,
-               "modes/density": math.log10(m["density"] / first["density"])}
+        out = {
+            "cooling/measured": math.log10(m["kT"]),
+            "cooling/haff": math.log10(self.haff(m["time"])),
+            "modes/shear": math.log10(m["shear"]),
+            "modes/linear": theory.shear_growth(self.xi, self.side, self.critical) * cooled / LN10,
+            "modes/density": math.log10(m["density"] / first["density"]),
+        }
         out.update({f"shape/{name}": value for name, value in m["a2"].items()})
         for name, shares in m["tail"].items():  # log10 of nothing is left out: a gap, not a fall to -inf
-            out.update({f"tail/{name}/{tail_key(c)}": math.log10(share / math.exp(-c * c))
-                        for c, share in zip(TAIL, shares) if share > 0})
+            out.update(
+                {
+                    f"tail/{name}/{tail_key(c)}": math.log10(share / math.exp(-c * c))
+                    for c, share in zip(TAIL, shares)
+                    if share > 0
+                }
+            )
         if self.fraction == 0:
             out["shape/sonine"] = theory.sonine_a2(self.xi)
         else:
@@ -297,18 +396,27 @@ class CoolingScene(Scene):
         rate over Enskog's, a2, the temperature ratio; the shear wave's growth, the density's variance."""
         measures = [run.measures[k] for k in sorted(run.measures)]
         calm = self.homogeneous(measures)
-        out = {"critical_length": self.critical, "box_over_critical": self.size,
-               "homogeneous_frames": len(calm), "kT": measures[-1]["kT"]}
+        out = {
+            "critical_length": self.critical,
+            "box_over_critical": self.size,
+            "homogeneous_frames": len(calm),
+            "kT": measures[-1]["kT"],
+        }
         if len(calm) >= 3:
             out["cooling_rate_over_theory"] = self.cooling_rate_over_theory(calm)
             out["a2"] = {name: float(np.mean([m["a2"][name] for m in calm])) for name in self.species.values()}
             if self.fraction > 0:
-                out["temperature_ratio"] = {"measured": float(np.mean([m["ratio"] for m in calm])),
-                                            "theory": self.temperature_ratio()}
+                out["temperature_ratio"] = {
+                    "measured": float(np.mean([m["ratio"] for m in calm])),
+                    "theory": self.temperature_ratio(),
+                }
         if self.fraction == 0:
             out["sonine_a2"] = theory.sonine_a2(self.xi)
-        out["shear"] = {"final": measures[-1]["shear"], "largest": max(m["shear"] for m in measures),
-                        "growth_theory": theory.shear_growth(self.xi, self.side, self.critical),
-                        "growth": self.shear_growth(measures)}
+        out["shear"] = {
+            "final": measures[-1]["shear"],
+            "largest": max(m["shear"] for m in measures),
+            "growth_theory": theory.shear_growth(self.xi, self.side, self.critical),
+            "growth": self.shear_growth(measures),
+        }
         out["density_variance_rise"] = self.density_rise(measures)
         return {"cooling": out}

@@ -70,46 +70,113 @@ class CraterScene(Scene):
 
     name = "crater"
     PARAMETERS = (
-        N.but(default=2000, low=1, help="number of bed discs (their radius follows from the packing and the bed's "
-              "area: to deepen the bed with the same discs, raise n in proportion)"), SEED,
-        Parameter("width", 1.0, "the box's width, and the bed's", unit="length", low=1e-6, high=1e6,
-                  low_included=True),
-        Parameter("bed_depth", 0.5, "the bed's depth; the box is 0.5 higher, the projectile starting 0.25 above "
-                  "the bed", unit="length", low=1e-6, high=1e6, low_included=True),
-        Parameter("packing", 0.5, "packing fraction of the bed (random placement jams near 0.547)",
-                  high=checks.RANDOM_PACKING),
-        Parameter("mass_ratio", 25.0, "projectile mass over a bed disc's", unit="bed disc masses",
-                  low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1], tested=checks.TESTED_MASS_RATIOS),
-        Parameter("radius_ratio", 5.0, "projectile radius over a bed disc's", unit="bed disc radii", low=0.01,
-                  low_included=True),
-        Parameter("speed", 5.0, "projectile speed, straight down", unit="length / time", low=checks.SPEEDS[0],
-                  high=checks.SPEEDS[1], low_included=True),
-        Parameter("gravity", 0.0, "gravity's strength, straight down (0: the study's bed, without weight). Above 0 "
-                  "the bed is first poured and settled under it, paid once per bed (kept in $GASVIZ_CACHE, else "
-                  "~/.cache/gasviz), and the projectile starts one of its radii above the settled bed; a bed at "
-                  "rest collides often: a run costs minutes", unit="length / time^2", low=0.0, low_included=True,
-                  high=1e6),
-        Parameter("bed_temperature", 1e-3, "with --gravity, the floor's temperature, which keeps the bed at rest from "
-                  "cooling for ever (and colliding ever faster)", unit="bed disc weight x diameter", low=0.0,
-                  high=1.0),
+        N.but(
+            default=2000,
+            low=1,
+            help="number of bed discs (their radius follows from the packing and the bed's "
+            "area: to deepen the bed with the same discs, raise n in proportion)",
+        ),
+        SEED,
+        Parameter("width", 1.0, "the box's width, and the bed's", unit="length", low=1e-6, high=1e6, low_included=True),
+        Parameter(
+            "bed_depth",
+            0.5,
+            "the bed's depth; the box is 0.5 higher, the projectile starting 0.25 above the bed",
+            unit="length",
+            low=1e-6,
+            high=1e6,
+            low_included=True,
+        ),
+        Parameter(
+            "packing", 0.5, "packing fraction of the bed (random placement jams near 0.547)", high=checks.RANDOM_PACKING
+        ),
+        Parameter(
+            "mass_ratio",
+            25.0,
+            "projectile mass over a bed disc's",
+            unit="bed disc masses",
+            low=checks.MASS_RATIOS[0],
+            high=checks.MASS_RATIOS[1],
+            tested=checks.TESTED_MASS_RATIOS,
+        ),
+        Parameter(
+            "radius_ratio",
+            5.0,
+            "projectile radius over a bed disc's",
+            unit="bed disc radii",
+            low=0.01,
+            low_included=True,
+        ),
+        Parameter(
+            "speed",
+            5.0,
+            "projectile speed, straight down",
+            unit="length / time",
+            low=checks.SPEEDS[0],
+            high=checks.SPEEDS[1],
+            low_included=True,
+        ),
+        Parameter(
+            "gravity",
+            0.0,
+            "gravity's strength, straight down (0: the study's bed, without weight). Above 0 "
+            "the bed is first poured and settled under it, paid once per bed (kept in $GASVIZ_CACHE, else "
+            "~/.cache/gasviz), and the projectile starts one of its radii above the settled bed; a bed at "
+            "rest collides often: a run costs minutes",
+            unit="length / time^2",
+            low=0.0,
+            low_included=True,
+            high=1e6,
+        ),
+        Parameter(
+            "bed_temperature",
+            1e-3,
+            "with --gravity, the floor's temperature, which keeps the bed at rest from "
+            "cooling for ever (and colliding ever faster)",
+            unit="bed disc weight x diameter",
+            low=0.0,
+            high=1.0,
+        ),
         XI.but(default=0.5),
         TC.but(default=1e-6, help=TC.help.replace("(0: off)", "(0: off, and the bed collapses)")),
-        Parameter("energy_fraction", ENERGY_FRACTION, "stop when this fraction of the initial kinetic energy is "
-                  "left (not in gravity)", high=1.0, high_included=False, aliases=("energy_left",)),
-        Parameter("until_time", None, "stop at this simulated time instead of at --energy-fraction (needed with "
-                  "--xi 1)", unit="time", optional=True, aliases=("until",)),
-        Parameter("threshold", 1.0, "a bed disc counts as displaced beyond this many radii", unit="bed disc radii",
-                  low_included=True),
-        FPS.but(default=200.0, help="frames per unit of simulated time (recorded, and where the projectile's depth "
-                "is sampled)"),
-        *picture(color="displacement"))  # the crater's shape at a glance, as in the study's figure
+        Parameter(
+            "energy_fraction",
+            ENERGY_FRACTION,
+            "stop when this fraction of the initial kinetic energy is left (not in gravity)",
+            high=1.0,
+            high_included=False,
+            aliases=("energy_left",),
+        ),
+        Parameter(
+            "until_time",
+            None,
+            "stop at this simulated time instead of at --energy-fraction (needed with --xi 1)",
+            unit="time",
+            optional=True,
+            aliases=("until",),
+        ),
+        Parameter(
+            "threshold",
+            1.0,
+            "a bed disc counts as displaced beyond this many radii",
+            unit="bed disc radii",
+            low_included=True,
+        ),
+        FPS.but(
+            default=200.0,
+            help="frames per unit of simulated time (recorded, and where the projectile's depth is sampled)",
+        ),
+        *picture(color="displacement"),
+    )  # the crater's shape at a glance, as in the study's figure
     # The crater's spread over seeds is 3-5 % at any bed size (bed randomness, docs/tradeoffs.md), and
     # another bed size is another crater (the projectile scales with the bed's discs): the presets
     # keep the bed and change what is measured.
     PRESETS = {"draft": {"fps": 50.0, "box_every": 4}, "standard": {}, "precise": {"tc": 1e-7, "fps": 800.0}}
-    MEASURED = {"draft": "1.6 s, 0.4 MB, energy curve between frames off by 1.4 %",
-                "standard": "1.6 s, 1.2 MB, 0.6 %, t_c shifts the crater 0.8 %",
-                "precise": "1.9 s, 3.1 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-7 % in all three"}
+    MEASURED = {
+        "draft": "1.6 s, 0.4 MB, energy curve between frames off by 1.4 %",
+        "standard": "1.6 s, 1.2 MB, 0.6 %, t_c shifts the crater 0.8 %",
+        "precise": "1.9 s, 3.1 MB, 0.2 %, t_c 0.4 %; the spread over seeds is 3-7 % in all three",
+    }
     species = {BED: "bed", PROJECTILE: "projectile"}
     plots = {"crater": "bed discs displaced"}
     series = {"crater/displaced": "displaced by more than the threshold"}
@@ -119,30 +186,49 @@ class CraterScene(Scene):
     def prepare(self):
         self.in_gravity = self.driven = self.gravity > 0  # its floor is held at the bed's temperature
         if self.in_gravity and self.energy_fraction != ENERGY_FRACTION:
-            raise ParameterError("{energy_fraction} does not hold with {gravity}: the bed's energy goes into height "
-                                 "and back; the run stops at {until_time}", "energy_fraction", "gravity",
-                                 "until_time")
+            raise ParameterError(
+                "{energy_fraction} does not hold with {gravity}: the bed's energy goes into height "
+                "and back; the run stops at {until_time}",
+                "energy_fraction",
+                "gravity",
+                "until_time",
+            )
         if self.xi == 1 and self.until_time is None and not self.in_gravity:
-            raise ParameterError("with {xi} = 1 the bed never loses energy, so the {energy_fraction} stop never "
-                                 "comes: give {until_time}", "xi", "energy_fraction", "until_time")
+            raise ParameterError(
+                "with {xi} = 1 the bed never loses energy, so the {energy_fraction} stop never "
+                "comes: give {until_time}",
+                "xi",
+                "energy_fraction",
+                "until_time",
+            )
         checks.energy(0.5 * self.mass_ratio * self.speed**2, ("speed", "mass_ratio"))
-        checks.frames(self.fps * self.expected_duration(),
-                      ("fps",) + (("until_time",) if self.until_time else ()))
+        checks.frames(self.fps * self.expected_duration(), ("fps",) + (("until_time",) if self.until_time else ()))
         self.radius = math.sqrt(self.packing * self.width * self.bed_depth / (self.n * math.pi))
         if 2.0 * self.radius > min(self.width, self.bed_depth):
-            raise ParameterError(f"{{n}} = {self.n} bed discs at {{packing}} {self.packing:g} are {self.radius:.3g} in "
-                                 f"radius: wider than the bed ({{width}} {self.width:g}, {{bed_depth}} "
-                                 f"{self.bed_depth:g}); give more discs", "n", "packing", "width", "bed_depth")
+            raise ParameterError(
+                f"{{n}} = {self.n} bed discs at {{packing}} {self.packing:g} are {self.radius:.3g} in "
+                f"radius: wider than the bed ({{width}} {self.width:g}, {{bed_depth}} "
+                f"{self.bed_depth:g}); give more discs",
+                "n",
+                "packing",
+                "width",
+                "bed_depth",
+            )
         room = min(0.5 * ABOVE_BED, 0.5 * self.width)
         if self.radius_ratio * self.radius >= room:
-            raise ParameterError(f"the projectile (radius {self.radius_ratio * self.radius:.3g}, {{radius_ratio}} "
-                                 f"{self.radius_ratio:g} bed radii) does not fit above the bed: at most "
-                                 f"{room / self.radius:.3g}", "radius_ratio")
+            raise ParameterError(
+                f"the projectile (radius {self.radius_ratio * self.radius:.3g}, {{radius_ratio}} "
+                f"{self.radius_ratio:g} bed radii) does not fit above the bed: at most "
+                f"{room / self.radius:.3g}",
+                "radius_ratio",
+            )
 
     def parameters(self):
-        return {**super().parameters(),
-                "energy_fraction": None if self.stopped_in_time else self.energy_fraction,  # unused with a stop time
-                "bed_radius": self.radius}
+        return {
+            **super().parameters(),
+            "energy_fraction": None if self.stopped_in_time else self.energy_fraction,  # unused with a stop time
+            "bed_radius": self.radius,
+        }
 
     @property
     def stopped_in_time(self):
@@ -158,8 +244,14 @@ class CraterScene(Scene):
         velocities = np.zeros((self.n + 1, 2))
         if self.in_gravity:
             settle_time = SETTLE_FALLS * math.sqrt(2.0 * self.bed_depth / self.gravity)
-            bed, velocities[: self.n] = beds.settled(bed, r, settle_time, restitution=self.xi,
-                                                     tc=SETTLE_TC * math.sqrt(2.0 * r / self.gravity), **self.physics)
+            bed, velocities[: self.n] = beds.settled(
+                bed,
+                r,
+                settle_time,
+                restitution=self.xi,
+                tc=SETTLE_TC * math.sqrt(2.0 * r / self.gravity),
+                **self.physics,
+            )
             start = bed[:, 1].max() + r + 2.0 * rp  # one projectile radius above the settled bed
         else:
             start = self.bed_depth + 0.5 * ABOVE_BED
@@ -168,16 +260,21 @@ class CraterScene(Scene):
         radii = np.r_[np.full(self.n, r), rp]
         masses = np.r_[np.ones(self.n), self.mass_ratio]
         species = np.r_[np.full(self.n, BED), PROJECTILE]
-        return sim.Simulation(positions, velocities, radii, masses, restitution=self.xi, tc=self.tc,
-                              species=species, **self.physics)
+        return sim.Simulation(
+            positions, velocities, radii, masses, restitution=self.xi, tc=self.tc, species=species, **self.physics
+        )
 
     @property
     def physics(self):
         """The box, and in gravity the gravity, the floor's temperature and the seed its draws are keyed on."""
         if not self.in_gravity:
             return {"box": self.box}
-        return {"box": self.box, "gravity": (0.0, -self.gravity), "seed": self.seed,
-                "wall_temperature": {"bottom": self.bed_temperature * self.gravity * 2.0 * self.radius}}
+        return {
+            "box": self.box,
+            "gravity": (0.0, -self.gravity),
+            "seed": self.seed,
+            "wall_temperature": {"bottom": self.bed_temperature * self.gravity * 2.0 * self.radius},
+        }
 
     def impact(self):
         """In gravity, the projectile's speed when it reaches the settled bed (one of its radii below where it
@@ -197,8 +294,11 @@ class CraterScene(Scene):
 
     @property
     def stop(self):
-        return {"until_time": self.expected_duration()} if self.stopped_in_time else \
-            {"energy_fraction": self.energy_fraction}
+        return (
+            {"until_time": self.expected_duration()}
+            if self.stopped_in_time
+            else {"energy_fraction": self.energy_fraction}
+        )
 
     def expected_duration(self):
         return impact_time(self.speed, self.until_time)
@@ -212,9 +312,18 @@ class CraterScene(Scene):
         at where the click is lower (kept inside the walls)."""
         radius = self.radius_ratio * self.radius
         top = self.box[1] - radius
-        return {"name": "projectile", "radius": radius, "mass": self.mass_ratio, "velocity": [0.0, -self.speed],
-                "positions": [[min(max(float(x), radius), self.width - radius),
-                               min(max(float(y), self.bed_depth + 0.5 * ABOVE_BED), top)]]}
+        return {
+            "name": "projectile",
+            "radius": radius,
+            "mass": self.mass_ratio,
+            "velocity": [0.0, -self.speed],
+            "positions": [
+                [
+                    min(max(float(x), radius), self.width - radius),
+                    min(max(float(y), self.bed_depth + 0.5 * ABOVE_BED), top),
+                ]
+            ],
+        }
 
     def displaced(self, run, positions):
         """Bed discs moved farther than the threshold from where they started."""
@@ -234,14 +343,16 @@ class CraterScene(Scene):
     def summary(self, run):
         positions = run.simulation.positions
         clearance = self.floor_clearance(run)
-        return {"crater": {
-            "size": self.displaced(run, positions),
-            "depth": crater_depth(run.bed, self.radius, run.lowest - self.radius_ratio * self.radius),
-            "area": excavated_area(run.bed, positions[: self.n], self.radius, self.width, self.surface(run)),
-            "floor_clearance": clearance,
-            "reached_floor": bool(clearance < FLOOR_RADII),
-            "impact": self.impact(),
-        }}
+        return {
+            "crater": {
+                "size": self.displaced(run, positions),
+                "depth": crater_depth(run.bed, self.radius, run.lowest - self.radius_ratio * self.radius),
+                "area": excavated_area(run.bed, positions[: self.n], self.radius, self.width, self.surface(run)),
+                "floor_clearance": clearance,
+                "reached_floor": bool(clearance < FLOOR_RADII),
+                "impact": self.impact(),
+            }
+        }
 
     def surface(self, run):
         """The bed's surface at the start: where it was placed, or, settled in gravity, its highest disc's top."""

@@ -50,17 +50,32 @@ WALLS = ("left", "right", "bottom", "top")  # as sim.physics names them (not imp
 
 KEYS = {
     "": {
-        "name": Key("text", None, "", said="the file's name without .toml",
-                    help="the scene's name: in the summary and the default recording's name"),
+        "name": Key(
+            "text",
+            None,
+            "",
+            said="the file's name without .toml",
+            help="the scene's name: in the summary and the default recording's name",
+        ),
         "seed": Key("seed", 0, "", "random seed of placement and velocities (--seed overrides it)"),
-        "initial_state": Key("text", None, "", "a state saved with --final-state (a path, relative to this file) to "
-                              "start from instead of groups, with its species' names"),
+        "initial_state": Key(
+            "text",
+            None,
+            "",
+            "a state saved with --final-state (a path, relative to this file) to "
+            "start from instead of groups, with its species' names",
+        ),
     },
     "box": {
         "size": Key("pair", [1.0, 1.0], "length", "the box's sides [Lx, Ly]"),
-        "periodic": Key("flags", [False, False], "", "true for a periodic box (no walls: discs wrap across each "
-                        "side and meet across it), or one flag per axis, [x, y]: [true, false] is periodic in x with "
-                        "walls at y = 0 and Ly; false: walls all round"),
+        "periodic": Key(
+            "flags",
+            [False, False],
+            "",
+            "true for a periodic box (no walls: discs wrap across each "
+            "side and meet across it), or one flag per axis, [x, y]: [true, false] is periodic in x with "
+            "walls at y = 0 and Ly; false: walls all round",
+        ),
     },
     "group": {
         "name": Key("text", None, "", "the group's name: its species in the recording, the report and the summary"),
@@ -68,34 +83,73 @@ KEYS = {
         "radius": Key("positive", None, "length", "disc radius"),
         "mass": Key("positive", 1.0, "mass", "disc mass"),
         "positions": Key("points", None, "length", "explicit centres [[x, y], ...], instead of region and placement"),
-        "region": Key("region", None, "length", said="the whole box",
-                      help="where the discs are placed: [x0, y0, x1, y1]"),
-        "placement": Key("choice:random|lattice", "random", "", "random: random sequential addition (up to a "
-                         "packing of 0.54 of the region); lattice: a triangular lattice with random gaps (up to "
-                         "0.85)"),
+        "region": Key(
+            "region", None, "length", said="the whole box", help="where the discs are placed: [x0, y0, x1, y1]"
+        ),
+        "placement": Key(
+            "choice:random|lattice",
+            "random",
+            "",
+            "random: random sequential addition (up to a "
+            "packing of 0.54 of the region); lattice: a triangular lattice with random gaps (up to "
+            "0.85)",
+        ),
         "velocity": Key("vector", [0.0, 0.0], "length / time", "every disc's velocity [vx, vy]"),
         "speed": Key("non-negative", None, "length / time", "instead of velocity: this speed, in random directions"),
-        "temperature": Key("non-negative", None, "energy", "instead of velocity: Maxwell-Boltzmann velocities at this "
-                        "kT (each component normal, variance kT / m)"),
+        "temperature": Key(
+            "non-negative",
+            None,
+            "energy",
+            "instead of velocity: Maxwell-Boltzmann velocities at this kT (each component normal, variance kT / m)",
+        ),
     },
     "physics": {
         "restitution": Key("fraction", 1.0, "", "restitution coefficient of pair collisions"),
-        "wall_restitution": Key("fraction", None, "", said="restitution",
-                                help="restitution coefficient of wall collisions"),
-        "tc": Key("non-negative", None, "time", "TC-model contact duration: a disc's collision within tc of its last "
-               "one is elastic (0: off)", said=f"0 where every collision is elastic, else {TC_FRACTION:g} of the mean "
-               "free time of a disc as fast as the fastest group's (in the box's mean density)"),
-        "gravity": Key("vector", [0.0, 0.0], "length / time^2", "uniform gravity [gx, gy]: [0, -1] pulls towards "
-                       "the floor (y = 0); none along a periodic axis"),
+        "wall_restitution": Key(
+            "fraction", None, "", said="restitution", help="restitution coefficient of wall collisions"
+        ),
+        "tc": Key(
+            "non-negative",
+            None,
+            "time",
+            "TC-model contact duration: a disc's collision within tc of its last one is elastic (0: off)",
+            said=f"0 where every collision is elastic, else {TC_FRACTION:g} of the mean "
+            "free time of a disc as fast as the fastest group's (in the box's mean density)",
+        ),
+        "gravity": Key(
+            "vector",
+            [0.0, 0.0],
+            "length / time^2",
+            "uniform gravity [gx, gy]: [0, -1] pulls towards the floor (y = 0); none along a periodic axis",
+        ),
     },
-    "walls": {name: Key("table:wall", None, "", said="a plain wall", help=f"what drives the {name} wall: "
-                        f"{{temperature}}" + (" or {vibration}" if name == "bottom" else ""))
-              for name in WALLS},
+    "walls": {
+        name: Key(
+            "table:wall",
+            None,
+            "",
+            said="a plain wall",
+            help=f"what drives the {name} wall: {{temperature}}" + (" or {vibration}" if name == "bottom" else ""),
+        )
+        for name in WALLS
+    },
     "wall": {
-        "temperature": Key("positive", None, "energy", said="not thermal", help="a thermal wall at this kT: a disc "
-                           "leaves it with a velocity drawn from the flux-weighted Maxwell law at kT"),
-        "vibration": Key("table:vibration", None, "", said="at rest", help="{amplitude, frequency}: the floor moves "
-                         "as y = amplitude sin(2 pi frequency t) (the floor alone, and under gravity towards it)"),
+        "temperature": Key(
+            "positive",
+            None,
+            "energy",
+            said="not thermal",
+            help="a thermal wall at this kT: a disc "
+            "leaves it with a velocity drawn from the flux-weighted Maxwell law at kT",
+        ),
+        "vibration": Key(
+            "table:vibration",
+            None,
+            "",
+            said="at rest",
+            help="{amplitude, frequency}: the floor moves "
+            "as y = amplitude sin(2 pi frequency t) (the floor alone, and under gravity towards it)",
+        ),
     },
     "vibration": {
         "amplitude": Key("positive", None, "length", "how far the floor moves up and down"),
@@ -103,40 +157,70 @@ KEYS = {
     },
     "stop": {
         "until_time": Key("positive", None, "time", "stop at this simulated time (counted from the first run's start)"),
-        "collisions_per_disc": Key("positive", None, "collisions", "stop at this many pair collisions per disc (2 x "
-                                "pairs / N, counted from the first run's start)"),
-        "energy_fraction": Key("fraction", None, "", "stop when this fraction of the first run's initial kinetic "
-                               "energy is left"),
+        "collisions_per_disc": Key(
+            "positive",
+            None,
+            "collisions",
+            "stop at this many pair collisions per disc (2 x pairs / N, counted from the first run's start)",
+        ),
+        "energy_fraction": Key(
+            "fraction", None, "", "stop when this fraction of the first run's initial kinetic energy is left"
+        ),
         "max_events": Key("count", None, "events", "stop after this many events of any kind"),
     },
     "record": {
-        "fps": Key("positive", None, "1 / time", said="`frames` frames spread over the run",
-                   help="frames per unit of simulated time"),
+        "fps": Key(
+            "positive",
+            None,
+            "1 / time",
+            said="`frames` frames spread over the run",
+            help="frames per unit of simulated time",
+        ),
         "frames": Key("count", 100, "", "frames over the run, where fps is not given"),
         "box_every": Key("count", 1, "frames", BOX_EVERY.help),
         "color": Key("choice:species|speed|displacement", "species", "", COLOR.help),
         "fields": Key("flag", False, "", FIELDS.help),
         "collisions": Key("flag", True, "", COLLISIONS.help),
-        "maxwell": Key("flag", True, "", "draw each species' speed histogram beside the Maxwell-Boltzmann law at its "
-                    "own temperature"),
+        "maxwell": Key(
+            "flag",
+            True,
+            "",
+            "draw each species' speed histogram beside the Maxwell-Boltzmann law at its own temperature",
+        ),
     },
     "change": {
-        "at": Key("non-negative", None, "time", "when: the change takes effect at the first frame at or after this "
-                  "simulated time (a live session's changes are at frames)"),
+        "at": Key(
+            "non-negative",
+            None,
+            "time",
+            "when: the change takes effect at the first frame at or after this "
+            "simulated time (a live session's changes are at frames)",
+        ),
         "restitution": Key("fraction", None, "", "the pair collisions' restitution from then on"),
         "wall_restitution": Key("fraction", None, "", "the walls' restitution from then on"),
         "tc": Key("non-negative", None, "time", "the TC model's contact duration from then on"),
-        "heat": Key("table:heat", None, "", "{factor, group}: every disc's kinetic energy (or the group's) times "
-                    "factor"),
+        "heat": Key(
+            "table:heat", None, "", "{factor, group}: every disc's kinetic energy (or the group's) times factor"
+        ),
         "kick": Key("table:kick", None, "", "{disc, factor}: one disc's velocity times factor"),
-        "add": Key("table:group", None, "", "new discs, described as a [[group]] is (a group's name, new or "
-                   "one the scene has, and its discs), placed clear of every disc there; numbered after them"),
-        "remove": Key("table:remove", None, "", "{discs} or {group}: discs taken out; the others are numbered "
-                      "again from 0, in their order"),
+        "add": Key(
+            "table:group",
+            None,
+            "",
+            "new discs, described as a [[group]] is (a group's name, new or "
+            "one the scene has, and its discs), placed clear of every disc there; numbered after them",
+        ),
+        "remove": Key(
+            "table:remove",
+            None,
+            "",
+            "{discs} or {group}: discs taken out; the others are numbered again from 0, in their order",
+        ),
     },
     "heat": {
-        "factor": Key("non-negative", None, "", "what the kinetic energies are multiplied by (their speeds by its "
-                      "square root)"),
+        "factor": Key(
+            "non-negative", None, "", "what the kinetic energies are multiplied by (their speeds by its square root)"
+        ),
         "group": Key("text", None, "", said="every disc", help="the group (species) heated"),
     },
     "kick": {
@@ -159,6 +243,8 @@ def key_rows(table):
         default = spec.said or ("none" if spec.default is None else f"`{shown(spec.default)}`")
         rows.append(f"| `{key}` | {spec.unit or '-'} | {default} | {spec.help} |")
     return rows
+
+
 VELOCITIES = ("velocity", "speed", "temperature")
 
 
@@ -178,6 +264,7 @@ def table_name(table, group=None):
 
 def checked(value, kind, path, where, key):
     """`value` if it is of `kind` (see KEYS), as Python numbers; else SceneFileError."""
+
     def wrong(what):
         raise SceneFileError(f"{path}: {where}: {key} = {shown(value)}: {what}")
 
@@ -229,8 +316,11 @@ def checked(value, kind, path, where, key):
             wrong("must be [x0, y0, x1, y1] with x0 < x1 and y0 < y1")
         return [float(v) for v in value]
     if kind == "indexes":
-        if not isinstance(value, list) or not value or not all(
-                isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in value):
+        if (
+            not isinstance(value, list)
+            or not value
+            or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in value)
+        ):
             wrong("must be a non-empty list of whole numbers of 0 or more")
         if len(set(value)) != len(value):
             wrong("lists a disc more than once")
@@ -249,8 +339,11 @@ def checked(value, kind, path, where, key):
             wrong(f"give {' and '.join(missing)}")
         return got
     # points
-    if not isinstance(value, list) or not value or not all(
-            isinstance(p, list) and len(p) == 2 and all(number(v) for v in p) for p in value):
+    if (
+        not isinstance(value, list)
+        or not value
+        or not all(isinstance(p, list) and len(p) == 2 and all(number(v) for v in p) for p in value)
+    ):
         wrong("must be a non-empty list of [x, y] pairs of finite numbers")
     return np.array(value, dtype=float)
 
@@ -264,8 +357,10 @@ def table(raw, name, path, group=None, where=None):
     for key in raw:
         if key not in known:
             raise SceneFileError(f"{path}: {where}: unknown key {key!r}; the keys are {', '.join(known)}")
-    return {key: checked(raw[key], spec.kind, path, where, key) if key in raw else spec.default
-            for key, spec in known.items()}
+    return {
+        key: checked(raw[key], spec.kind, path, where, key) if key in raw else spec.default
+        for key, spec in known.items()
+    }
 
 
 def driven_walls(scene, path):
@@ -283,18 +378,26 @@ def driven_walls(scene, path):
             raise SceneFileError(f"{path}: [walls] {name}: vibration: only the floor (bottom) vibrates")
     gravity = scene["physics"]["gravity"]
     floor = walls["bottom"]["vibration"] if walls["bottom"] else None
-    driven = {"gravity": tuple(gravity) if any(gravity) else None,
-              "wall_temperature": {name: wall["temperature"] for name, wall in walls.items()
-                                   if wall is not None and wall["temperature"] is not None} or None,
-              "floor_vibration": (floor["amplitude"], 2.0 * math.pi * floor["frequency"]) if floor else None}
+    driven = {
+        "gravity": tuple(gravity) if any(gravity) else None,
+        "wall_temperature": {
+            name: wall["temperature"]
+            for name, wall in walls.items()
+            if wall is not None and wall["temperature"] is not None
+        }
+        or None,
+        "floor_vibration": (floor["amplitude"], 2.0 * math.pi * floor["frequency"]) if floor else None,
+    }
     try:
         physics.settings(**driven, seed=0, periodic=tuple(scene["box"]["periodic"]))
     except ValueError as error:
         raise SceneFileError(f"{path}: [physics] gravity, [walls]: {error}") from None
     if driven["gravity"] is not None and scene["stop"]["energy_fraction"] is not None:
-        raise SceneFileError(f"{path}: [stop] energy_fraction stops at a fraction of the kinetic energy, which "
-                             f"[physics] gravity trades with height: give until_time, collisions_per_disc or "
-                             f"max_events")
+        raise SceneFileError(
+            f"{path}: [stop] energy_fraction stops at a fraction of the kinetic energy, which "
+            f"[physics] gravity trades with height: give until_time, collisions_per_disc or "
+            f"max_events"
+        )
     return driven
 
 
@@ -333,14 +436,20 @@ def read(path):
     if scene["initial_state"] is not None:
         state = (path.parent / scene["initial_state"]).resolve()
         if not state.is_file():
-            raise SceneFileError(f"{path}: initial_state = {shown(scene['initial_state'])}: "
-                                 + (f"{state} is a directory" if state.is_dir() else f"{state} does not exist"))
+            raise SceneFileError(
+                f"{path}: initial_state = {shown(scene['initial_state'])}: "
+                + (f"{state} is a directory" if state.is_dir() else f"{state} does not exist")
+            )
         if scene["groups"]:
-            raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} starts from a saved state: "
-                                 f"leave out the groups (or initial_state)")
+            raise SceneFileError(
+                f"{path}: initial_state = {scene['initial_state']!r} starts from a saved state: "
+                f"leave out the groups (or initial_state)"
+            )
         if any(raw.get(name) for name in ("box", "physics", "walls")):
-            raise SceneFileError(f"{path}: initial_state = {scene['initial_state']!r} brings its own box and "
-                                 f"physics: leave out [box], [physics] and [walls]")
+            raise SceneFileError(
+                f"{path}: initial_state = {scene['initial_state']!r} brings its own box and "
+                f"physics: leave out [box], [physics] and [walls]"
+            )
         scene["state_file"] = str(state)
     elif not scene["groups"]:
         raise SceneFileError(f"{path}: no discs: give at least one [[group]], or initial_state")
@@ -360,11 +469,19 @@ def changes_of(raw, path):
             raise SceneFileError(f"{path}: {where}: give its time, at")
         given = [key for key in CHANGES if change[key] is not None]
         if len(given) != 1:
-            raise SceneFileError(f"{path}: {where}: give one of {', '.join(CHANGES)}"
-                                 + (f", not {' and '.join(given)}" if given else ""))
+            raise SceneFileError(
+                f"{path}: {where}: give one of {', '.join(CHANGES)}" + (f", not {' and '.join(given)}" if given else "")
+            )
         # `given`: the change as written (a session file writes it back so).
-        out.append({"at": change["at"], "what": given[0], "value": change[given[0]], "given": entry[given[0]],
-                    "where": f"{path}: {where}"})
+        out.append(
+            {
+                "at": change["at"],
+                "what": given[0],
+                "value": change[given[0]],
+                "given": entry[given[0]],
+                "where": f"{path}: {where}",
+            }
+        )
     return sorted(out, key=lambda c: c["at"])
 
 
@@ -385,8 +502,9 @@ def session_of(path, raw):
 
     other = sorted(set(raw) - {"scene", "parameters", "change"})
     if other:
-        raise SceneFileError(f"{path}: a session file holds scene, [parameters] and [[change]] alone, not "
-                             f"{', '.join(other)}")
+        raise SceneFileError(
+            f"{path}: a session file holds scene, [parameters] and [[change]] alone, not {', '.join(other)}"
+        )
     name = raw["scene"]
     if name not in SCENES:
         raise SceneFileError(f"{path}: scene = {shown(name)}: the built-in scenes are {', '.join(SCENES)}")
@@ -452,8 +570,15 @@ def place(scene, seed, path):
         before = [np.concatenate([p[0] for p in parts]), np.concatenate([p[2] for p in parts])] if parts else None
         n = group["n"]
         positions = group_positions(group, before, box, periodic, rng, path, table_name("group", group["name"]))
-        parts.append((positions, velocities_of(group, rng), np.full(n, group["radius"]), np.full(n, group["mass"]),
-                      np.full(n, label, np.int64)))
+        parts.append(
+            (
+                positions,
+                velocities_of(group, rng),
+                np.full(n, group["radius"]),
+                np.full(n, group["mass"]),
+                np.full(n, label, np.int64),
+            )
+        )
     return tuple(np.concatenate(column) for column in zip(*parts))
 
 
@@ -475,41 +600,52 @@ def group_positions(group, before, box, periodic, rng, path, where):
                 outside |= positions[:, axis] == side  # [0, L): L is 0 again
         if outside.any():
             k = int(np.flatnonzero(outside)[0])
-            raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()}: a disc of radius "
-                                 f"{r:g} there reaches outside the box [0, {lx:g}] x [0, {ly:g}]")
+            raise SceneFileError(
+                f"{path}: {where}: positions[{k}] = {positions[k].tolist()}: a disc of radius "
+                f"{r:g} there reaches outside the box [0, {lx:g}] x [0, {ly:g}]"
+            )
         own, count = sim.overlapping_pairs(positions, np.full(n, r), (lx, ly), periodic=periodic)
         if count:
             a, b = own[0]
-            raise SceneFileError(f"{path}: {where}: positions[{a}] and positions[{b}] overlap (discs of radius "
-                                 f"{r:g} at {positions[a].tolist()} and {positions[b].tolist()})")
+            raise SceneFileError(
+                f"{path}: {where}: positions[{a}] and positions[{b}] overlap (discs of radius "
+                f"{r:g} at {positions[a].tolist()} and {positions[b].tolist()})"
+            )
         if before is not None:
             clear = sim.placement.clear_of(before, r)(positions)
             if not clear.all():
                 k = int(np.flatnonzero(~clear)[0])
-                raise SceneFileError(f"{path}: {where}: positions[{k}] = {positions[k].tolist()} lies on a disc "
-                                     f"already there")
+                raise SceneFileError(
+                    f"{path}: {where}: positions[{k}] = {positions[k].tolist()} lies on a disc already there"
+                )
         return positions
     region = group["region"] or [0.0, 0.0, lx, ly]
     if region[0] < 0 or region[1] < 0 or region[2] > lx or region[3] > ly:
-        raise SceneFileError(f"{path}: {where}: region = {region}: must lie in the box [0, {lx:g}] x "
-                             f"[0, {ly:g}]")
+        raise SceneFileError(f"{path}: {where}: region = {region}: must lie in the box [0, {lx:g}] x [0, {ly:g}]")
     random = group["placement"] == "random"
     packing = n * math.pi * r**2 / ((region[2] - region[0]) * (region[3] - region[1]))
     if random and packing > sim.placement.RSA_LIMIT:
-        raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} would fill {packing:.3g} of "
-                             f"their region, and placement = \"random\" jams near "
-                             f"{sim.placement.RSA_LIMIT}: give placement = \"lattice\" (up to "
-                             f"{sim.placement.LATTICE_LIMIT}), fewer or smaller discs, or a larger region")
+        raise SceneFileError(
+            f"{path}: {where}: n = {n} discs of radius = {r:g} would fill {packing:.3g} of "
+            f'their region, and placement = "random" jams near '
+            f'{sim.placement.RSA_LIMIT}: give placement = "lattice" (up to '
+            f"{sim.placement.LATTICE_LIMIT}), fewer or smaller discs, or a larger region"
+        )
     place_in = sim.random_positions if random else sim.lattice_positions
     try:
         return place_in(n, r, region=region, seed=rng, avoid=before)
     except ValueError:
         around = " beside the discs already there" if before is not None else ""
-        advice = ("give placement = \"lattice\", fewer or smaller discs, or a larger region" if random else
-                  "give fewer or smaller discs, or a larger region")
-        raise SceneFileError(f"{path}: {where}: n = {n} discs of radius = {r:g} (a packing of {packing:.3g} "
-                             f"of their region) do not fit with placement = \"{group['placement']}\""
-                             f"{around}: {advice}") from None
+        advice = (
+            'give placement = "lattice", fewer or smaller discs, or a larger region'
+            if random
+            else "give fewer or smaller discs, or a larger region"
+        )
+        raise SceneFileError(
+            f"{path}: {where}: n = {n} discs of radius = {r:g} (a packing of {packing:.3g} "
+            f'of their region) do not fit with placement = "{group["placement"]}"'
+            f"{around}: {advice}"
+        ) from None
 
 
 def velocities_of(group, rng):
@@ -526,18 +662,34 @@ def velocities_of(group, rng):
 def options():
     """The parameters `gasviz run` takes, each defaulting to the file's value."""
     from_file = "(default: the file's)"
-    stops = [Parameter(key, None, f"{help} {from_file}; one given replaces the file's [stop]", unit=unit,
-                       kind="count" if kind == "count" else "number", optional=True,
-                       low=1 if kind == "count" else 0.0, high=1.0 if kind == "fraction" else math.inf,
-                       low_included=kind == "fraction")
-             for key, (kind, _, unit, help, _) in KEYS["stop"].items()]
-    return (SEED.but(default=None, optional=True, help=f"{SEED.help} {from_file}"),
-            FPS.but(optional=True, help="frames per unit of simulated time (default: the file's; without one, "
-                    "--frames frames spread over the run)"),
-            FRAME_COUNT.but(default=None, optional=True, help=f"frames over the run, where --fps is not given "
-                            f"{from_file}"),
-            *stops, *(p.but(default=None, optional=True, help=f"{p.help} {from_file}")
-                      for p in (BOX_EVERY, COLOR, FIELDS, COLLISIONS)))
+    stops = [
+        Parameter(
+            key,
+            None,
+            f"{help} {from_file}; one given replaces the file's [stop]",
+            unit=unit,
+            kind="count" if kind == "count" else "number",
+            optional=True,
+            low=1 if kind == "count" else 0.0,
+            high=1.0 if kind == "fraction" else math.inf,
+            low_included=kind == "fraction",
+        )
+        for key, (kind, _, unit, help, _) in KEYS["stop"].items()
+    ]
+    return (
+        SEED.but(default=None, optional=True, help=f"{SEED.help} {from_file}"),
+        FPS.but(
+            optional=True,
+            help="frames per unit of simulated time (default: the file's; without one, "
+            "--frames frames spread over the run)",
+        ),
+        FRAME_COUNT.but(default=None, optional=True, help=f"frames over the run, where --fps is not given {from_file}"),
+        *stops,
+        *(
+            p.but(default=None, optional=True, help=f"{p.help} {from_file}")
+            for p in (BOX_EVERY, COLOR, FIELDS, COLLISIONS)
+        ),
+    )
 
 
 def group_parameters(description):
@@ -557,25 +709,51 @@ def group_parameters(description):
         name = name if name and not name[0].isdigit() and name not in used else f"group{k + 1}_{name}"
         used.add(name)
         about = f"group {g['name']!r}: "
-        keys = (["n"] if g["positions"] is None else []) + ["radius", "mass"] + \
-            ([g["velocities"]] if g["velocities"] in ("speed", "temperature") else [])
+        keys = (
+            (["n"] if g["positions"] is None else [])
+            + ["radius", "mass"]
+            + ([g["velocities"]] if g["velocities"] in ("speed", "temperature") else [])
+        )
         for key in keys:
             spec = KEYS["group"][key]
-            limits = {"n": dict(kind="count", low=1, high=checks.MOST_DISCS),
-                      "radius": dict(low=checks.SMALLEST_RADIUS, low_included=True, tested=checks.TESTED_RADII),
-                      "mass": dict(low=checks.MASSES[0], high=checks.MASSES[1], low_included=True)}.get(
-                key, dict(low_included=True))
+            limits = {
+                "n": dict(kind="count", low=1, high=checks.MOST_DISCS),
+                "radius": dict(low=checks.SMALLEST_RADIUS, low_included=True, tested=checks.TESTED_RADII),
+                "mass": dict(low=checks.MASSES[0], high=checks.MASSES[1], low_included=True),
+            }.get(key, dict(low_included=True))
             words = "number of discs" if key == "n" else spec.help.split(":")[-1].strip()
             out.append((Parameter(f"{name}_{key}", g[key], about + words, unit=spec.unit, **limits), (k, key)))
     physics = description["physics"]
-    out.append((Parameter("restitution", physics["restitution"], KEYS["physics"]["restitution"].help, high=1.0,
-                          low_included=True), ("physics", "restitution")))
-    out.append((Parameter("wall_restitution", physics["wall_restitution"], KEYS["physics"]["wall_restitution"].help
-                          + " (default: the pair collisions')", high=1.0, low_included=True, optional=True),
-                ("physics", "wall_restitution")))
+    out.append(
+        (
+            Parameter(
+                "restitution", physics["restitution"], KEYS["physics"]["restitution"].help, high=1.0, low_included=True
+            ),
+            ("physics", "restitution"),
+        )
+    )
+    out.append(
+        (
+            Parameter(
+                "wall_restitution",
+                physics["wall_restitution"],
+                KEYS["physics"]["wall_restitution"].help + " (default: the pair collisions')",
+                high=1.0,
+                low_included=True,
+                optional=True,
+            ),
+            ("physics", "wall_restitution"),
+        )
+    )
     tc = KEYS["physics"]["tc"]
-    out.append((Parameter("tc", physics["tc"], f"{tc.help}; default: {tc.said}", unit="time", low_included=True,
-                          optional=True), ("physics", "tc")))
+    out.append(
+        (
+            Parameter(
+                "tc", physics["tc"], f"{tc.help}; default: {tc.said}", unit="time", low_included=True, optional=True
+            ),
+            ("physics", "tc"),
+        )
+    )
     return out
 
 
@@ -587,15 +765,24 @@ def scene_class(path):
     values = {"seed": description["seed"], **description["stop"], **record}
     # The file's values are the defaults; what the file always has (seed, frames) is no longer optional, and
     # the stop rules stay so (one given replaces the file's whole).
-    declared = tuple(p.but(default=values[p.name], optional=values[p.name] is None or p.name in STOPS)
-                     for p in options())
+    declared = tuple(
+        p.but(default=values[p.name], optional=values[p.name] is None or p.name in STOPS) for p in options()
+    )
     settings = group_parameters(description)
     # The file's digest: two files of one name are two scenes (and two recording ids).
     digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
-    return type("FileScene", (FileScene,), {"PARAMETERS": declared + tuple(p for p, _ in settings),
-                                            "settings": {p.name: where for p, where in settings},
-                                            "description": description, "path": Path(path),
-                                            "name": description["name"], "digest": digest})
+    return type(
+        "FileScene",
+        (FileScene,),
+        {
+            "PARAMETERS": declared + tuple(p for p, _ in settings),
+            "settings": {p.name: where for p, where in settings},
+            "description": description,
+            "path": Path(path),
+            "name": description["name"],
+            "digest": digest,
+        },
+    )
 
 
 class FileScene(Scene):
@@ -618,15 +805,19 @@ class FileScene(Scene):
     def prepare(self):
         stops = {name: getattr(self, name) for name in STOPS if getattr(self, name) is not None}
         if not stops:
-            raise checks.ParameterError(f"{braced(self.path)}: [stop] is empty: give one of "
-                                        f"{', '.join('{' + s + '}' for s in STOPS)}", *STOPS)
+            raise checks.ParameterError(
+                f"{braced(self.path)}: [stop] is empty: give one of {', '.join('{' + s + '}' for s in STOPS)}", *STOPS
+            )
         self.stops = stops
         self.maxwell = self.description["record"]["maxwell"]
         self.effective = self.as_given()
         self.periodic = tuple(self.effective["box"]["periodic"])
         driven = self.description["driven"]
-        self.engine_kinds = {"periodic": self.periodic, "gravity": driven["gravity"] is not None,
-                             "driven": bool(driven["wall_temperature"] or driven["floor_vibration"])}
+        self.engine_kinds = {
+            "periodic": self.periodic,
+            "gravity": driven["gravity"] is not None,
+            "driven": bool(driven["wall_temperature"] or driven["floor_vibration"]),
+        }
         self.changes = self.description["changes"]
         if self.description["initial_state"] is None:
             groups = self.effective["groups"]
@@ -641,8 +832,10 @@ class FileScene(Scene):
             elif "until_time" in stops:
                 self.fps = self.frames / max(stops["until_time"] - self.start_time, 1e-300)
             else:
-                raise checks.ParameterError(f"{braced(self.path)}: the stop rule sets no time span for the frames: "
-                                            f"give {{fps}} ([record] fps)", "fps")
+                raise checks.ParameterError(
+                    f"{braced(self.path)}: the stop rule sets no time span for the frames: give {{fps}} ([record] fps)",
+                    "fps",
+                )
         if self.fps is None:
             self.fps = self.frames / self.expected_duration()
         checks.frames(self.fps * self.expected_duration(), ("fps",))
@@ -671,14 +864,18 @@ class FileScene(Scene):
         try:  # checked whole now, so that a bad state is refused before anything runs; not kept (build loads it)
             initial = sim.Simulation.load(self.description["state_file"])
         except ValueError as error:
-            raise SceneFileError(f"{self.path}: initial_state = {shown(self.description['initial_state'])}: "
-                                 f"{error}") from None
+            raise SceneFileError(
+                f"{self.path}: initial_state = {shown(self.description['initial_state'])}: {error}"
+            ) from None
         named = sim.saving.species_names(self.description["state_file"])
         self.species = {int(s): named.get(int(s), f"species_{s}") for s in np.unique(initial.species)}
         self.n = initial.n
         self.periodic = initial.periodic
-        self.engine_kinds = {"periodic": self.periodic, "gravity": initial.gravity is not None,
-                             "driven": bool(initial.wall_temperature) or initial.floor_vibration is not None}
+        self.engine_kinds = {
+            "periodic": self.periodic,
+            "gravity": initial.gravity is not None,
+            "driven": bool(initial.wall_temperature) or initial.floor_vibration is not None,
+        }
         self.tracked = {}
         self.start_time, self.start_collisions = initial.time, initial.collisions_per_disc
 
@@ -701,10 +898,20 @@ class FileScene(Scene):
             return sim.Simulation.load(self.description["state_file"])
         positions, velocities, radii, masses, labels = place(self.effective, self.seed, self.path)
         physics = self.effective["physics"]
-        return sim.Simulation(positions, velocities, radii, masses, box=self.effective["box"]["size"],
-                              periodic=tuple(self.effective["box"]["periodic"]), restitution=physics["restitution"],
-                              wall_restitution=physics["wall_restitution"], tc=physics["tc"], species=labels,
-                              **self.description["driven"], seed=self.seed)
+        return sim.Simulation(
+            positions,
+            velocities,
+            radii,
+            masses,
+            box=self.effective["box"]["size"],
+            periodic=tuple(self.effective["box"]["periodic"]),
+            restitution=physics["restitution"],
+            wall_restitution=physics["wall_restitution"],
+            tc=physics["tc"],
+            species=labels,
+            **self.description["driven"],
+            seed=self.seed,
+        )
 
     def kernels(self):
         return self.engine_kinds
@@ -740,4 +947,3 @@ def mean_speed(group):
     if group["velocities"] == "temperature":
         return math.sqrt(math.pi * group["temperature"] / (2 * group["mass"]))
     return math.hypot(*group["velocity"])
-

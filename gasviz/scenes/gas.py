@@ -17,25 +17,67 @@ from .base import FPS, N, SEED, Scene, picture, random_directions
 from .checks import ParameterError
 from .parameters import RECORDING, Parameter
 
-RADIUS = Parameter("radius", 0.0005, "disc radius", unit="box widths", low=checks.SMALLEST_RADIUS, high=0.5,
-                   low_included=True, tested=checks.TESTED_RADII)
-MASS = Parameter("mass", 10.0, "disc mass", unit="mass units", low=checks.MASSES[0], high=checks.MASSES[1],
-                 low_included=True)
+RADIUS = Parameter(
+    "radius",
+    0.0005,
+    "disc radius",
+    unit="box widths",
+    low=checks.SMALLEST_RADIUS,
+    high=0.5,
+    low_included=True,
+    tested=checks.TESTED_RADII,
+)
+MASS = Parameter(
+    "mass", 10.0, "disc mass", unit="mass units", low=checks.MASSES[0], high=checks.MASSES[1], low_included=True
+)
 LIGHT_MASS = MASS.but(help="mass m0 of the light discs")
-MASS_RATIO = Parameter("mass_ratio", 4.0, "mass of the heavy discs over m0", unit="m0",
-                       low=checks.MASS_RATIOS[0], high=checks.MASS_RATIOS[1], tested=checks.TESTED_MASS_RATIOS)
-V0 = Parameter("v0", 1.0, "initial speed of every disc, in a random direction", unit="box widths / time",
-               low=checks.SPEEDS[0], high=checks.SPEEDS[1], low_included=True)
-PER_DISC = Parameter("collisions_per_disc", 50.0, "stop at this many pair collisions per disc (2 x pairs / N)",
-                     unit="collisions", high=checks.MOST_COLLISIONS)
-XI = Parameter("xi", 1.0, "restitution coefficient of every collision, walls included", low=0.0, high=1.0,
-               low_included=True)
-TC = Parameter("tc", 0.0, "TC-model contact duration: a disc's collision within tc of its last one is elastic "
-               "(0: off)", unit="time", low_included=True)
-GAS_FPS = FPS.but(optional=True, help="frames per unit of simulated time (default: --frames frames spread over the "
-                  "run by collisions)")
-FRAME_COUNT = Parameter("frames", 100, "frames over the run, where --fps is not given", kind="count", low=1,
-                        high=checks.MOST_FRAMES, group=RECORDING)
+MASS_RATIO = Parameter(
+    "mass_ratio",
+    4.0,
+    "mass of the heavy discs over m0",
+    unit="m0",
+    low=checks.MASS_RATIOS[0],
+    high=checks.MASS_RATIOS[1],
+    tested=checks.TESTED_MASS_RATIOS,
+)
+V0 = Parameter(
+    "v0",
+    1.0,
+    "initial speed of every disc, in a random direction",
+    unit="box widths / time",
+    low=checks.SPEEDS[0],
+    high=checks.SPEEDS[1],
+    low_included=True,
+)
+PER_DISC = Parameter(
+    "collisions_per_disc",
+    50.0,
+    "stop at this many pair collisions per disc (2 x pairs / N)",
+    unit="collisions",
+    high=checks.MOST_COLLISIONS,
+)
+XI = Parameter(
+    "xi", 1.0, "restitution coefficient of every collision, walls included", low=0.0, high=1.0, low_included=True
+)
+TC = Parameter(
+    "tc",
+    0.0,
+    "TC-model contact duration: a disc's collision within tc of its last one is elastic (0: off)",
+    unit="time",
+    low_included=True,
+)
+GAS_FPS = FPS.but(
+    optional=True, help="frames per unit of simulated time (default: --frames frames spread over the run by collisions)"
+)
+FRAME_COUNT = Parameter(
+    "frames",
+    100,
+    "frames over the run, where --fps is not given",
+    kind="count",
+    low=1,
+    high=checks.MOST_FRAMES,
+    group=RECORDING,
+)
 # 50 000 discs are each under a pixel: their speeds and the fields show the relaxation.
 GAS_PICTURE = picture(color="speed", fields=True)
 
@@ -94,10 +136,16 @@ class EquilibriumScene(Scene):
     # Measured by benchmarks/presets.py: wall time of the whole command with its recording (1.2-1.5 s of it
     # starting Python and loading the kernels), and the KS distance of the final speeds from Maxwell.
     # precise: 4 x the discs halve the sampling noise; 200 000 discs a frame would make the file 10 x larger.
-    PRESETS = {"draft": {"n": 5000, "collisions_per_disc": 10.0}, "standard": {},
-               "precise": {"n": 200_000, "box_every": 5}}
-    MEASURED = {"draft": "1.9 s, 5 MB, KS distance from Maxwell 0.009", "standard": "5.2 s, 65 MB, KS 0.0034",
-                "precise": "15 s, 53 MB, KS 0.0015"}
+    PRESETS = {
+        "draft": {"n": 5000, "collisions_per_disc": 10.0},
+        "standard": {},
+        "precise": {"n": 200_000, "box_every": 5},
+    }
+    MEASURED = {
+        "draft": "1.9 s, 5 MB, KS distance from Maxwell 0.009",
+        "standard": "5.2 s, 65 MB, KS 0.0034",
+        "precise": "15 s, 53 MB, KS 0.0015",
+    }
     species = {0: "discs"}
     plots = {"quality": "distance from Maxwell-Boltzmann (KS), energy drift"}
     series = {"quality/energy_drift": "relative energy drift"}
@@ -138,8 +186,15 @@ class EquilibriumScene(Scene):
         rng = np.random.default_rng(self.seed)
         positions = sim.random_positions(self.n, self.radius, seed=rng)
         velocities = random_directions(self.n, self.v0, rng)
-        return sim.Simulation(positions, velocities, self.radius, self.masses(), species=self.labels(),
-                              restitution=self.restitution(), tc=self.contact_time())
+        return sim.Simulation(
+            positions,
+            velocities,
+            self.radius,
+            self.masses(),
+            species=self.labels(),
+            restitution=self.restitution(),
+            tc=self.contact_time(),
+        )
 
     @property
     def stop(self):
@@ -156,8 +211,11 @@ class EquilibriumScene(Scene):
             n = len(frame.masses)  # the discs there are now (a change may add or remove some)
             expected = collision_rate(n, self.radius, frame.speeds.mean()) * n / 2.0 * elapsed
             if pairs > COLLAPSE_RATE * expected and pairs > 0:
-                sign = (f"pair collisions at {pairs / expected:.0f} times kinetic theory's rate" if expected > 0
-                        else f"{pairs} pair collisions without the clock moving")
+                sign = (
+                    f"pair collisions at {pairs / expected:.0f} times kinetic theory's rate"
+                    if expected > 0
+                    else f"{pairs} pair collisions without the clock moving"
+                )
                 run.collapsed = {"simulated_time": frame.time, "sign": sign}
         run.last = (frame.time, frame.pair_collisions)
 
@@ -172,8 +230,11 @@ class EquilibriumScene(Scene):
         energy = frame.kinetic_energies.sum()
         kT = energy / len(masses)
         labels = frame.species
-        quality = {f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
-                   for s, name in self.species.items() if (labels == s).any()}
+        quality = {
+            f"quality/maxwell_ks/{name}": maxwell_ks(speeds[labels == s], masses[labels == s][0], kT)
+            for s, name in self.species.items()
+            if (labels == s).any()
+        }
         if self.restitution() == 1.0:  # elastic: the energy must stay put, from the last change it made on
             e0 = run.energy_since(frame)
             quality["quality/energy_drift"] = (energy - e0) / e0
@@ -188,26 +249,48 @@ class EquilibriumScene(Scene):
         if self.restitution() != 1.0:  # a cooling gas is not Maxwellian: nothing to compare with
             return {"kT": kT}
         speeds, labels, masses = sim.speeds(simulation.velocities), simulation.species, simulation.masses
-        return {"kT": kT, "maxwell": {name: maxwell_distance(speeds[labels == s], masses[labels == s][0], kT)
-                                      for s, name in self.species.items() if (labels == s).any()}}
+        return {
+            "kT": kT,
+            "maxwell": {
+                name: maxwell_distance(speeds[labels == s], masses[labels == s][0], kT)
+                for s, name in self.species.items()
+                if (labels == s).any()
+            },
+        }
 
 
 class MixtureScene(EquilibriumScene):
     """Problem 2: half the discs m0, half mass_ratio x m0: both reach the same kT."""
 
     name = "mixture"
-    PARAMETERS = (N.but(default=50_000), SEED, RADIUS, LIGHT_MASS, MASS_RATIO, V0.but(default=5.0), PER_DISC, GAS_FPS,
-                  FRAME_COUNT, *GAS_PICTURE)
+    PARAMETERS = (
+        N.but(default=50_000),
+        SEED,
+        RADIUS,
+        LIGHT_MASS,
+        MASS_RATIO,
+        V0.but(default=5.0),
+        PER_DISC,
+        GAS_FPS,
+        FRAME_COUNT,
+        *GAS_PICTURE,
+    )
     PRESETS = EquilibriumScene.PRESETS
-    MEASURED = {"draft": "1.9 s, 5 MB, |T heavy / T light - 1| 0.016", "standard": "4.8 s, 65 MB, 0.010",
-                "precise": "14 s, 54 MB, 0.008"}
+    MEASURED = {
+        "draft": "1.9 s, 5 MB, |T heavy / T light - 1| 0.016",
+        "standard": "4.8 s, 65 MB, 0.010",
+        "precise": "14 s, 54 MB, 0.008",
+    }
     species = {0: "light", 1: "heavy"}
 
     def prepare(self):
         if not checks.MASSES[0] <= self.mass * self.mass_ratio <= checks.MASSES[1]:
-            raise ParameterError(f"{{mass}} x {{mass_ratio}} = {self.mass * self.mass_ratio:g}: the heavy discs' "
-                                 f"mass must be from {checks.MASSES[0]:g} to {checks.MASSES[1]:g}", "mass",
-                                 "mass_ratio")
+            raise ParameterError(
+                f"{{mass}} x {{mass_ratio}} = {self.mass * self.mass_ratio:g}: the heavy discs' "
+                f"mass must be from {checks.MASSES[0]:g} to {checks.MASSES[1]:g}",
+                "mass",
+                "mass_ratio",
+            )
         super().prepare()
 
     def mean_mass(self):
@@ -227,11 +310,14 @@ class MixtureScene(EquilibriumScene):
         simulation = run.simulation
         out = super().summary(run)
         kT = out["kT"]
-        out["temperature_ratio"] = finite(temperature_ratio(
-            sim.kinetic_energies(simulation.velocities, simulation.masses), simulation.species))
+        out["temperature_ratio"] = finite(
+            temperature_ratio(sim.kinetic_energies(simulation.velocities, simulation.masses), simulation.species)
+        )
         if self.restitution() == 1.0:
-            out["theory"] = {name: {"mean_kinetic_energy": kT, "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
-                             for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))}
+            out["theory"] = {
+                name: {"mean_kinetic_energy": kT, "mean_speed": math.sqrt(math.pi * kT / (2 * m))}
+                for name, m in (("light", self.mass), ("heavy", self.mass * self.mass_ratio))
+            }
         return out
 
 
@@ -285,19 +371,42 @@ class DissipationScene(Scene):
     name = "dissipation"
     # The energies are the result: every frame. The boxes of 4 000 discs cost
     # 10x the simulation per frame, so they are recorded every 5th.
-    PARAMETERS = (N.but(default=4000), SEED, RADIUS.but(default=0.001), LIGHT_MASS.but(default=1.0), MASS_RATIO,
-                  V0.but(default=2.0), PER_DISC.but(default=15.0),
-                  XI.but(name="xis", default=(1.0, 0.9, 0.8), kind="numbers", option="--xi",
-                         help="restitution coefficient of every collision, walls included; repeat --xi for runs "
-                         "side by side"),
-                  TC.but(default=None, optional=True, help=TC.help.replace("(0: off)", "(0: off, and the gas "
-                         f"collapses from xi = 0.6 down). Default: {TC_FRACTION:g} of the mean free time at the start "
-                         "(2.2e-7 at the defaults): measured, the cooling curve of t_c -> 0 within its error at every "
-                         "xi, at no cost in time")),
-                  GAS_FPS, FRAME_COUNT, *picture(color="speed", fields=True, box_every=5))  # fields: it clusters
+    PARAMETERS = (
+        N.but(default=4000),
+        SEED,
+        RADIUS.but(default=0.001),
+        LIGHT_MASS.but(default=1.0),
+        MASS_RATIO,
+        V0.but(default=2.0),
+        PER_DISC.but(default=15.0),
+        XI.but(
+            name="xis",
+            default=(1.0, 0.9, 0.8),
+            kind="numbers",
+            option="--xi",
+            help="restitution coefficient of every collision, walls included; repeat --xi for runs side by side",
+        ),
+        TC.but(
+            default=None,
+            optional=True,
+            help=TC.help.replace(
+                "(0: off)",
+                "(0: off, and the gas "
+                f"collapses from xi = 0.6 down). Default: {TC_FRACTION:g} of the mean free time at the start "
+                "(2.2e-7 at the defaults): measured, the cooling curve of t_c -> 0 within its error at every "
+                "xi, at no cost in time",
+            ),
+        ),
+        GAS_FPS,
+        FRAME_COUNT,
+        *picture(color="speed", fields=True, box_every=5),
+    )  # fields: it clusters
     PRESETS = {"draft": {"n": 1000}, "standard": {}, "precise": {"n": 16_000}}
-    MEASURED = {"draft": "1.9 s, 1.5 MB, spread of the final T ratio over seeds 0.027",
-                "standard": "2.0 s, 3.6 MB, 0.034", "precise": "2.9 s, 12 MB, 0.019"}
+    MEASURED = {
+        "draft": "1.9 s, 1.5 MB, spread of the final T ratio over seeds 0.027",
+        "standard": "2.0 s, 3.6 MB, 0.034",
+        "precise": "2.9 s, 12 MB, 0.019",
+    }
     species = MixtureScene.species
     plots = CoolingMixture.plots
     series = CoolingMixture.series

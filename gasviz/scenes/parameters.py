@@ -76,8 +76,9 @@ class Parameter:
             return int(value)
         if self.kind == "choice":
             if value not in self.choices:
-                raise ParameterError(f"{{{self.name}}} must be one of {', '.join(self.choices)}, got {value!r}",
-                                     self.name)
+                raise ParameterError(
+                    f"{{{self.name}}} must be one of {', '.join(self.choices)}, got {value!r}", self.name
+                )
             return value
         if not isinstance(value, bool):
             raise ParameterError(f"{{{self.name}}} must be True or False, got {value!r}", self.name)
@@ -85,8 +86,12 @@ class Parameter:
 
     def _number(self, value):
         real = isinstance(value, numbers.Real) and not isinstance(value, bool)
-        if not (real and math.isfinite(value) and (value >= self.low if self.low_included else value > self.low)
-                and (value <= self.high if self.high_included else value < self.high)):
+        if not (
+            real
+            and math.isfinite(value)
+            and (value >= self.low if self.low_included else value > self.low)
+            and (value <= self.high if self.high_included else value < self.high)
+        ):
             raise ParameterError(f"{{{self.name}}} must be {self.range()}, got {value!r}", self.name)
         return float(value)
 

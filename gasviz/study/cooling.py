@@ -38,8 +38,14 @@ def cooling_run(seed, checkpoints, **parameters):
     for collisions in checkpoints:
         simulation.run(collisions_per_disc=collisions)
         measures.append(scene.measure(simulation, grid))
-    return {"seed": seed, "n": scene.n, "size": scene.size, "zeta0": scene.zeta0, "measures": measures,
-            "pair_collisions": simulation.pair_collisions}
+    return {
+        "seed": seed,
+        "n": scene.n,
+        "size": scene.size,
+        "zeta0": scene.zeta0,
+        "measures": measures,
+        "pair_collisions": simulation.pair_collisions,
+    }
 
 
 def collisions_to_cool(xi, cooled=COOLED):
@@ -55,8 +61,7 @@ def mean_and_error(values):
 
 
 def _runs(parameters, seeds, checkpoints, **run):
-    return run_all(cooling_run, [dict(seed=seed, checkpoints=list(checkpoints), **parameters) for seed in seeds],
-                   **run)
+    return run_all(cooling_run, [dict(seed=seed, checkpoints=list(checkpoints), **parameters) for seed in seeds], **run)
 
 
 def haff(xi, packing, size=0.5, seeds=range(16), points=40, **run):
@@ -79,9 +84,14 @@ def haff(xi, packing, size=0.5, seeds=range(16), points=40, **run):
         enskog = frequency * trapezoid(np.sqrt(kT), times)  # the collisions per disc Enskog's rate gives
         frequencies.append((collisions[-1] - collisions[0]) / enskog)
         coolings.append(-np.polyfit(collisions, np.log(kT), 1)[0] / per_collision)
-    return {"measured": mean_and_error(rates), "theory": 1.0, "n": results[0]["n"],
-            "collision_frequency": mean_and_error(frequencies), "per_collision": mean_and_error(coolings),
-            "shear_largest": max(max(m["shear"] for m in r["measures"]) for r in results)}
+    return {
+        "measured": mean_and_error(rates),
+        "theory": 1.0,
+        "n": results[0]["n"],
+        "collision_frequency": mean_and_error(frequencies),
+        "per_collision": mean_and_error(coolings),
+        "shear_largest": max(max(m["shear"] for m in r["measures"]) for r in results),
+    }
 
 
 def shape(xi, packing=0.01, size=0.5, seeds=range(16), collisions=200.0, points=20, **run):
@@ -93,19 +103,32 @@ def shape(xi, packing=0.01, size=0.5, seeds=range(16), collisions=200.0, points=
     return {"measured": mean_and_error(per_seed), "theory": theory.sonine_a2(xi), "n": results[0]["n"]}
 
 
-def temperature_ratio(xi, mass_ratio=4.0, radius_ratio=1.0, fraction=0.5, packing=0.01, n=1000, seeds=range(8),
-                      collisions=None, points=20, **run):
+def temperature_ratio(
+    xi,
+    mass_ratio=4.0,
+    radius_ratio=1.0,
+    fraction=0.5,
+    packing=0.01,
+    n=1000,
+    seeds=range(8),
+    collisions=None,
+    points=20,
+    **run,
+):
     """T_second / T_first in the cooling state, averaged from 20 collisions per disc until T has fallen
     by exp(COOLED), beside Garzo and Dufty's: mean, standard error."""
     collisions = collisions_to_cool(xi) if collisions is None else collisions
     checkpoints = np.linspace(20.0, max(collisions, 40.0), points)
-    parameters = dict(xi=xi, packing=packing, n=n, fraction=fraction, mass_ratio=mass_ratio,
-                      radius_ratio=radius_ratio)
+    parameters = dict(xi=xi, packing=packing, n=n, fraction=fraction, mass_ratio=mass_ratio, radius_ratio=radius_ratio)
     results = _runs(parameters, seeds, checkpoints, **run)
     scene = CoolingScene(**parameters)
     per_seed = [np.mean([m["ratio"] for m in r["measures"][1:]]) for r in results]
-    return {"measured": mean_and_error(per_seed), "theory": scene.temperature_ratio(), "n": n,
-            "box_over_critical": scene.size}
+    return {
+        "measured": mean_and_error(per_seed),
+        "theory": scene.temperature_ratio(),
+        "n": n,
+        "box_over_critical": scene.size,
+    }
 
 
 def instability(xi, packing, size, seeds=range(4), collisions=300.0, points=60, **run):
@@ -118,9 +141,15 @@ def instability(xi, packing, size, seeds=range(4), collisions=300.0, points=60, 
     growths = [g for g in (scene.shear_growth(r["measures"]) for r in results) if g is not None]
     largest = [max(m["shear"] for m in r["measures"]) for r in results]
     rises = [scene.density_rise(r["measures"]) for r in results]
-    return {"growth": mean_and_error(growths) if growths else (math.nan, math.nan),
-            "growth_theory": theory.shear_growth(xi, scene.side, scene.critical), "shear_largest": largest,
-            "density_rise": rises, "n": scene.n, "collisions": collisions, "seeds_growing": len(growths)}
+    return {
+        "growth": mean_and_error(growths) if growths else (math.nan, math.nan),
+        "growth_theory": theory.shear_growth(xi, scene.side, scene.critical),
+        "shear_largest": largest,
+        "density_rise": rises,
+        "n": scene.n,
+        "collisions": collisions,
+        "seeds_growing": len(growths),
+    }
 
 
 # The cases docs/study.md tabulates: (xi, packing) for Haff's law; xi for a2; (xi, radius ratio) for the
@@ -142,37 +171,81 @@ def cooling_table(out, seeds=1, **run):
 
     def row(quantity, case, n, result, reference):
         measured, error = result["measured"]
-        rows.append({"quantity": quantity, "case": case, "N": n, "measured": measured, "error": error,
-                     "theory": result["theory"], "reference": reference})
+        rows.append(
+            {
+                "quantity": quantity,
+                "case": case,
+                "N": n,
+                "measured": measured,
+                "error": error,
+                "theory": result["theory"],
+                "reference": reference,
+            }
+        )
 
     for xi, packing in HAFF_CASES:
         r = haff(xi, packing, seeds=some(128), **run)
-        row("cooling rate / Enskog's", f"xi {xi:g}, packing {packing:g}, L = L_c / 2", r["n"], r,
-            "Haff; Enskog rate with Sonine a2 (van Noije and Ernst 1998)")
+        row(
+            "cooling rate / Enskog's",
+            f"xi {xi:g}, packing {packing:g}, L = L_c / 2",
+            r["n"],
+            r,
+            "Haff; Enskog rate with Sonine a2 (van Noije and Ernst 1998)",
+        )
     for xi in SHAPE_CASES:
         r = shape(xi, seeds=some(16), **run)
         row("a2", f"xi {xi:g}, packing 0.01, L = L_c / 2", r["n"], r, "first Sonine (van Noije and Ernst 1998)")
     for xi, radius_ratio in MIXTURE_CASES:
         r = temperature_ratio(xi, radius_ratio=radius_ratio, seeds=some(8), **run)
         sizes = "equal radii" if radius_ratio == 1.0 else f"radii 1 : {radius_ratio:g}"
-        row("T_heavy / T_light", f"xi {xi:g}, masses 1 : 4, {sizes}, packing 0.01", r["n"], r,
-            "Garzo and Dufty, PRE 60, 5706 (1999)")
+        row(
+            "T_heavy / T_light",
+            f"xi {xi:g}, masses 1 : 4, {sizes}, packing 0.01",
+            r["n"],
+            r,
+            "Garzo and Dufty, PRE 60, 5706 (1999)",
+        )
     xi, packing, sizes = INSTABILITY_CASE
     for size in sizes:
         r = instability(xi, packing, size, seeds=some(4), **run)
         case = f"xi {xi:g}, packing {packing:g}, L = {size:g} L_c, {r['collisions']:g} collisions per disc"
         if r["growth_theory"] > 0:
-            row("shear wave growth per ln(T0 / T)", case, r["n"],
-                {"measured": r["growth"], "theory": r["growth_theory"]}, "Brey, Ruiz-Montero and Cubero (1996)")
-        rows.append({"quantity": "largest shear wave / noise", "case": case, "N": r["n"],
-                     "measured": float(np.mean(r["shear_largest"])), "error": float(np.std(r["shear_largest"])),
-                     "theory": "grows" if size > 1 else "does not grow", "reference": "L_c of the same"})
-        rows.append({"quantity": "density variance, largest / start", "case": case, "N": r["n"],
-                     "measured": float(np.mean(r["density_rise"])), "error": float(np.std(r["density_rise"])),
-                     "theory": "rises (clusters)" if size > 1 else "stays", "reference": ""})
+            row(
+                "shear wave growth per ln(T0 / T)",
+                case,
+                r["n"],
+                {"measured": r["growth"], "theory": r["growth_theory"]},
+                "Brey, Ruiz-Montero and Cubero (1996)",
+            )
+        rows.append(
+            {
+                "quantity": "largest shear wave / noise",
+                "case": case,
+                "N": r["n"],
+                "measured": float(np.mean(r["shear_largest"])),
+                "error": float(np.std(r["shear_largest"])),
+                "theory": "grows" if size > 1 else "does not grow",
+                "reference": "L_c of the same",
+            }
+        )
+        rows.append(
+            {
+                "quantity": "density variance, largest / start",
+                "case": case,
+                "N": r["n"],
+                "measured": float(np.mean(r["density_rise"])),
+                "error": float(np.std(r["density_rise"])),
+                "theory": "rises (clusters)" if size > 1 else "stays",
+                "reference": "",
+            }
+        )
     columns = list(rows[0])
-    caption = write_table(out / "cooling-theory", columns, [[r[c] for c in columns] for r in rows],
-                          "The homogeneous cooling state measured beside kinetic theory (gasviz.study.cooling): "
-                          "mean over seeds and its standard error (for the instability's amplitudes, their spread).",
-                          {"seeds": seeds, "haff_from": HAFF_FROM, "cooled": COOLED})
+    caption = write_table(
+        out / "cooling-theory",
+        columns,
+        [[r[c] for c in columns] for r in rows],
+        "The homogeneous cooling state measured beside kinetic theory (gasviz.study.cooling): "
+        "mean over seeds and its standard error (for the instability's amplitudes, their spread).",
+        {"seeds": seeds, "haff_from": HAFF_FROM, "cooled": COOLED},
+    )
     return caption, rows

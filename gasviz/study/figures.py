@@ -60,24 +60,48 @@ class FigureSizes:
 # scan's bed is twice as deep, with twice the discs (the same discs), and a projectile of 50 stays 12 of
 # its radii clear of the floor. The quick sizes' coarser discs let a projectile dig deeper (0.81 at 40
 # masses, 500 discs a half box): their bed is three times as deep.
-FULL = FigureSizes(label="full", gas_n=50_000, mixture_seeds=8, snapshots_at=(30, 35, 40, 45, 50), dissipation_n=4000,
-                   dissipation_seeds=8, crater_n=2000, crater_bed={"n": 4000, "bed_depth": 1.0},
-                   crater_masses=(5, 10, 15, 20, 25, 30, 35, 40, 45, 50), crater_seeds=5,
-                   cooling_seeds=2)
-QUICK = FigureSizes(label="quick", gas_n=5000, mixture_seeds=4, snapshots_at=(30, 35, 40, 45, 50), dissipation_n=1000,
-                    dissipation_seeds=3, crater_n=500, crater_bed={"n": 1500, "bed_depth": 1.5},
-                    crater_masses=(10, 25, 40), crater_seeds=2, cooling_seeds=0.25)
+FULL = FigureSizes(
+    label="full",
+    gas_n=50_000,
+    mixture_seeds=8,
+    snapshots_at=(30, 35, 40, 45, 50),
+    dissipation_n=4000,
+    dissipation_seeds=8,
+    crater_n=2000,
+    crater_bed={"n": 4000, "bed_depth": 1.0},
+    crater_masses=(5, 10, 15, 20, 25, 30, 35, 40, 45, 50),
+    crater_seeds=5,
+    cooling_seeds=2,
+)
+QUICK = FigureSizes(
+    label="quick",
+    gas_n=5000,
+    mixture_seeds=4,
+    snapshots_at=(30, 35, 40, 45, 50),
+    dissipation_n=1000,
+    dissipation_seeds=3,
+    crater_n=500,
+    crater_bed={"n": 1500, "bed_depth": 1.5},
+    crater_masses=(10, 25, 40),
+    crater_seeds=2,
+    cooling_seeds=0.25,
+)
 
 
 def equilibrium(out, sizes, seed=0, **run):
     """Figures 1 and 2 and their numbers (a small table)."""
-    r = run_all(runs.gas_snapshots, [dict(scene="equilibrium", seed=seed, n=sizes.gas_n,
-                                                 snapshots_at=sizes.snapshots_at)], **run)[0]
+    r = run_all(
+        runs.gas_snapshots,
+        [dict(scene="equilibrium", seed=seed, n=sizes.gas_n, snapshots_at=sizes.snapshots_at)],
+        **run,
+    )[0]
     p, mass, kT = r["parameters"], r["masses"][0], r["kT"]
     pooled = r["snapshots"].ravel()
-    where = (f"N = {p['n']}, r = {p['radius']}, m = {p['mass']}, v0 = {p['v0']}, seed {seed}; "
-             f"{len(sizes.snapshots_at)} snapshots pooled at {', '.join(map(str, sizes.snapshots_at))} "
-             f"collisions per disc")
+    where = (
+        f"N = {p['n']}, r = {p['radius']}, m = {p['mass']}, v0 = {p['v0']}, seed {seed}; "
+        f"{len(sizes.snapshots_at)} snapshots pooled at {', '.join(map(str, sizes.snapshots_at))} "
+        f"collisions per disc"
+    )
     parameters = {**p, "seed": seed, "snapshots_at": list(sizes.snapshots_at), "sizes": sizes.label}
 
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
@@ -89,9 +113,17 @@ def equilibrium(out, sizes, seed=0, **run):
     ax.set_xlabel("speed v (box widths / time)")
     ax.set_ylabel("p(v) (time / box width)")
     ax.legend(fontsize=8)
-    captions = [("speeds-equilibrium.png", save_figure(
-        fig, out / "speeds-equilibrium", f"Speeds at equilibrium against the 2D Maxwell-Boltzmann law. {where}.",
-        parameters))]
+    captions = [
+        (
+            "speeds-equilibrium.png",
+            save_figure(
+                fig,
+                out / "speeds-equilibrium",
+                f"Speeds at equilibrium against the 2D Maxwell-Boltzmann law. {where}.",
+                parameters,
+            ),
+        )
+    ]
 
     grid, density, law, l2 = kde_deviation(pooled, mass, kT)
     final = r["snapshots"][-1]
@@ -102,35 +134,62 @@ def equilibrium(out, sizes, seed=0, **run):
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xlabel("speed v (box widths / time)")
     ax.set_ylabel("KDE - p(v) (time / box width)")
-    ax.set_title(f"L2 = {l2:.3g} (law's own L2: {math.sqrt(trapezoid(law**2, grid)):.3g}); "
-                 f"KS p = {ks.pvalue:.3g}", fontsize=9)
-    captions.append(("kde-deviation.png", save_figure(
-        fig, out / "kde-deviation",
-        f"Gaussian KDE (scipy, Scott's bandwidth, odd reflection at v = 0) of the pooled speeds minus the Maxwell law: "
-        f"L2 norm {l2:.4g}. KS test of the last snapshot alone (independent speeds): D = {ks.statistic:.4g}, "
-        f"p = {ks.pvalue:.3g}; pooled D = {pooled_ks:.4g}. {where}.", parameters)))
-    numbers = [["kT (E/N)", kT], ["KDE L2 deviation", l2], ["KS D, last snapshot", float(ks.statistic)],
-               ["KS p-value, last snapshot", float(ks.pvalue)], ["KS D, pooled", pooled_ks],
-               ["pooled speeds", int(pooled.size)]]
-    captions.append(("equilibrium.md", write_table(
-        out / "equilibrium", ["quantity", "value"], numbers, f"The equilibrium's numbers: kT, the KDE's L2 deviation "
-        f"from the Maxwell law, the KS distance and p-value of the last snapshot, the pooled KS distance. {where}.",
-        parameters)))
+    ax.set_title(
+        f"L2 = {l2:.3g} (law's own L2: {math.sqrt(trapezoid(law**2, grid)):.3g}); KS p = {ks.pvalue:.3g}", fontsize=9
+    )
+    captions.append(
+        (
+            "kde-deviation.png",
+            save_figure(
+                fig,
+                out / "kde-deviation",
+                "Gaussian KDE (scipy, Scott's bandwidth, odd reflection at v = 0) of the pooled speeds minus the "
+                f"Maxwell law: L2 norm {l2:.4g}. KS test of the last snapshot alone (independent speeds): "
+                f"D = {ks.statistic:.4g}, p = {ks.pvalue:.3g}; pooled D = {pooled_ks:.4g}. {where}.",
+                parameters,
+            ),
+        )
+    )
+    numbers = [
+        ["kT (E/N)", kT],
+        ["KDE L2 deviation", l2],
+        ["KS D, last snapshot", float(ks.statistic)],
+        ["KS p-value, last snapshot", float(ks.pvalue)],
+        ["KS D, pooled", pooled_ks],
+        ["pooled speeds", int(pooled.size)],
+    ]
+    captions.append(
+        (
+            "equilibrium.md",
+            write_table(
+                out / "equilibrium",
+                ["quantity", "value"],
+                numbers,
+                "The equilibrium's numbers: kT, the KDE's L2 deviation from the Maxwell law, the KS distance and "
+                f"p-value of the last snapshot, the pooled KS distance. {where}.",
+                parameters,
+            ),
+        )
+    )
     return captions, {"kT": kT, "l2": l2, "ks_statistic": float(ks.statistic), "ks_pvalue": float(ks.pvalue)}
 
 
 def mixture(out, sizes, **run):
     """Figure 3 and Table 1."""
-    tasks = [dict(scene="mixture", seed=seed, n=sizes.gas_n, snapshots_at=sizes.snapshots_at)
-             for seed in range(sizes.mixture_seeds)]
+    tasks = [
+        dict(scene="mixture", seed=seed, n=sizes.gas_n, snapshots_at=sizes.snapshots_at)
+        for seed in range(sizes.mixture_seeds)
+    ]
     results = run_all(runs.gas_snapshots, tasks, **run)
     first = results[0]
     p, kT = first["parameters"], first["kT"]
     masses = {"light": p["mass"], "heavy": p["mass"] * p["mass_ratio"]}
     seeds = list(range(sizes.mixture_seeds))
-    where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
-             f"v0 = {p['v0']}, seeds {seeds[0]}-{seeds[-1]}; snapshots at "
-             f"{', '.join(map(str, sizes.snapshots_at))} collisions per disc")
+    where = (
+        f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
+        f"v0 = {p['v0']}, seeds {seeds[0]}-{seeds[-1]}; snapshots at "
+        f"{', '.join(map(str, sizes.snapshots_at))} collisions per disc"
+    )
     parameters = {**p, "seeds": seeds, "snapshots_at": list(sizes.snapshots_at), "sizes": sizes.label}
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
@@ -145,28 +204,76 @@ def mixture(out, sizes, **run):
         ax.set_xlabel("speed v (box widths / time)")
         ax.legend(fontsize=8)
     axes[0].set_ylabel("p(v) (time / box width)")
-    captions = [("speeds-mixture.png", save_figure(
-        fig, out / "speeds-mixture", f"Speeds per species, initially (every disc at v0) and at equilibrium, against "
-        f"the 2D Maxwell-Boltzmann law at the run's kT = {kT:.4g}. {where}.", parameters))]
+    captions = [
+        (
+            "speeds-mixture.png",
+            save_figure(
+                fig,
+                out / "speeds-mixture",
+                f"Speeds per species, initially (every disc at v0) and at equilibrium, against "
+                f"the 2D Maxwell-Boltzmann law at the run's kT = {kT:.4g}. {where}.",
+                parameters,
+            ),
+        )
+    ]
 
     rows, table = [], {}
     for label, name in enumerate(masses):
-        per_seed = np.array([[r["snapshots"][:, r["species"] == label].mean(),
-                              0.5 * masses[name] * (r["snapshots"][:, r["species"] == label] ** 2).mean()]
-                             for r in results])
+        per_seed = np.array(
+            [
+                [
+                    r["snapshots"][:, r["species"] == label].mean(),
+                    0.5 * masses[name] * (r["snapshots"][:, r["species"] == label] ** 2).mean(),
+                ]
+                for r in results
+            ]
+        )
         mean, _, error = spread(per_seed)
         theory = (math.sqrt(math.pi * kT / (2 * masses[name])), kT)
         study = STUDY_TABLE1[name]
-        table[name] = {"mean_speed": (mean[0], error[0], theory[0]), "mean_kinetic_energy": (mean[1], error[1],
-                                                                                              theory[1])}
-        rows.append([name, masses[name], float(mean[0]), float(error[0]), theory[0], study[0],
-                     float(mean[1]), float(error[1]), theory[1], study[1]])
-    captions.append(("table1-mixture.md", write_table(
-        out / "table1-mixture", ["species", "mass", "mean speed", "speed error", "speed theory", "speed (study)",
-                                 "mean kinetic energy", "energy error", "kT (theory)", "energy (study)"], rows,
-        f"Table 1: per species mean speed and mean kinetic energy (errors: standard error over {len(results)} seeds "
-        f"of each seed's pooled mean) against kinetic theory (equal kT = E/N, mean speed sqrt(pi kT / 2m)) and the "
-        f"study. {where}.", parameters)))
+        table[name] = {
+            "mean_speed": (mean[0], error[0], theory[0]),
+            "mean_kinetic_energy": (mean[1], error[1], theory[1]),
+        }
+        rows.append(
+            [
+                name,
+                masses[name],
+                float(mean[0]),
+                float(error[0]),
+                theory[0],
+                study[0],
+                float(mean[1]),
+                float(error[1]),
+                theory[1],
+                study[1],
+            ]
+        )
+    captions.append(
+        (
+            "table1-mixture.md",
+            write_table(
+                out / "table1-mixture",
+                [
+                    "species",
+                    "mass",
+                    "mean speed",
+                    "speed error",
+                    "speed theory",
+                    "speed (study)",
+                    "mean kinetic energy",
+                    "energy error",
+                    "kT (theory)",
+                    "energy (study)",
+                ],
+                rows,
+                "Table 1: per species mean speed and mean kinetic energy (errors: standard error over "
+                f"{len(results)} seeds of each seed's pooled mean) against kinetic theory (equal kT = E/N, mean speed "
+                f"sqrt(pi kT / 2m)) and the study. {where}.",
+                parameters,
+            ),
+        )
+    )
     return captions, table
 
 
@@ -176,11 +283,12 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     tasks = [dict(seed=seed, xi=xi, n=sizes.dissipation_n) for xi in xis for seed in seeds]
     results = run_all(runs.cooling_series, tasks, **run)
     p = results[0]["parameters"]
-    where = (f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
-             f"v0 = {p['v0']}, to {p['collisions_per_disc']:g} collisions per disc; mean ± std over seeds "
-             f"{seeds[0]}-{seeds[-1]}")
-    parameters = {**{k: v for k, v in p.items() if k != "xi"}, "xis": list(xis), "seeds": seeds,
-                  "sizes": sizes.label}
+    where = (
+        f"N = {p['n']} (half m0 = {p['mass']:g}, half {p['mass_ratio']:g} m0), r = {p['radius']}, "
+        f"v0 = {p['v0']}, to {p['collisions_per_disc']:g} collisions per disc; mean ± std over seeds "
+        f"{seeds[0]}-{seeds[-1]}"
+    )
+    parameters = {**{k: v for k, v in p.items() if k != "xi"}, "xis": list(xis), "seeds": seeds, "sizes": sizes.label}
     curves = {}
     for xi in xis:
         seeded = [r for r in results if r["xi"] == xi]
@@ -202,9 +310,18 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
         ax.set_xlabel("simulated time")
     np.atleast_1d(axes)[0].set_ylabel("mean kinetic energy per disc (energy)")
     np.atleast_1d(axes)[0].legend(fontsize=8)
-    captions = [("dissipation.png", save_figure(fig, out / "dissipation",
-                            f"Mean kinetic energy of all discs, of the m0 and of the {p['mass_ratio']:g} m0 discs "
-                            f"against time. {where}.", parameters))]
+    captions = [
+        (
+            "dissipation.png",
+            save_figure(
+                fig,
+                out / "dissipation",
+                f"Mean kinetic energy of all discs, of the m0 and of the {p['mass_ratio']:g} m0 discs "
+                f"against time. {where}.",
+                parameters,
+            ),
+        )
+    ]
 
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
     final = {}
@@ -218,20 +335,44 @@ def dissipation(out, sizes, xis=(1.0, 0.9, 0.8), **run):
     ax.set_xlabel("simulated time")
     ax.set_ylabel("T(heavy) / T(light)")
     ax.legend(fontsize=8)
-    captions.append(("temperature-ratio.png", save_figure(fig, out / "temperature-ratio",
-                                f"Temperature of the heavy discs over the light ones' (mean kinetic energies per "
-                                f"disc) against time. {where}.", parameters)))
+    captions.append(
+        (
+            "temperature-ratio.png",
+            save_figure(
+                fig,
+                out / "temperature-ratio",
+                f"Temperature of the heavy discs over the light ones' (mean kinetic energies per "
+                f"disc) against time. {where}.",
+                parameters,
+            ),
+        )
+    )
     rows = []
     for xi in xis:
         t, energy, _ = curves[xi]
         left = energy[:, -1, 0] / energy[:, 0, 0]
         mean, std, _ = spread(left)
         rows.append([xi, float(t[-1]), *final[xi], float(mean), float(std)])
-    captions.append(("dissipation-numbers.md", write_table(
-        out / "dissipation-numbers", ["xi", "time (last frame all seeds reach)", "T(heavy)/T(light)", "T ratio std",
-                              "energy / initial", "energy std"], rows,
-        f"The dissipation at its last common frame, per xi: the temperature ratio and the energy left, mean and "
-        f"standard deviation over the seeds. {where}.", parameters)))
+    captions.append(
+        (
+            "dissipation-numbers.md",
+            write_table(
+                out / "dissipation-numbers",
+                [
+                    "xi",
+                    "time (last frame all seeds reach)",
+                    "T(heavy)/T(light)",
+                    "T ratio std",
+                    "energy / initial",
+                    "energy std",
+                ],
+                rows,
+                "The dissipation at its last common frame, per xi: the temperature ratio and the energy left, mean "
+                f"and standard deviation over the seeds. {where}.",
+                parameters,
+            ),
+        )
+    )
     return captions, final
 
 
@@ -245,9 +386,17 @@ def crater(out, sizes, **run):
     scale = p["bed_radius"]
     for ax, snap, title in zip(axes, r["snapshots"], ("before", "during", "after")):
         moved = np.r_[snap["displacement"] / scale, 0.0]
-        discs = EllipseCollection(2 * radii, 2 * radii, 0.0, units="xy", offsets=snap["positions"],
-                                  offset_transform=ax.transData, array=moved, cmap="viridis",
-                                  norm=Normalize(0, 10))
+        discs = EllipseCollection(
+            2 * radii,
+            2 * radii,
+            0.0,
+            units="xy",
+            offsets=snap["positions"],
+            offset_transform=ax.transData,
+            array=moved,
+            cmap="viridis",
+            norm=Normalize(0, 10),
+        )
         ax.add_collection(discs)
         x, y = snap["positions"][-1]
         ax.add_patch(plt.Circle((x, y), radii[-1], fc="C3", ec="k"))
@@ -258,19 +407,30 @@ def crater(out, sizes, **run):
         ax.set_xticks([])
         ax.set_yticks([])
     fig.colorbar(discs, ax=axes, label="displacement / bed radius", shrink=0.9)
-    captions = [("crater-snapshots.png", save_figure(
-        fig, out / "crater-snapshots",
-        f"A projectile ({p['mass_ratio']:g} x the mass, {p['radius_ratio']:g} x the radius of a bed disc, speed "
-        f"{p['speed']:g}, red) hits a bed of {p['n']} discs at packing {p['packing']:g}; ξ = {p['xi']:g}, "
-        f"t_c = {p['tc']:g}, seed 0. Discs coloured by displacement from the start (saturating at 10 radii). "
-        f"Final crater: {r['size']} discs displaced by more than {p['threshold']:g} radius, depth "
-        f"{r['depth']:.3g}, excavated area {r['area']:.3g}.", {**p, "snapshot_times": [*times, "end"]},
-        dpi=80))]  # thousands of discs: keep the PNG small
+    captions = [
+        (
+            "crater-snapshots.png",
+            save_figure(
+                fig,
+                out / "crater-snapshots",
+                f"A projectile ({p['mass_ratio']:g} x the mass, {p['radius_ratio']:g} x the radius of a bed disc, "
+                f"speed {p['speed']:g}, red) hits a bed of {p['n']} discs at packing {p['packing']:g}; "
+                f"ξ = {p['xi']:g}, t_c = {p['tc']:g}, seed 0. Discs coloured by displacement from the start "
+                f"(saturating at 10 radii). Final crater: {r['size']} discs displaced by more than "
+                f"{p['threshold']:g} radius, depth {r['depth']:.3g}, excavated area {r['area']:.3g}.",
+                {**p, "snapshot_times": [*times, "end"]},
+                dpi=80,
+            ),
+        )
+    ]  # thousands of discs: keep the PNG small
     rows, fixed = scan_crater("mass-ratio", sizes.crater_masses, sizes.crater_seeds, **sizes.crater_bed, **run)
     result = write_scan(rows, fixed, out, "mass-ratio")
     captions.append(("crater-mass-ratio.png", result["caption"]))
-    return captions, {"snapshot_crater": {m: r[m] for m in ("size", "depth", "area")}, "fits": result["fits"],
-                      "statistics": result["statistics"]}
+    return captions, {
+        "snapshot_crater": {m: r[m] for m in ("size", "depth", "area")},
+        "fits": result["fits"],
+        "statistics": result["statistics"],
+    }
 
 
 def cooling(out, sizes, **run):
@@ -287,8 +447,13 @@ def make_figures(out, quick=False, scheduler=None, workers=None, progress=None):
     sizes = QUICK if quick else FULL
     run = {"scheduler": scheduler, "workers": workers, "progress": progress}
     index, numbers = [], {"sizes": asdict(sizes)}
-    for name, make in (("equilibrium", equilibrium), ("mixture", mixture), ("dissipation", dissipation),
-                       ("crater", crater), ("cooling", cooling)):
+    for name, make in (
+        ("equilibrium", equilibrium),
+        ("mixture", mixture),
+        ("dissipation", dissipation),
+        ("crater", crater),
+        ("cooling", cooling),
+    ):
         captions, numbers[name] = make(out, sizes, **run)
         index += captions
     (out / "numbers.json").write_text(json.dumps(numbers, indent=2, default=str))

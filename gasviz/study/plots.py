@@ -18,8 +18,9 @@ def save_figure(fig, stem, caption, parameters, dpi=110):
     fig.savefig(stem.with_suffix(".png"), dpi=dpi)
     fig.savefig(stem.with_suffix(".pdf"))
     plt.close(fig)
-    stem.with_suffix(".json").write_text(json.dumps({"caption": caption, "parameters": parameters}, indent=2,
-                                                    default=str))
+    stem.with_suffix(".json").write_text(
+        json.dumps({"caption": caption, "parameters": parameters}, indent=2, default=str)
+    )
     return caption
 
 

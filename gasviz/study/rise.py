@@ -48,9 +48,14 @@ def statistics(rows, name):
     out = []
     for value in dict.fromkeys(row[name] for row in rows):
         entry = risen.get(value, {})
-        out.append({"value": value, "runs": sum(1 for row in rows if row[name] == value),
-                    "risen": entry.get("runs", 0),
-                    **{m: spread_of(entry, m) for m in MEASURES}})
+        out.append(
+            {
+                "value": value,
+                "runs": sum(1 for row in rows if row[name] == value),
+                "risen": entry.get("runs", 0),
+                **{m: spread_of(entry, m) for m in MEASURES},
+            }
+        )
     return out
 
 
@@ -59,8 +64,14 @@ def write_rise_scan(rows, fixed, out, vary):
     (the rise in cycles against the value, and the share of runs that rose)."""
     parameter = SCANNED[vary]
     stats = statistics(rows, parameter.name)
-    result = {"vary": vary, "parameter": parameter.name, "unit": parameter.unit, "fixed": fixed, "rows": rows,
-              "statistics": stats}
+    result = {
+        "vary": vary,
+        "parameter": parameter.name,
+        "unit": parameter.unit,
+        "fixed": fixed,
+        "rows": rows,
+        "statistics": stats,
+    }
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     stem = out / f"brazil-nut-{vary}"
@@ -79,8 +90,14 @@ def plot_rise(result, stem):
     risen = [r for r in result["rows"] if r["risen"]]
     rise.plot([r[name] for r in risen], [r["rise_cycles"] for r in risen], ".", color="0.7", label="runs")
     rose = [s for s in stats if s["risen"]]
-    rise.errorbar([s["value"] for s in rose], [s["rise_cycles"]["mean"] for s in rose],
-                  yerr=[s["rise_cycles"]["std"] for s in rose], fmt="o-", capsize=3, label="mean ± std")
+    rise.errorbar(
+        [s["value"] for s in rose],
+        [s["rise_cycles"]["mean"] for s in rose],
+        yerr=[s["rise_cycles"]["std"] for s in rose],
+        fmt="o-",
+        capsize=3,
+        label="mean ± std",
+    )
     rise.set_xlabel(label)
     rise.set_ylabel("rise time (floor cycles)")
     rise.legend(fontsize=7)
@@ -89,8 +106,10 @@ def plot_rise(result, stem):
     share.set_xlabel(label)
     share.set_ylabel("share of runs that rose")
     seeds = sorted({r["seed"] for r in result["rows"]})
-    caption = (f"The intruder's rise time (its top reaching the bed's surface) in cycles of the floor against the "
-               f"{label}: mean ± standard deviation over the runs that rose, of seeds {seeds[0]}-{seeds[-1]}, and "
-               f"the share that rose by t = {result['fixed']['until_time']:g}. Fixed: "
-               f"{described(result['fixed'], name)}.")
+    caption = (
+        f"The intruder's rise time (its top reaching the bed's surface) in cycles of the floor against the "
+        f"{label}: mean ± standard deviation over the runs that rose, of seeds {seeds[0]}-{seeds[-1]}, and "
+        f"the share that rose by t = {result['fixed']['until_time']:g}. Fixed: "
+        f"{described(result['fixed'], name)}."
+    )
     return save_figure(fig, stem, caption, {"vary": result["vary"], "fixed": result["fixed"], "seeds": seeds})

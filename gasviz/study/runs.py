@@ -33,11 +33,19 @@ def gas_snapshots(scene, seed, snapshots_at, **parameters):
         simulation.run(collisions_per_disc=collisions)
         snapshots.append(sim.speeds(simulation.velocities))
         wall_times.append(time.perf_counter() - start)
-    return {"seed": seed, "parameters": built.parameters(), "species": simulation.species,
-            "masses": simulation.masses, "kT": simulation.kinetic_energy() / simulation.n,
-            "initial": initial, "snapshots": np.array(snapshots), "snapshots_at": list(snapshots_at),
-            "pair_collisions": simulation.pair_collisions, "wall_times": wall_times,
-            "energy_drift": simulation.kinetic_energy() / simulation.initial_kinetic_energy - 1.0}
+    return {
+        "seed": seed,
+        "parameters": built.parameters(),
+        "species": simulation.species,
+        "masses": simulation.masses,
+        "kT": simulation.kinetic_energy() / simulation.n,
+        "initial": initial,
+        "snapshots": np.array(snapshots),
+        "snapshots_at": list(snapshots_at),
+        "pair_collisions": simulation.pair_collisions,
+        "wall_times": wall_times,
+        "energy_drift": simulation.kinetic_energy() / simulation.initial_kinetic_energy - 1.0,
+    }
 
 
 def maxwell_distances(seed, snapshots_at, pooled=False, **parameters):
@@ -48,9 +56,15 @@ def maxwell_distances(seed, snapshots_at, pooled=False, **parameters):
     mass, kT = run["masses"][0], run["kT"]
     rows = []
     for k, (collisions, wall) in enumerate(zip(snapshots_at, run["wall_times"])):
-        row = {"seed": seed, "n": len(run["initial"]), "collisions_per_disc": collisions, "snapshots": k + 1,
-               "wall_time": wall, "ks": maxwell_ks(run["snapshots"][k], mass, kT),
-               "kde_l2": kde_deviation(run["snapshots"][k], mass, kT)[3]}
+        row = {
+            "seed": seed,
+            "n": len(run["initial"]),
+            "collisions_per_disc": collisions,
+            "snapshots": k + 1,
+            "wall_time": wall,
+            "ks": maxwell_ks(run["snapshots"][k], mass, kT),
+            "kde_l2": kde_deviation(run["snapshots"][k], mass, kT)[3],
+        }
         if pooled:
             together = run["snapshots"][: k + 1].ravel()
             row.update(pooled_ks=maxwell_ks(together, mass, kT), pooled_kde_l2=kde_deviation(together, mass, kT)[3])
@@ -77,12 +91,20 @@ def cooling_series(seed, xi, **parameters):
         by_species = np.bincount(labels, weights=frame.kinetic_energies, minlength=2)
         times.append(frame.time)
         energies.append([by_species.sum() / simulation.n, *(by_species / counts)])
-    return {"seed": seed, "xi": xi, "parameters": scene.parameters(), "time": np.array(times),
-            "energy": np.array(energies), "collisions_per_disc": simulation.collisions_per_disc,
-            "collapse": scene.collapse(run), "stop_reason": simulation.stop_reason.value,
-            "tc_elastic_share": simulation.tc_elastic / max(simulation.pair_collisions, 1),
-            "events": simulation.events, "pair_collisions": simulation.pair_collisions,
-            "wall_time": time.perf_counter() - start}
+    return {
+        "seed": seed,
+        "xi": xi,
+        "parameters": scene.parameters(),
+        "time": np.array(times),
+        "energy": np.array(energies),
+        "collisions_per_disc": simulation.collisions_per_disc,
+        "collapse": scene.collapse(run),
+        "stop_reason": simulation.stop_reason.value,
+        "tc_elastic_share": simulation.tc_elastic / max(simulation.pair_collisions, 1),
+        "events": simulation.events,
+        "pair_collisions": simulation.pair_collisions,
+        "wall_time": time.perf_counter() - start,
+    }
 
 
 class CraterFrames:
@@ -104,8 +126,11 @@ class CraterFrames:
 
     @staticmethod
     def picture(frame, run):
-        return {"time": frame.time, "positions": frame.positions,
-                "displacement": displacements(run.bed, frame.positions[: len(run.bed)])}
+        return {
+            "time": frame.time,
+            "positions": frame.positions,
+            "displacement": displacements(run.bed, frame.positions[: len(run.bed)]),
+        }
 
 
 def crater(seed, snapshot_times=(), **parameters):
@@ -118,12 +143,21 @@ def crater(seed, snapshot_times=(), **parameters):
     (run,) = summary["runs"]
     if snapshot_times:
         frames.snapshots.append(frames.picture(*frames.last))
-    return {"seed": seed, "parameters": scene.parameters(), **run["crater"],
-            "pair_collisions": run["pair_collisions"], "tc_elastic": run["tc_elastic"],
-            "events": run["events"], "simulated_time": run["simulated_time"],
-            "energy_fraction": run["energy"]["fraction"], "stop_reason": run["stop_reason"],
-            "wall_time": summary["wall_time"], "snapshots": frames.snapshots,
-            "radii": frames.last[1].simulation.radii, "energy_curve": np.array(frames.energy_curve)}
+    return {
+        "seed": seed,
+        "parameters": scene.parameters(),
+        **run["crater"],
+        "pair_collisions": run["pair_collisions"],
+        "tc_elastic": run["tc_elastic"],
+        "events": run["events"],
+        "simulated_time": run["simulated_time"],
+        "energy_fraction": run["energy"]["fraction"],
+        "stop_reason": run["stop_reason"],
+        "wall_time": summary["wall_time"],
+        "snapshots": frames.snapshots,
+        "radii": frames.last[1].simulation.radii,
+        "energy_curve": np.array(frames.energy_curve),
+    }
 
 
 def crater_recorded(seed, fps, box_every=None, **parameters):
@@ -142,11 +176,18 @@ def crater_recorded(seed, fps, box_every=None, **parameters):
         size = path.stat().st_size
     crater = summary["runs"][0]["crater"]
     recording = summary["recording"]
-    return {"seed": seed, "fps": fps, "box_every": scene.box_every, "frames": summary["frames"],
-            "wall_time": summary["wall_time"], "bytes": size,
-            "recording_time": recording["added_time"] + recording["opening_time"] + recording["closing_time"],
-            "depth": crater["depth"], "size": crater["size"],
-            "energy_curve": np.array(frames.energy_curve)}
+    return {
+        "seed": seed,
+        "fps": fps,
+        "box_every": scene.box_every,
+        "frames": summary["frames"],
+        "wall_time": summary["wall_time"],
+        "bytes": size,
+        "recording_time": recording["added_time"] + recording["opening_time"] + recording["closing_time"],
+        "depth": crater["depth"],
+        "size": crater["size"],
+        "energy_curve": np.array(frames.energy_curve),
+    }
 
 
 def brazil_nut(seed, **parameters):
@@ -154,7 +195,14 @@ def brazil_nut(seed, **parameters):
     scene = BrazilNutScene(seed=seed, **parameters)
     summary = run_scene(scene)
     (run,) = summary["runs"]
-    return {"seed": seed, "parameters": scene.parameters(), "risen": run["brazil_nut"]["risen"],
-            "rise_time": run["brazil_nut"]["rise_time"], "rise_cycles": run["brazil_nut"]["rise_cycles"],
-            "final_height": run["brazil_nut"]["final_height"], "pair_collisions": run["pair_collisions"],
-            "simulated_time": run["simulated_time"], "wall_time": summary["wall_time"]}
+    return {
+        "seed": seed,
+        "parameters": scene.parameters(),
+        "risen": run["brazil_nut"]["risen"],
+        "rise_time": run["brazil_nut"]["rise_time"],
+        "rise_cycles": run["brazil_nut"]["rise_cycles"],
+        "final_height": run["brazil_nut"]["final_height"],
+        "pair_collisions": run["pair_collisions"],
+        "simulated_time": run["simulated_time"],
+        "wall_time": summary["wall_time"],
+    }

@@ -24,8 +24,21 @@ OLD_NAMES = {"mass": "mass-ratio", "radius": "radius-ratio"}  # the scan's own n
 XI_SCAN_UNTIL = 0.3  # the default bed (xi = 0.5) is at 10 % of its energy at t = 0.31
 MEASURES = ("size", "depth", "area")
 # A run's row; its first column is named by the parameter scanned (mass_ratio, speed, ...).
-COLUMNS = ("seed", "finished", *MEASURES, "reached_floor", "floor_clearance", "froude", "pair_collisions",
-           "tc_elastic", "events", "simulated_time", "energy_fraction", "stop_reason", "wall_time")
+COLUMNS = (
+    "seed",
+    "finished",
+    *MEASURES,
+    "reached_floor",
+    "floor_clearance",
+    "froude",
+    "pair_collisions",
+    "tc_elastic",
+    "events",
+    "simulated_time",
+    "energy_fraction",
+    "stop_reason",
+    "wall_time",
+)
 FINISHED = ("energy_fraction", "time")  # the crater's own stop rules; a stalled run measured nothing
 
 
@@ -50,8 +63,10 @@ def checked(scene, options, vary, values, seeds, fixed, unless_given=None):
         raise ParameterError("give at least one value to scan with {values}", "values")
     repeated = sorted({v for v in values if values.count(v) > 1})
     if repeated:
-        raise ParameterError(f"{{values}}: {', '.join(f'{v:g}' for v in repeated)} repeated (each value already "
-                             f"runs every seed)", "values")
+        raise ParameterError(
+            f"{{values}}: {', '.join(f'{v:g}' for v in repeated)} repeated (each value already runs every seed)",
+            "values",
+        )
     if seeds < 1:
         raise ParameterError(f"{{seeds}} must be at least 1, got {seeds}", "seeds")
     fixed = renamed(scene.PARAMETERS, fixed)
@@ -72,8 +87,9 @@ def check_scan(vary, values, seeds, crater):
     """A crater scan's parameters checked (see `checked`); a scan in xi stops at XI_SCAN_UNTIL where no
     stop time is given."""
     vary = scanned(vary)
-    return checked(CraterScene, SCANNED, vary, values, seeds, crater,
-                   {"until_time": XI_SCAN_UNTIL} if vary == "xi" else None)
+    return checked(
+        CraterScene, SCANNED, vary, values, seeds, crater, {"until_time": XI_SCAN_UNTIL} if vary == "xi" else None
+    )
 
 
 def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None, **crater):
@@ -93,8 +109,13 @@ def scan_crater(vary, values, seeds, scheduler=None, workers=None, progress=None
 def scan_row(name, value, result):
     """One run's row (COLUMNS after the scanned parameter `name`) from its result (`runs.crater`)."""
     impact = result["impact"] or {}  # in gravity only
-    return {name: value, "seed": result["seed"], "finished": result["stop_reason"] in FINISHED,
-            "froude": impact.get("froude"), **{c: result[c] for c in COLUMNS[2:] if c != "froude"}}
+    return {
+        name: value,
+        "seed": result["seed"],
+        "finished": result["stop_reason"] in FINISHED,
+        "froude": impact.get("froude"),
+        **{c: result[c] for c in COLUMNS[2:] if c != "froude"},
+    }
 
 
 def statistics(rows, name):
@@ -106,10 +127,15 @@ def statistics(rows, name):
     out = []
     for value in dict.fromkeys(row[name] for row in rows):
         entry = table.get(value, {"runs": 0})
-        out.append({"value": value, "runs": entry["runs"],
-                    "stalled": sum(1 for row in rows if row[name] == value and not row["finished"]),
-                    "reached_floor": sum(1 for row in finished if row[name] == value and row["reached_floor"]),
-                    **{m: spread_of(entry, m, math.nan) for m in MEASURES}})
+        out.append(
+            {
+                "value": value,
+                "runs": entry["runs"],
+                "stalled": sum(1 for row in rows if row[name] == value and not row["finished"]),
+                "reached_floor": sum(1 for row in finished if row[name] == value and row["reached_floor"]),
+                **{m: spread_of(entry, m, math.nan) for m in MEASURES},
+            }
+        )
     return out
 
 
@@ -127,8 +153,15 @@ def scan_result(rows, fixed, vary):
     vary = scanned(vary)
     name = SCANNED[vary].name
     stats = statistics(rows, name)
-    return {"vary": vary, "parameter": name, "unit": SCANNED[vary].unit, "fixed": fixed, "rows": rows,
-            "statistics": stats, "fits": fits(stats)}
+    return {
+        "vary": vary,
+        "parameter": name,
+        "unit": SCANNED[vary].unit,
+        "fixed": fixed,
+        "rows": rows,
+        "statistics": stats,
+        "fits": fits(stats),
+    }
 
 
 def write_scan(rows, fixed, out, vary):
@@ -166,14 +199,28 @@ def draw_scan(axes, result):
         if clear:
             ax.plot(*zip(*clear), ".", color="0.7", label="runs")
         if floored:
-            ax.plot([r[name] for r in floored], [r[measure] for r in floored], "x", color="C3",
-                    label=f"runs that reached the floor (within {FLOOR_RADII:g} projectile radii)")
-        ax.errorbar(x, [s[measure]["mean"] for s in stats], yerr=[s[measure]["std"] for s in stats],
-                    fmt="o-", capsize=3, label="mean ± std")
+            ax.plot(
+                [r[name] for r in floored],
+                [r[measure] for r in floored],
+                "x",
+                color="C3",
+                label=f"runs that reached the floor (within {FLOOR_RADII:g} projectile radii)",
+            )
+        ax.errorbar(
+            x,
+            [s[measure]["mean"] for s in stats],
+            yerr=[s[measure]["std"] for s in stats],
+            fmt="o-",
+            capsize=3,
+            label="mean ± std",
+        )
         fit = result["fits"].get(measure)
         if fit and fit["r2"] is not None:
-            ax.set_title(f"R² = {fit['r2']:.3f}" + (f", exponent {fit['power_law_exponent']:.2f}"
-                                                     if "power_law_exponent" in fit else ""), fontsize=9)
+            ax.set_title(
+                f"R² = {fit['r2']:.3f}"
+                + (f", exponent {fit['power_law_exponent']:.2f}" if "power_law_exponent" in fit else ""),
+                fontsize=9,
+            )
         ax.set_xlabel(axis_label(result))
         ax.set_ylabel(LABELS[measure])
     axes[0].legend(fontsize=7)
@@ -186,18 +233,29 @@ def plot_scan(result, stem):
     seeds = sorted({r["seed"] for r in result["rows"]})
     stalled = sum(s["stalled"] for s in result["statistics"])
     fixed = result["fixed"]
-    caption = (f"Crater measures against the {axis_label(result)}: mean ± standard deviation over "
-               f"seeds {seeds[0]}-{seeds[-1]} (the same beds for every value), in a bed of {fixed['n']:,} discs "
-               f"{fixed['bed_depth']:g} deep and {fixed['width']:g} wide at packing {fixed['packing']:g}"
-               + (f"; {stalled} stalled runs left out" if stalled else "")
-               + (f"; {len(floored)} runs reached the floor (red crosses), left out of the fits" if floored else
-                  "; no run reached the floor") + f". Fixed: {described(fixed, result['parameter'])}.")
+    caption = (
+        f"Crater measures against the {axis_label(result)}: mean ± standard deviation over "
+        f"seeds {seeds[0]}-{seeds[-1]} (the same beds for every value), in a bed of {fixed['n']:,} discs "
+        f"{fixed['bed_depth']:g} deep and {fixed['width']:g} wide at packing {fixed['packing']:g}"
+        + (f"; {stalled} stalled runs left out" if stalled else "")
+        + (
+            f"; {len(floored)} runs reached the floor (red crosses), left out of the fits"
+            if floored
+            else "; no run reached the floor"
+        )
+        + f". Fixed: {described(fixed, result['parameter'])}."
+    )
     return save_figure(fig, stem, caption, {"vary": result["vary"], "fixed": fixed, "seeds": seeds})
 
 
 def described(fixed, scanned_name):
     """The fixed parameters in words: `name value`, the scanned one and the bed's left out."""
-    shown = {k: v for k, v in fixed.items() if k not in (scanned_name, "n", "bed_depth", "width", "packing")
-             and v is not None}
-    return ", ".join(f"{k.replace('_', ' ')} {v:g}" if isinstance(v, float) else f"{k.replace('_', ' ')} {v}"
-                     for k, v in shown.items())
+    shown = {
+        k: v
+        for k, v in fixed.items()
+        if k not in (scanned_name, "n", "bed_depth", "width", "packing") and v is not None
+    }
+    return ", ".join(
+        f"{k.replace('_', ' ')} {v:g}" if isinstance(v, float) else f"{k.replace('_', ' ')} {v}"
+        for k, v in shown.items()
+    )

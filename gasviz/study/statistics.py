@@ -53,9 +53,13 @@ def fit_line(x, y):
     residual = y - (slope * x + intercept)
     scale = residual @ residual / (len(x) - 2)
     total = ((y - y.mean()) ** 2).sum()
-    fit = {"slope": float(slope), "slope_error": float(np.sqrt(cov[0, 0] * scale)), "intercept": float(intercept),
-           "r2": float(1.0 - (residual @ residual) / total) if total > 0 else None,
-           "relative_change": float(np.ptp(y) / abs(y.mean())) if y.mean() != 0 else None}
+    fit = {
+        "slope": float(slope),
+        "slope_error": float(np.sqrt(cov[0, 0] * scale)),
+        "intercept": float(intercept),
+        "r2": float(1.0 - (residual @ residual) / total) if total > 0 else None,
+        "relative_change": float(np.ptp(y) / abs(y.mean())) if y.mean() != 0 else None,
+    }
     if (x > 0).all() and (y > 0).all():
         fit["power_law_exponent"] = float(np.polyfit(np.log(x), np.log(y), 1)[0])
     return fit

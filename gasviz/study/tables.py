@@ -19,8 +19,9 @@ def write_table(stem, columns, rows, caption=None, parameters=None):
     `caption` stem.json (the caption and `parameters`); returns the caption."""
     stem = Path(stem)
     if caption is not None:
-        stem.with_suffix(".json").write_text(json.dumps({"caption": caption, "parameters": parameters}, indent=2,
-                                                        default=str))
+        stem.with_suffix(".json").write_text(
+            json.dumps({"caption": caption, "parameters": parameters}, indent=2, default=str)
+        )
     with open(stem.with_suffix(".csv"), "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(columns)
