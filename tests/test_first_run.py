@@ -4,6 +4,7 @@ its own."""
 
 import datetime
 import json
+import shlex
 import subprocess
 import sys
 
@@ -57,15 +58,18 @@ def test_without_a_terminal_progress_is_a_plain_line(monkeypatch):
     assert "\x1b[" not in result.output and "━" not in result.output  # no bar, no terminal codes
 
 
-def test_the_summary_says_what_ran_where_and_in_which_units(tmp_path):
+def test_the_summary_says_what_ran_where_and_in_which_units(tmp_path, monkeypatch):
     summary = tmp_path / "s.json"
     before = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
-    result = runner.invoke(app, ["crater", "--n", "300", "--no-save", "--summary", str(summary)])
+    arguments = ["crater", "--n", "300", "--no-save", "--summary", str(summary)]
+    # The command line as the shell hands it over (the runner passes the arguments directly).
+    monkeypatch.setattr(sys, "argv", ["/usr/local/bin/gasviz", *arguments])
+    result = runner.invoke(app, arguments)
     assert result.exit_code == 0, result.output
     s = json.loads(summary.read_text())
     assert s["gasviz"] == gasviz.__version__
     assert before <= datetime.datetime.fromisoformat(s["date"]) <= datetime.datetime.now(datetime.timezone.utc)
-    assert s["command"].startswith("gasviz ")
+    assert s["command"] == shlex.join(["gasviz", *arguments])
     run = run_of(s)
     assert run["box"] == [1.0, 1.0] and set(s["units"]) == {"length", "mass", "time", "energy"}
     # n is the option (the bed); the discs simulated include the projectile.
