@@ -21,10 +21,6 @@ predict.nearest_pair), and collide at their nearest image
 image the nearest one, and the only.
 """
 
-# The shift of a query disc between walls, and inside the grid: -0.0, which
-# the compiler drops from x + shift (x + 0.0 it must keep: it turns -0.0 into 0.0).
-NO_SHIFT = -0.0
-
 
 def periods(box, periodic):
     """What the kernels take for each axis: its side where it is periodic, else None."""

@@ -10,7 +10,7 @@ with its column and row beside it in event["cx"] and event["cy"].
 
 import numpy as np
 
-from .field import reach_time
+from .field import field_cross_time
 from .jit import inline_kernel, kernel, prefetch
 
 
@@ -131,23 +131,3 @@ def prefetch_cells(head, params, c):
     for row in (c - ncx, c, c + ncx):
         prefetch(head, row - 1)
         prefetch(head, row + 1)
-
-
-@kernel
-def field_cross_time(d, params, cx, cy, px, py):
-    """cross_time under gravity: each of the four sides is reached at a root of a quadratic
-    (sim.field.reach_time), the outer sides of cells on a wall never."""
-    open_x, open_y = px is not None, py is not None
-    w, h = params[0].cell_width, params[0].cell_height
-    gx, gy = params[0].gx, params[0].gy
-    t = (
-        reach_time(d.x, d.vx, gx, cx * w, -1.0) if (cx > 0) | open_x else np.inf,
-        reach_time(d.x, d.vx, gx, (cx + 1) * w, 1.0) if (cx < params[0].ncx - 1) | open_x else np.inf,
-        reach_time(d.y, d.vy, gy, cy * h, -1.0) if (cy > 0) | open_y else np.inf,
-        reach_time(d.y, d.vy, gy, (cy + 1) * h, 1.0) if (cy < params[0].ncy - 1) | open_y else np.inf,
-    )
-    side = 0
-    for k in range(1, 4):
-        if t[k] < t[side]:
-            side = k
-    return d.t + t[side], side

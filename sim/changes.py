@@ -9,16 +9,16 @@ pair of changed discs is then predicted with both new velocities, by the
 second of them, and no collision between them can be missed.
 """
 
-from .collide import advance_disc
+from .flight import advance_disc
 from .jit import kernel
 from .predict import predict
 
 
 @kernel
-def change_velocities(st, discs, velocities, px, py, g, drive):
+def change_velocities(st, discs, velocities, px, py, g, vibrating):
     """Discs `discs` (engine indices) take `velocities` ((k, 2)) at the engine's
     `now`, in a box of periods px, py (sim.boundary), under gravity g (sim.field),
-    between walls that drive or not (sim.driven)."""
+    over a vibrating floor or not (sim.driven)."""
     disc, event, head, params = st.disc, st.event, st.head, st.params
     now = st.clock[0].now
     for k in range(discs.shape[0]):
@@ -28,4 +28,4 @@ def change_velocities(st, discs, velocities, px, py, g, drive):
         disc[i].vy = velocities[k, 1]
         disc[i].counter += 1
     for k in range(discs.shape[0]):
-        predict(disc, event, head, st.tree_t, st.tree_i, st.tree_off, params, discs[k], now, -1, px, py, g, drive)
+        predict(disc, event, head, st.tree_t, st.tree_i, st.tree_off, params, discs[k], now, -1, px, py, g, vibrating)

@@ -1,31 +1,18 @@
 """Collision laws: pair and wall, with restitution and the TC model.
 
 TC model (Luding & McNamara 1998): a collision of a disc that already collided
-less than t_c ago is elastic. It is what stops inelastic collapse.
+less than t_c ago is elastic. It is what stops inelastic collapse. Unlike the
+box's kind and the fields, it is not compiled apart: t_c is a number a run may
+change as it goes (Simulation.set_tc), and a run without it pays one test of
+a number held in a register per collision.
 """
 
 import math
 
 from .draws import thermal_velocity
+from .driven import floor_height, floor_velocity
 from .jit import inline_kernel
 from .state import WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP
-
-
-@inline_kernel
-def advance_disc(disc, params, i, now, g):
-    """Move disc i along its flight to time `now`: a straight line, or under
-    gravity (g not None: sim.field) a parabola, its velocity turning with it."""
-    d = disc[i]
-    dt = now - d.t
-    d.x += d.vx * dt
-    d.y += d.vy * dt
-    if g is not None:
-        half = 0.5 * dt * dt
-        d.x += params[0].gx * half
-        d.y += params[0].gy * half
-        d.vx += params[0].gx * dt
-        d.vy += params[0].gy * dt
-    d.t = now
 
 
 @inline_kernel
@@ -94,13 +81,13 @@ def collide_pair(disc, event, last_collision, params, counts, clock, i, j, now, 
 
 
 @inline_kernel
-def collide_wall(disc, event, last_collision, params, counts, clock, ident, i, wall, now, drive):
+def collide_wall(disc, event, last_collision, params, counts, clock, ident, i, wall, now, vibrating, thermal):
     """Apply the wall law to disc i, at `now` and touching `wall`. The study's
-    law: the normal component is reversed and both are scaled by xi. Where the
-    walls drive (drive not None: sim.driven), a thermal wall sends the disc
-    off with a velocity drawn at its temperature, and a vibrating floor
-    applies the study's law in the floor's frame. Returns the contact point
-    and the normal impulse given to the wall."""
+    law: the normal component is reversed and both are scaled by xi. In the
+    kernels compiled for them (not None: sim.physics), a thermal wall sends
+    the disc off with a velocity drawn at its temperature, and a vibrating
+    floor (sim.driven) applies the study's law in the floor's frame. Returns
+    the contact point and the normal impulse given to the wall."""
     xi = restitution(last_collision, params, counts, params[0].xi_wall, now, i, -1)
     d = disc[i]
     m = event[i].m
@@ -109,10 +96,10 @@ def collide_wall(disc, event, last_collision, params, counts, clock, ident, i, w
     ke_before = 0.5 * m * (vx * vx + vy * vy)
     along_x = (wall == WALL_LEFT) | (wall == WALL_RIGHT)
     px = (0.0 if wall == WALL_LEFT else params[0].lx) if along_x else d.x
-    py = d.y if along_x else (params[0].ly if wall == WALL_TOP else floor_height(params, now, drive))
-    kT = params[0].wall_kT[wall] if drive is not None else 0.0
+    py = d.y if along_x else (params[0].ly if wall == WALL_TOP else floor_height(params, now, vibrating))
+    kT = params[0].wall_kT[wall] if thermal is not None else 0.0
     floor_speed = 0.0
-    if (drive is not None) & (wall == WALL_BOTTOM):
+    if (vibrating is not None) & (wall == WALL_BOTTOM):
         floor_speed = floor_velocity(params, now)
 
     if kT > 0.0:
@@ -127,27 +114,12 @@ def collide_wall(disc, event, last_collision, params, counts, clock, ident, i, w
         vx = -xi * vx
         vy = xi * vy
     else:
-        # The floor's frame: at rest but for a vibrating floor (floor_speed 0 elsewhere).
+        # The floor's frame: at rest but for a vibrating floor.
         impulse = (1.0 + xi) * m * abs(vy - floor_speed)
         vx = xi * vx
-        vy = -xi * vy if drive is None else floor_speed - xi * (vy - floor_speed)
+        vy = -xi * vy if vibrating is None else floor_speed - xi * (vy - floor_speed)
     d.vx = vx
     d.vy = vy
     clock[0].kinetic_energy += 0.5 * m * (vx * vx + vy * vy) - ke_before
     clock[0].wall_impulse += impulse
     return px, py, impulse
-
-
-@inline_kernel
-def floor_height(params, now, drive):
-    """Where the floor is at `now`: y = A sin(w t) for a vibrating floor (sim.driven), else 0."""
-    if drive is None:
-        return 0.0
-    return params[0].floor_amplitude * math.sin(params[0].floor_phase + params[0].floor_omega * now)
-
-
-@inline_kernel
-def floor_velocity(params, now):
-    """The vibrating floor's velocity at `now` (0 for a floor at rest)."""
-    omega = params[0].floor_omega
-    return params[0].floor_amplitude * omega * math.cos(params[0].floor_phase + omega * now)

@@ -1,4 +1,6 @@
-"""Driven walls: a floor that vibrates, y(t) = A sin(w t).
+"""Driven walls: a floor that vibrates, y(t) = A sin(w t). (The other kind of
+driven wall, a thermal one, has no motion to predict: its law is
+collide.collide_wall's, its draws sim.draws'.)
 
 A disc of radius r flying on y(t) = y + vy t - g t^2 / 2 (g >= 0: gravity
 along -y, or none) meets the floor when
@@ -24,7 +26,7 @@ import math
 
 import numpy as np
 
-from .jit import inline_kernel
+from .jit import inline_kernel, kernel
 
 CONTACT_GAP = 1e-12  # a gap this small a fraction of the scale (r + |A| + |y|) is contact
 MOST_STEPS = 10_000  # steps before a graze closer than CONTACT_GAP is taken for the contact it is
@@ -63,3 +65,27 @@ def vibrating_floor_time(y, vy, g, r, amplitude, omega, t0, horizon):
     # A graze closing on contact slower than the steps (they shrink geometrically at a tangent: this
     # takes gaps far below round-off): taken as the contact it tends to.
     return t
+
+
+@kernel
+def floor_time(d, params, gy, horizon):
+    """Time from the disc record d's clock until it meets the vibrating floor, under gravity gy (< 0)
+    along y; inf if not before `horizon` (engine time)."""
+    omega = params[0].floor_omega
+    start = d.t + params[0].floor_phase / omega
+    return vibrating_floor_time(d.y, d.vy, -gy, d.r, params[0].floor_amplitude, omega, start, horizon - d.t)
+
+
+@inline_kernel
+def floor_height(params, now, vibrating):
+    """Where the floor is at `now`: y = A sin(w t) for a vibrating floor (vibrating not None), else 0."""
+    if vibrating is None:
+        return 0.0
+    return params[0].floor_amplitude * math.sin(params[0].floor_phase + params[0].floor_omega * now)
+
+
+@inline_kernel
+def floor_velocity(params, now):
+    """The vibrating floor's velocity at `now`."""
+    omega = params[0].floor_omega
+    return params[0].floor_amplitude * omega * math.cos(params[0].floor_phase + omega * now)

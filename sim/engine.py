@@ -9,10 +9,11 @@ counter has moved on; the disc is then predicted afresh.
 import numpy as np
 
 from .cells import cell_insert, cell_remove, cells_build, cross_time, prefetch_cells
-from .collide import advance_disc, collide_pair, collide_wall
+from .collide import collide_pair, collide_wall
+from .flight import advance_disc
 from .jit import inline_kernel, kernel, prefetch, unowned
-from .predict import nearest_pair, on_ring, predict, wall_time
-from .queue import prefetch_path, queue_build, queue_update, runner_up
+from .predict import nearest_pair, on_ring, predict, schedule, wall_time
+from .queue import prefetch_path, queue_build, runner_up
 from .state import (
     EV_PAIR,
     EV_WALL,
@@ -45,18 +46,20 @@ STALL_ADVANCE = 1e-12
 
 
 @kernel
-def initialize(st, px, py, g, drive):
+def initialize(st, px, py, g, vibrating):
     """List discs in cells and predict every disc's first event (engine time 0),
     in a box of periods px, py (sim.boundary), under gravity g (sim.field) and
-    between walls that drive or not (sim.driven)."""
+    over a vibrating floor or not (sim.driven)."""
     cells_build(st.disc, st.event, st.head, st.params)
     queue_build(st.tree_t, st.tree_i, st.tree_off, np.full(st.disc.shape[0], np.inf))
     for i in range(st.disc.shape[0]):
-        predict(st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0, -1, px, py, g, drive)
+        predict(
+            st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0, -1, px, py, g, vibrating
+        )
 
 
 @inline_kernel
-def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, now, px, py, g, drive):
+def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, now, px, py, g, vibrating):
     """Disc i's centre leaves its cell: move it to the next cell (across a
     periodic seam: to the first or last, its coordinate shifted by the period
     and its image count stepped) and look for a wall (in the outer ring) and
@@ -91,7 +94,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
     best = e.t
     t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        t_wall, wall = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, drive)
+        t_wall, wall = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, vibrating)
         if t_wall < best:
             best = t_wall
             e.kind = EV_WALL
@@ -106,10 +109,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
         e.kind = EV_PAIR
         e.partner = j
         e.count = disc[j].counter
-    e.t = best
-    e.t_cross = t_cross
-    e.side = side
-    queue_update(tree_t, tree_i, tree_off, i, min(best, t_cross))
+    schedule(event, tree_t, tree_i, tree_off, i, best, t_cross, side)
 
 
 @inline_kernel
@@ -138,16 +138,17 @@ def log_event(logf, logi, k, t, kind, i, j, contact):
 
 
 @kernel
-def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, g, drive):
+def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, g, vibrating, thermal):
     """Process events in time order until the first stop condition.
 
     t_stop is on the engine clock; pair_target is a total number of pair
     collisions; ke_target a kinetic energy; max_events a number of events of
     any kind in this call; px, py the box's periods (sim.boundary: None for
-    walls; each kind of box has its own compiled loop), g gravity (sim.field:
-    None for none) and drive whether any wall drives (sim.driven: None for
-    none), each its own compiled loop too. Collisions are logged
-    to (logf, logi) while they have room. Returns one of the STOP_ codes.
+    walls; each kind of box has its own compiled loop), g gravity (sim.field),
+    vibrating whether the floor vibrates (sim.driven) and thermal whether any
+    wall is thermal (collide.collide_wall), each None for none and its own
+    compiled loop too. Collisions are logged to (logf, logi) while they have
+    room. Returns one of the STOP_ codes.
     """
     # The state's arrays, taken out once: each read of a named tuple's field
     # costs a reference-count update in Numba. Counters live in locals (LLVM
@@ -213,7 +214,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, 
         if e.t_cross < e.t:
             n_cross += 1
             prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
-            cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, t, px, py, g, drive)
+            cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, t, px, py, g, vibrating)
             continue
         j = e.partner
         advance_disc(disc, params, i, t, g)
@@ -234,11 +235,13 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, 
                 disc[j].counter += 1
                 second = j
         elif e.kind == EV_WALL:
-            contact = collide_wall(disc, event, last_collision, params, counts, clock, ident, i, j, t, drive)
+            contact = collide_wall(
+                disc, event, last_collision, params, counts, clock, ident, i, j, t, vibrating, thermal
+            )
             kind = LOG_WALL
             n_wall += 1
             disc[i].counter += 1
-        else:
+        else:  # never: an event of neither kind is at t = inf, after any crossing
             continue
         prefetch_event(disc, event, head, tree_t, tree_i, tree_off, params, after)
         # One call site for the one or two discs to predict: each inlined copy
@@ -246,7 +249,7 @@ def advance(st, logf, logi, t_stop, pair_target, ke_target, max_events, px, py, 
         # The two of a pair exclude each other: they can only separate.
         k, exclude = i, second
         for _ in range(2 if second >= 0 else 1):
-            predict(disc, event, head, tree_t, tree_i, tree_off, params, k, t, exclude, px, py, g, drive)
+            predict(disc, event, head, tree_t, tree_i, tree_off, params, k, t, exclude, px, py, g, vibrating)
             k, exclude = second, i
         if kind == NOT_LOGGED:  # a stale event: nothing happened
             continue

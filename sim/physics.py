@@ -4,10 +4,12 @@ The settings live in the params record (sim.state.PARAMS: gx, gy, wall_kT,
 seed, floor_amplitude, floor_omega, floor_phase), where the kernels read
 them. Whether a run has each kind at all is handed to the kernels apart, as
 the box's periods are (sim.boundary): `g` is None without gravity, else the
-gravity vector, and `drive` None where no wall drives, else True. None and a
-value are different types to Numba, so each combination is compiled apart and
-a weightless run between plain walls runs the kernels it ran before either
-existed, with no test of either in its event loop.
+gravity vector; `vibrating` None where the floor is still, else True; and
+`thermal` None where no wall is thermal, else True. None and a value are
+different types to Numba, so each combination is compiled apart and a
+weightless run between plain walls runs the kernels it ran before any of them
+existed, with no test of any in its event loop. Only the event loop takes
+`thermal`: the walls' temperatures change no prediction, only the wall law.
 """
 
 import math
@@ -91,7 +93,7 @@ def check_rest(positions, velocities, radii, box, periodic, xi_wall, params):
     touching a wall gravity pulls it into, at zero speed across it (the wall is met again at once, the
     law leaves it at zero, and the clock never moves), or a wall restitution of 0, which leaves every
     disc that lands so. Thermal and vibrating walls send the disc off, and are left out."""
-    gravity, _ = kinds(params)  # params: the params record, or sim.physics.settings' fields
+    gravity, _, _ = kinds(params)  # params: the params record, or sim.physics.settings' fields
     if gravity is None:
         return
     slack = 1e-9 * max(box)
@@ -118,10 +120,12 @@ def check_rest(positions, velocities, radii, box, periodic, xi_wall, params):
 
 
 def kinds(params):
-    """(g, drive), the kernels' compile-time arguments for the physics in the params record `params`."""
+    """(g, vibrating, thermal), the kernels' compile-time arguments for the physics in the params record
+    `params` (see the module's docstring)."""
     g = (float(params["gx"]), float(params["gy"])) if params["gx"] != 0.0 or params["gy"] != 0.0 else None
-    drive = True if (np.any(params["wall_kT"] > 0.0) or params["floor_amplitude"] != 0.0) else None
-    return g, drive
+    vibrating = True if params["floor_amplitude"] != 0.0 else None
+    thermal = True if np.any(params["wall_kT"] > 0.0) else None
+    return g, vibrating, thermal
 
 
 def floor_phase(params, now):
@@ -130,7 +134,8 @@ def floor_phase(params, now):
 
 
 def floor_height(params, now):
-    """Where the floor is at engine time `now` (0 for one at rest), as collide.floor_height has it."""
+    """Where the floor is at engine time `now` (0 for one at rest), as driven.floor_height has it, but for
+    the phase taken modulo 2 pi first (for checks and read-outs: not bit for bit the kernels' height)."""
     return float(params["floor_amplitude"]) * math.sin(floor_phase(params, now))
 
 

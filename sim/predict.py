@@ -8,28 +8,11 @@ import math
 import numpy as np
 
 from .cells import cross_time
-from .driven import vibrating_floor_time
-from .field import reach_time
-from .jit import inline_kernel, kernel, prefetch, unsigned
+from .field import field_wall_time
+from .flight import moving
+from .jit import inline_kernel, prefetch, unsigned
 from .queue import queue_update
 from .state import EV_NONE, EV_PAIR, EV_WALL, WALL_BOTTOM, WALL_LEFT, WALL_RIGHT, WALL_TOP, prefetching
-
-
-@inline_kernel
-def moving(disc, params, i, now, g):
-    """Disc i's position at `now`, its velocity there and its radius (its
-    record holds the position and velocity at the disc's own local time; under
-    gravity, g not None, both move on along its parabola: sim.field)."""
-    a = disc[unsigned(i)]
-    ta = now - a.t
-    x, y, vx, vy = a.x + a.vx * ta, a.y + a.vy * ta, a.vx, a.vy
-    if g is not None:
-        half = 0.5 * ta * ta
-        x += params[0].gx * half
-        y += params[0].gy * half
-        vx += params[0].gx * ta
-        vy += params[0].gy * ta
-    return x, y, vx, vy, a.r
 
 
 @inline_kernel
@@ -69,20 +52,21 @@ def time_to_meet(x, y, vx, vy, r, disc, params, j, now, g):
 
 
 @inline_kernel
-def wall_time(disc, params, i, lowest_row, horizon, px, py, g, drive):
+def wall_time(disc, params, i, lowest_row, horizon, px, py, g, vibrating):
     """Time at which disc i next reaches a wall, and which wall (-1 for none).
 
     The study's rule: (Lx - r - x) / vx for vx > 0, (r - x) / vx for vx < 0,
     never for vx = 0, and likewise in y; a periodic axis (px, py: see
     sim.boundary) has no walls. Under gravity (g) a disc's coordinate is a
     parabola that may turn back to the wall it left (sim.field), and a
-    vibrating floor (drive: sim.driven; it needs gravity) is met where it is
-    then by a disc of the lowest row of cells, searched up to `horizon` (the
-    time the disc leaves its cell, beyond which it is predicted again).
+    vibrating floor (vibrating not None: sim.driven; it needs gravity) is met
+    where it is then by a disc of the lowest row of cells, searched up to
+    `horizon` (the time the disc leaves its cell, beyond which it is
+    predicted again).
     """
     d = disc[i]
     if g is not None:
-        return field_wall_time(d, params, lowest_row, horizon, px, py, drive)
+        return field_wall_time(d, params, lowest_row, horizon, px, py, vibrating)
     best = np.inf
     wall = -1
     walls_x, walls_y = px is None, py is None  # constants, folded into the tests (sim.boundary)
@@ -103,47 +87,6 @@ def wall_time(disc, params, i, lowest_row, horizon, px, py, g, drive):
             best = t
             wall = WALL_BOTTOM
     return d.t + max(best, 0.0), wall
-
-
-@kernel
-def field_wall_time(d, params, lowest_row, horizon, px, py, drive):
-    """wall_time under gravity: each wall is reached at a root of a quadratic (sim.field.reach_time)."""
-    best = np.inf
-    wall = -1
-    if px is None:
-        best = reach_time(d.x, d.vx, params[0].gx, params[0].lx - d.r, 1.0)
-        wall = WALL_RIGHT if best < np.inf else -1
-        t = reach_time(d.x, d.vx, params[0].gx, d.r, -1.0)
-        if t < best:
-            best, wall = t, WALL_LEFT
-    if py is None:
-        t = reach_time(d.y, d.vy, params[0].gy, params[0].ly - d.r, 1.0)
-        if t < best:
-            best, wall = t, WALL_TOP
-        if not shaking(params, drive):
-            t = reach_time(d.y, d.vy, params[0].gy, d.r, -1.0)
-        elif lowest_row:
-            t = floor_time(d, params, params[0].gy, horizon)
-        else:
-            t = np.inf  # cells are taller than the floor's reach: only the lowest row meets it
-        if t < best:
-            best, wall = t, WALL_BOTTOM
-    return d.t + best, wall
-
-
-@inline_kernel
-def shaking(params, drive):
-    """Whether the floor vibrates (never where the walls do not drive: a constant there)."""
-    return (drive is not None) and params[0].floor_amplitude != 0.0
-
-
-@kernel
-def floor_time(d, params, gy, horizon):
-    """Time from the disc record d's clock until it meets the vibrating floor (sim.driven), under
-    gravity gy (< 0) along y; inf if not before `horizon` (engine time)."""
-    omega = params[0].floor_omega
-    start = d.t + params[0].floor_phase / omega
-    return vibrating_floor_time(d.y, d.vy, -gy, d.r, params[0].floor_amplitude, omega, start, horizon - d.t)
 
 
 @inline_kernel
@@ -209,11 +152,11 @@ def on_ring(params, cx, cy, px, py):
 
 
 @inline_kernel
-def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude, px, py, g, drive):
+def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude, px, py, g, vibrating):
     """Schedule disc i's next event from scratch: wall, pairs in the 3 x 3 cells
     around it (not with `exclude`, -1 for none), and the moment it leaves its
     cell, in a box of periods px, py (sim.boundary), under gravity g (sim.field)
-    and between walls that drive or not (sim.driven). Disc i must be at `now`."""
+    and over a vibrating floor or not (sim.driven). Disc i must be at `now`."""
     cx = event[i].cx
     cy = event[i].cy
     best = np.inf
@@ -221,7 +164,7 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude
     partner = -1
     t_cross, side = cross_time(disc, event, params, i, px, py, g)
     if on_ring(params, cx, cy, px, py):
-        best, partner = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, drive)
+        best, partner = wall_time(disc, params, i, cy == 0, t_cross, px, py, g, vibrating)
         kind = EV_WALL if partner >= 0 else EV_NONE
     dt, j = nearest_pair(disc, head, params, i, now, best - now, cx - 1, cx + 1, cy - 1, cy + 1, exclude, px, py, g)
     e = event[i]
@@ -230,9 +173,17 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude
         kind = EV_PAIR
         partner = j
         e.count = disc[j].counter
-    e.t = best
-    e.t_cross = t_cross
     e.kind = kind
     e.partner = partner
+    schedule(event, tree_t, tree_i, tree_off, i, best, t_cross, side)
+
+
+@inline_kernel
+def schedule(event, tree_t, tree_i, tree_off, i, t, t_cross, side):
+    """Disc i's next pair or wall event comes at t (its kind and partner written by the caller), its
+    next cell crossing at t_cross through `side`: its leaf in the queue holds the earlier."""
+    e = event[i]
+    e.t = t
+    e.t_cross = t_cross
     e.side = side
-    queue_update(tree_t, tree_i, tree_off, i, min(best, t_cross))
+    queue_update(tree_t, tree_i, tree_off, i, min(t, t_cross))

@@ -15,7 +15,8 @@ import math
 
 import numpy as np
 
-from .collide import advance_disc
+from .cells import sort_by_label
+from .flight import advance_disc
 from .jit import kernel
 from .queue import queue_build
 from .state import EV_PAIR, PAIR
@@ -50,16 +51,13 @@ def _renumber(disc, event, words, last_collision, ident, image, head, tree_t, tr
     comes before or after it. (One between the two kernels leaves the
     re-basing due: done again, it shifts nothing and renumbers the same.)"""
     n = disc.shape[0]
-    start = np.zeros(head.shape[0] + 1, np.int64)
+    labels = np.empty(n, np.int64)
     for i in range(n):
-        start[event[i].cell + 1] += 1
-    for c in range(head.shape[0]):
-        start[c + 1] += start[c]
-    new_index = np.empty(n, np.int64)
-    for i in range(n):
-        c = event[i].cell
-        new_index[i] = start[c]
-        start[c] += 1
+        labels[i] = event[i].cell
+    order, _ = sort_by_label(labels, head.shape[0])
+    new_index = np.empty(n, np.int64)  # where each disc goes: the inverse of the order
+    for k in range(n):
+        new_index[order[k]] = k
     # Scalar loops rather than row slices and copy(): those cost seconds of
     # compile time, these nothing at run time.
     old_words, old_last, old_ident = np.empty_like(words), np.empty_like(last_collision), np.empty_like(ident)

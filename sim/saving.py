@@ -234,7 +234,7 @@ def check(arrays, path):
     if arrays["periodic"].dtype != bool or arrays["engine/image"].dtype != np.int64:
         refuse("periodic must be two flags and engine/image whole numbers")
     periods = boundary.periods((params[0]["lx"], params[0]["ly"]), arrays["periodic"])
-    gravity, _ = physics.kinds(params[0])
+    gravity, _, _ = physics.kinds(params[0])
     # Read back as Simulation reads its state: equal bit for bit to what it saved.
     agree = {
         "positions": caller_order(box_positions(disc, clock["now"], periods, gravity), ident),

@@ -1,50 +1,27 @@
 """Simulation: the public face of the engine.
 
-It validates a starting configuration, owns the engine's arrays, runs the
-Numba event loop to a stop condition, and hands back synchronised snapshots in
-the caller's disc order (inside, discs are kept in cell order).
+It takes a starting configuration (checked by sim.inputs, built into the
+engine's arrays by sim.build), owns those arrays, runs the Numba event loop to
+a stop condition, changes a run as it goes, and hands back synchronised frames
+(sim.frame) in the caller's disc order (inside, discs are kept in cell order).
 """
 
 import math
-from dataclasses import dataclass
-from functools import cached_property
 from enum import Enum
 
 import numpy as np
 
-from . import boundary, changes, engine, physics, saving
-from .cells import cell_labels, grid_shape, sort_by_label
-from .observables import kinetic_energies, speeds, sum_by_species
-from .placement import overlapping_pairs
+from . import boundary, build, changes, engine, inputs, physics, saving
+from .frame import Events, Frame
+from .observables import kinetic_energies, sum_by_species
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import (
-    F_IMPULSE,
-    F_PX,
-    F_PY,
-    F_TIME,
-    G_I,
-    G_J,
-    G_KIND,
-    LOG_PAIR,
-    LOG_WALL,
-    PARAMS,
-    allocate,
-    box_positions,
-    caller_order,
-    empty_log,
-    fold,
-    nbytes,
-    positions_at,
-    velocities_at,
-)
+from .state import PARAMS, box_positions, caller_order, empty_log, nbytes, positions_at, velocities_at
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
 CHUNK_EVENTS = 1 << 18
 
-# Discs per cell the default cell size aims at (measured best: benchmarks/engine.py).
-CELL_OCCUPANCY = 0.4
 # From how many discs on the engine prefetches the likely next event's records
 # (below, the search for it costs more than the misses it hides: -19 % at
 # N = 4 096, -6 % at 50 000; +10 % at 262 144, +20-30 % at 10^6).
@@ -73,299 +50,6 @@ _REASONS = {
     engine.STOP_NO_EVENTS: StopReason.NO_EVENTS,
     engine.STOP_STALLED: StopReason.STALLED,
 }
-
-
-@dataclass(frozen=True)
-class Events:
-    """Collisions processed between two frames, in time order.
-
-    kind is LOG_PAIR (0) or LOG_WALL (1); j is the partner disc for pairs and
-    the wall (0: x = 0, 1: x = Lx, 2: y = 0, 3: y = Ly) for walls; point is the
-    contact point; impulse the size of the normal impulse exchanged.
-    """
-
-    t: np.ndarray
-    kind: np.ndarray
-    i: np.ndarray
-    j: np.ndarray
-    point: np.ndarray
-    impulse: np.ndarray
-
-    PAIR = LOG_PAIR
-    WALL = LOG_WALL
-
-    def __len__(self):
-        return len(self.t)
-
-    @classmethod
-    def from_log(cls, logf, logi):
-        return cls(
-            logf[:, F_TIME].copy(),
-            logi[:, G_KIND].astype(np.int8),
-            logi[:, G_I].copy(),
-            logi[:, G_J].copy(),
-            logf[:, [F_PX, F_PY]].copy(),
-            logf[:, F_IMPULSE].copy(),
-        )
-
-    @classmethod
-    def concatenate(cls, parts):
-        if not parts:
-            return cls.from_log(*empty_log(0))
-        return cls(
-            *(np.concatenate([getattr(p, f) for p in parts]) for f in ("t", "kind", "i", "j", "point", "impulse"))
-        )
-
-
-@dataclass(frozen=True)
-class Frame:
-    """The state at one frame time, and the collisions since the previous frame.
-
-    Every array is the frame's own or read-only: a frame can be handed to
-    another thread while the simulation goes on."""
-
-    index: int
-    time: float
-    positions: np.ndarray
-    velocities: np.ndarray
-    events: Events
-    masses: np.ndarray
-    species: np.ndarray
-    pair_collisions: int  # since the start of the simulation
-    events_left_out: int = 0  # collisions of the frame beyond Simulation.frames' frame_events
-
-    # Computed once: the recorder and the scenes' observables share them.
-    @cached_property
-    def speeds(self):
-        """|v| of each disc."""
-        return speeds(self.velocities)
-
-    @cached_property
-    def kinetic_energies(self):
-        """m v^2 / 2 of each disc."""
-        return kinetic_energies(self.velocities, self.masses)
-
-
-def _per_disc(value, n, name, dtype=float):
-    """A scalar broadcast to n discs, or an array of length n."""
-    arr = np.asarray(value, dtype=dtype)
-    if arr.ndim == 0:
-        arr = np.full(n, arr, dtype=dtype)
-    if arr.shape != (n,):
-        raise ValueError(f"{name} must be a scalar or have shape ({n},), got shape {arr.shape}")
-    return arr
-
-
-def _vectors(value, name):
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(f"{name} must have shape (N, 2), got shape {arr.shape}")
-    return arr
-
-
-def _first(mask):
-    idx = np.flatnonzero(mask)
-    shown = ", ".join(str(i) for i in idx[:10])
-    return f"{shown}{', ...' if len(idx) > 10 else ''} ({len(idx)} in all)"
-
-
-def _check_finite(arr, name):
-    bad = ~np.isfinite(arr)
-    if arr.ndim > 1:
-        bad = bad.any(axis=1)
-    if bad.any():
-        raise ValueError(f"{name} must be finite; not so for disc(s) {_first(bad)}")
-
-
-def _check_fraction(value, name):
-    value = float(value)
-    if not 0.0 <= value <= 1.0:
-        raise ValueError(f"{name} must be between 0 and 1, got {value!r}")
-    return value
-
-
-def _check_tc(value):
-    value = float(value)
-    if not (math.isfinite(value) and value >= 0):
-        raise ValueError(f"tc must be non-negative and finite, got {value!r}")
-    return value
-
-
-def _periodic(periodic):
-    """(periodic in x, periodic in y) from `periodic`: one flag for both axes, or one per axis."""
-    if isinstance(periodic, (bool, np.bool_)):
-        return (bool(periodic),) * 2
-    try:
-        flags = tuple(periodic)
-    except TypeError:
-        flags = ()
-    if len(flags) != 2 or not all(isinstance(f, (bool, np.bool_)) for f in flags):
-        raise ValueError(f"periodic must be True, False or one of them per axis, (x, y), got {periodic!r}")
-    return tuple(bool(f) for f in flags)
-
-
-def _validated(
-    positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic, floor=0.0
-):
-    """The inputs as arrays, or a ValueError naming what is wrong (and which discs). On a periodic
-    axis positions are folded into [0, L) and a disc may straddle the seam. `floor`: where the
-    floor is now (a vibrating one moves)."""
-    positions = _vectors(positions, "positions")
-    n = len(positions)
-    velocities = _vectors(velocities, "velocities")
-    if len(velocities) != n:
-        raise ValueError(f"velocities has {len(velocities)} rows but positions has {n}")
-    radii = _per_disc(radii, n, "radii")
-    masses = _per_disc(masses, n, "masses")
-    species = _per_disc(0 if species is None else species, n, "species", dtype=np.int64)
-    for arr, name in ((positions, "positions"), (velocities, "velocities"), (radii, "radii"), (masses, "masses")):
-        _check_finite(arr, name)
-    if (radii <= 0).any():
-        raise ValueError(f"radii must be positive; not so for disc(s) {_first(radii <= 0)}")
-    if (masses <= 0).any():
-        raise ValueError(f"masses must be positive; not so for disc(s) {_first(masses <= 0)}")
-    try:
-        lx, ly = (float(v) for v in box)
-    except (TypeError, ValueError):
-        raise ValueError(f"box must be (Lx, Ly), got {box!r}") from None
-    if not (math.isfinite(lx) and math.isfinite(ly) and lx > 0 and ly > 0):
-        raise ValueError(f"box sides must be positive and finite, got {box!r}")
-    xi = _check_fraction(restitution, "restitution")
-    xi_wall = xi if wall_restitution is None else _check_fraction(wall_restitution, "wall_restitution")
-    tc = _check_tc(tc)
-
-    periods = boundary.periods((lx, ly), periodic)
-    positions = np.array(positions)
-    # A disc may touch a wall; round-off of a few ulps past it is tolerated.
-    slack = 1e-12 * max(lx, ly)
-    outside = np.zeros(n, bool)
-    for axis, (side, period, low) in enumerate(zip((lx, ly), periods, (0.0, floor))):
-        if period is None:
-            outside |= (positions[:, axis] < low + radii - slack) | (positions[:, axis] > side - radii + slack)
-        else:
-            positions[:, axis] = fold(positions[:, axis], period)
-    if outside.any():
-        raise ValueError(f"disc(s) {_first(outside)} reach outside the box (0, 0)-({lx}, {ly})")
-    pairs, count = overlapping_pairs(positions, radii, (lx, ly), periodic=periodic)
-    if count:
-        i, j = pairs[0]
-        gap = np.hypot(*(positions[j] - positions[i])) - (radii[i] + radii[j])
-        shown = ", ".join(f"({a}, {b})" for a, b in pairs)
-        raise ValueError(
-            f"{count} overlapping pair(s) of discs, e.g. {shown}; discs {i} and {j} "
-            f"overlap by {-gap:.3g} (contact distance {radii[i] + radii[j]:.3g})"
-        )
-    return positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods
-
-
-def _largest_contact(radii):
-    """The largest contact distance two of the discs can have."""
-    n = len(radii)
-    largest = np.sort(radii)[-2:] if n else np.zeros(1)
-    return float(largest.sum()) if n > 1 else 2.0 * float(largest.max())
-
-
-def _grid(radii, box, cell_size, periods, floor_amplitude=0.0):
-    """Cells along x and y: as grid_shape makes them of the cell size asked for
-    (see _cell_size), and on a periodic axis at least 3 (the nearest image of
-    a neighbour is then in the 3 x 3 cells around a disc, and only there);
-    a periodic side shorter than 3 contact distances is refused. Above a
-    vibrating floor of amplitude A the cells are at least A + the largest
-    radius tall: only discs of the lowest row then reach the floor."""
-    size = _cell_size(radii, box, cell_size)
-    if floor_amplitude > 0:
-        size = max(size, floor_amplitude + (float(np.max(radii)) if len(radii) else 0.0))
-    ncx, ncy = grid_shape(box, size)
-    cells = [ncx, ncy]
-    contact = _largest_contact(radii)
-    for axis, (side, period) in enumerate(zip(box, periods)):
-        if period is None or cells[axis] >= 3:
-            continue
-        if side < 3 * contact:
-            raise ValueError(
-                f"a periodic side must be at least 3 of the largest contact distance long, here "
-                f"{3 * contact:.6g}, so that each disc meets the nearest image of another only: got "
-                f"{'xy'[axis]} side {side:g}"
-            )
-        cells[axis] = 3
-    return tuple(cells)
-
-
-def _cell_size(radii, box, cell_size):
-    """The cell size asked for, or the default; never below the largest contact distance."""
-    n = len(radii)
-    contact = _largest_contact(radii)
-    if cell_size is None:
-        # Cells of about CELL_OCCUPANCY discs each: at low density, larger
-        # cells than the contact distance save more crossings than they
-        # cost in partners to check.
-        return max(contact, math.sqrt(CELL_OCCUPANCY * box[0] * box[1] / n)) if n else max(box)
-    cell_size = float(cell_size)
-    if not (cell_size >= contact):
-        raise ValueError(f"cell_size must be at least the largest contact distance {contact:.6g}, got {cell_size!r}")
-    return cell_size
-
-
-def _state(
-    positions,
-    velocities,
-    radii,
-    masses,
-    box,
-    xi,
-    xi_wall,
-    tc,
-    cells,
-    sort_interval,
-    lookahead,
-    periods,
-    field,
-    carried=None,
-):
-    """The engine's state for these discs (the caller's order), every first event predicted at engine
-    time 0. `field`: the params record's fields of gravity and driven walls (sim.physics.settings).
-    `carried`, for a run that goes on: each disc's counter, last collision and image counts
-    (caller's order), and the counters and clock records to keep."""
-    lx, ly = box
-    ncx, ncy = cells
-    st = allocate(len(positions), ncx * ncy)
-    # The engine keeps its discs in cell order (re-basing renumbers them so): they start in it, else
-    # the first predictions and events would read neighbours all over memory (placement is random).
-    order, _ = sort_by_label(cell_labels(positions[:, 0], positions[:, 1], lx / ncx, ly / ncy, ncx, ncy), ncx * ncy)
-    st.ident[:] = order
-    st.disc["x"], st.disc["y"] = positions[order].T
-    st.disc["vx"], st.disc["vy"] = velocities[order].T
-    st.disc["r"] = radii[order]
-    st.event["m"] = masses[order]
-    st.last_collision[:] = -np.inf
-    for name, value in dict(
-        lx=lx,
-        ly=ly,
-        xi=xi,
-        xi_wall=xi_wall,
-        tc=tc,
-        cell_width=lx / ncx,
-        cell_height=ly / ncy,
-        ncx=ncx,
-        ncy=ncy,
-        sort_interval=sort_interval,
-        lookahead=lookahead,
-        **field,
-    ).items():
-        st.params[0][name] = value
-    if carried is not None:
-        st.disc["counter"] = carried["counter"][order]
-        st.last_collision[:] = carried["last_collision"][order]
-        st.image[:] = carried["image"][order]
-        st.counts[0] = carried["counts"]
-        st.clock[0] = carried["clock"]
-    g, drive = physics.kinds(st.params[0])
-    # The energy the collisions change and the clock carries: the kinetic, and the potential under gravity.
-    st.clock[0]["kinetic_energy"] = kinetic_energies(velocities, masses).sum() + physics.potential_energy(
-        positions, masses, g
-    )
-    engine.initialize(st, *periods, g, drive)
-    return st
 
 
 class Simulation:
@@ -418,13 +102,13 @@ class Simulation:
         floor_vibration=None,
         seed=0,
     ):
-        periodic = _periodic(periodic)
+        periodic = inputs.periodic_flags(periodic)
         field = physics.settings(gravity, wall_temperature, floor_vibration, seed, periodic)
-        positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods = _validated(
+        positions, velocities, radii, masses, species, (lx, ly), xi, xi_wall, tc, periods = inputs.validated(
             positions, velocities, radii, masses, box, restitution, wall_restitution, tc, species, periodic
         )
         n = len(positions)
-        ncx, ncy = _grid(radii, (lx, ly), cell_size, periods, field["floor_amplitude"])
+        ncx, ncy = build.grid(radii, (lx, ly), cell_size, periods, field["floor_amplitude"])
         if sort_interval is None:
             sort_interval = 16 * max(n, 1024)
         sort_interval = int(sort_interval)
@@ -439,7 +123,7 @@ class Simulation:
             raise ValueError(f"lookahead must be a whole number of tree levels from 0 to {depth}, got {lookahead!r}")
 
         physics.check_rest(positions, velocities, radii, (lx, ly), periodic, xi_wall, field)
-        st = _state(
+        st = build.engine_state(
             positions,
             velocities,
             radii,
@@ -465,10 +149,12 @@ class Simulation:
         self._periodic = tuple(periodic)
         # What the kernels take for each axis (sim.boundary): its period, or None for walls; and for
         # gravity and driven walls (sim.physics): None where the run has none. Each combination is
-        # compiled apart.
+        # compiled apart. `_flight` is what predicting a disc's next event depends on; the event loop
+        # takes the thermal walls besides.
         self._periods = boundary.periods(self._box, self._periodic)
-        self._gravity, drive = physics.kinds(params)
-        self._kinds = (*self._periods, self._gravity, drive)
+        self._gravity, vibrating, thermal = physics.kinds(params)
+        self._flight = (*self._periods, self._gravity, vibrating)
+        self._kinds = (*self._flight, thermal)
         self._restitution = (float(params["xi"]), float(params["xi_wall"]))
         self._tc = float(params["tc"])
         # Per-disc constants in the caller's order, read-only: the engine never
@@ -519,10 +205,10 @@ class Simulation:
         collision count (collision_counts) counts this change too: it counts the
         changes of its velocity."""
         chosen = np.arange(self._n) if discs is None else self._disc_list(discs)
-        velocities = _vectors(velocities, "velocities")
+        velocities = inputs.vectors(velocities, "velocities")
         if len(velocities) != len(chosen):
             raise ValueError(f"velocities has {len(velocities)} rows for {len(chosen)} disc(s)")
-        _check_finite(velocities, "velocities")
+        inputs.check_finite(velocities, "velocities")
         if self._gravity is not None:
             after = self.velocities
             after[chosen] = velocities
@@ -531,7 +217,9 @@ class Simulation:
             )
         engine_index = np.empty(self._n, np.int64)
         engine_index[self._st.ident] = np.arange(self._n)
-        changes.change_velocities(self._st, engine_index[chosen], np.ascontiguousarray(velocities, float), *self._kinds)
+        changes.change_velocities(
+            self._st, engine_index[chosen], np.ascontiguousarray(velocities, float), *self._flight
+        )
         self._st.clock[0]["kinetic_energy"] = self.kinetic_energy() + self.potential_energy()
 
     def add_discs(self, positions, velocities, radii, masses, species=0):
@@ -539,21 +227,21 @@ class Simulation:
         that would overlap another disc or reach through a wall is refused
         with a ValueError naming it, and the run is left as it was. The state
         is rebuilt (see _rebuild): every disc's event is predicted again."""
-        positions, velocities = _vectors(positions, "positions"), _vectors(velocities, "velocities")
+        positions, velocities = inputs.vectors(positions, "positions"), inputs.vectors(velocities, "velocities")
         k = len(positions)
         added = (
             positions,
             velocities,
-            _per_disc(radii, k, "radii"),
-            _per_disc(masses, k, "masses"),
-            _per_disc(species, k, "species", dtype=np.int64),
+            inputs.per_disc(radii, k, "radii"),
+            inputs.per_disc(masses, k, "masses"),
+            inputs.per_disc(species, k, "species", dtype=np.int64),
         )
         together = [
             np.concatenate([old, new])
             for old, new in zip((self.positions, self.velocities, self.radii, self.masses, self.species), added)
         ]
         try:
-            checked = _validated(
+            checked = inputs.validated(
                 *together[:4],
                 self._box,
                 *self._restitution,
@@ -613,9 +301,9 @@ class Simulation:
         cells = (int(params["ncx"]), int(params["ncy"]))
         floor_amplitude = float(params["floor_amplitude"])
         if min(params["cell_width"], params["cell_height"]) < max(
-            _largest_contact(radii), floor_amplitude + np.max(radii)
+            build.largest_contact(radii), floor_amplitude + np.max(radii)
         ):
-            cells = _grid(radii, self._box, None, self._periods, floor_amplitude)
+            cells = build.grid(radii, self._box, None, self._periods, floor_amplitude)
         lookahead = min(int(params["lookahead"]), len(tree_levels(len(positions))[0]) - 1)
         time = self.time
         counts, clock = self._st.counts[0].copy(), self._st.clock[0].copy()
@@ -623,7 +311,7 @@ class Simulation:
         carried.update(counts=counts, clock=clock)
         field = {name: params[name] for name in PARAMS.names[PARAMS.names.index("gx") :]}
         field["floor_phase"] = physics.floor_phase(params, self._st.clock[0]["now"])  # at the new clock's 0
-        st = _state(
+        st = build.engine_state(
             positions,
             velocities,
             radii,
@@ -657,8 +345,8 @@ class Simulation:
     def set_restitution(self, xi, wall=None):
         """Restitution from now on: `xi` for pair collisions and `wall` for the
         walls' (None: the walls keep theirs)."""
-        xi = _check_fraction(xi, "restitution")
-        xi_wall = self._restitution[1] if wall is None else _check_fraction(wall, "wall restitution")
+        xi = inputs.check_fraction(xi, "restitution")
+        xi_wall = self._restitution[1] if wall is None else inputs.check_fraction(wall, "wall restitution")
         if self._gravity is not None:
             physics.check_rest(
                 self.positions, self.velocities, self.radii, self._box, self._periodic, xi_wall, self._st.params[0]
@@ -668,7 +356,7 @@ class Simulation:
 
     def set_tc(self, tc):
         """The TC model's contact duration from now on (0: off)."""
-        tc = _check_tc(tc)
+        tc = inputs.check_tc(tc)
         self._st.params[0]["tc"] = tc
         self._tc = tc
 

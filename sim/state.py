@@ -250,7 +250,7 @@ def caller_order(values, ident):
 
 def positions_at(disc, now, gravity=None):
     """(N, 2) positions of the discs' records at engine time `now`, in the engine's order, each
-    moved on as collide.advance_disc moves it (under `gravity`, (gx, gy), on its parabola)."""
+    moved on as flight.advance_disc moves it (under `gravity`, (gx, gy), on its parabola)."""
     lag = now - disc["t"]
     x, y = disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag
     if gravity is not None:

@@ -23,7 +23,8 @@ from . import engine
 from .placement import random_positions
 from .rebase import rebase_and_sort
 from .boundary import periods
-from .simulation import Simulation, _periodic
+from .inputs import periodic_flags
+from .simulation import Simulation
 from .state import allocate, empty_log
 
 # Loading the cached event loop takes about 0.1 s: still busy after this, it is being compiled.
@@ -34,12 +35,13 @@ HELPER = (
 )
 
 
-def tiny_gas(periodic=False, gravity=False, driven=False):
+def tiny_gas(periodic=False, gravity=False, thermal=False, vibrating=False):
     """A gas that calls every kernel of its kinds (sim.boundary, sim.physics) within a few events."""
     n, radius = 256, 0.01
     velocities = np.random.default_rng(0).normal(size=(n, 2))
-    periodic_x, periodic_y = _periodic(periodic)
-    # Gravity and a thermal wall across a walled axis (there is none along a periodic one).
+    periodic_x, periodic_y = periodic_flags(periodic)
+    # Gravity and a thermal wall across a walled axis (there is none along a periodic one), the thermal
+    # wall off the floor where the floor vibrates (it needs gravity towards it).
     return Simulation(
         random_positions(n, radius, seed=0),
         velocities,
@@ -48,11 +50,12 @@ def tiny_gas(periodic=False, gravity=False, driven=False):
         sort_interval=n,
         periodic=periodic,
         gravity=((-1.0, 0.0) if periodic_y else (0.0, -1.0)) if gravity else None,
-        wall_temperature={"bottom" if periodic_x else "left": 1.0} if driven else None,
+        wall_temperature={("top" if vibrating else "bottom") if periodic_x else "left": 1.0} if thermal else None,
+        floor_vibration=(0.01, 10.0) if vibrating else None,
     )
 
 
-def compile_the_event_loop(periodic=False, gravity=False, driven=False):
+def compile_the_event_loop(periodic=False, gravity=False, thermal=False, vibrating=False):
     """Compile (or load) `engine.advance` alone, with the argument types a
     Simulation passes it (the box's kind among them: sim.boundary; gravity and
     driven walls: sim.physics), on an empty state: it processes no event."""
@@ -63,29 +66,33 @@ def compile_the_event_loop(periodic=False, gravity=False, driven=False):
         0,
         0.0,
         0,
-        *periods((1.0, 1.0), _periodic(periodic)),
+        *periods((1.0, 1.0), periodic_flags(periodic)),
         (0.0, -1.0) if gravity else None,
-        True if driven else None,
+        True if vibrating else None,
+        True if thermal else None,
     )
 
 
-def compile_all_but_the_event_loop(periodic=False, gravity=False, driven=False):
+def compile_all_but_the_event_loop(periodic=False, gravity=False, thermal=False, vibrating=False):
     """Compile (or load) placement, validation, set-up and re-basing."""
-    gas = tiny_gas(periodic, gravity, driven)
+    gas = tiny_gas(periodic, gravity, thermal, vibrating)
     rebase_and_sort(gas._st, gas.gravity)
 
 
-def load_kernels(periodic=False, gravity=False, driven=False):
+def load_kernels(periodic=False, gravity=False, thermal=False, vibrating=False):
     """Compile or load every kernel a run in a walled box calls (with
     `periodic`, True or one flag per axis as Simulation takes it, in that kind
-    of box; with `gravity` and `driven`, under gravity and between walls that
-    drive: each kind has kernels of its own, compiled only when asked for),
-    once per process and kind."""
-    _load(_periodic(periodic), bool(gravity), bool(driven))
+    of box; with `gravity`, `thermal` and `vibrating`, under gravity, with
+    thermal walls and over a vibrating floor, which needs gravity: each kind
+    has kernels of its own, compiled only when asked for), once per process
+    and kind."""
+    if vibrating and not gravity:
+        raise ValueError("load_kernels: a vibrating floor needs gravity (gravity=True)")
+    _load(periodic_flags(periodic), bool(gravity), bool(thermal), bool(vibrating))
 
 
 @functools.cache
-def _load(periodic, gravity, driven):
+def _load(periodic, gravity, thermal, vibrating):
     helper = []
 
     def start_helper():
@@ -97,7 +104,7 @@ def _load(periodic, gravity, driven):
                         "-c",
                         HELPER,
                         str(Path(__file__).parent.parent),
-                        "".join("1" if flag else "0" for flag in (*periodic, gravity, driven)),
+                        "".join("1" if flag else "0" for flag in (*periodic, gravity, thermal, vibrating)),
                     ],
                     stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL,
@@ -109,12 +116,14 @@ def _load(periodic, gravity, driven):
     timer = threading.Timer(COMPILING_AFTER, start_helper)
     timer.start()
     try:
-        compile_the_event_loop(periodic, gravity, driven)
+        compile_the_event_loop(periodic, gravity, thermal, vibrating)
         timer.cancel()
         timer.join()
         for process in helper:
             process.wait()
-        tiny_gas(periodic, gravity, driven).run(collisions_per_disc=1)  # everything else, now from the cache
+        tiny_gas(periodic, gravity, thermal, vibrating).run(
+            collisions_per_disc=1
+        )  # everything else, now from the cache
     finally:
         timer.cancel()
         for process in helper:  # an interrupt: leave no process behind

@@ -65,7 +65,7 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
     assert sources_digest(copy) != sources_digest(ENGINE)
 
 
-@pytest.mark.parametrize("kinds", [{}, {"periodic": (True, False), "gravity": True, "driven": True}])
+@pytest.mark.parametrize("kinds", [{}, {"periodic": (True, False), "gravity": True, "thermal": True}])
 def test_after_loading_the_kernels_no_run_compiles_another(kinds):
     """load_kernels compiles the event loop on its own, from an empty state: its
     argument types must be those of every run of its kinds (sim.boundary,

@@ -264,8 +264,10 @@ def test_a_disc_at_rest_against_a_wall_gravity_pulls_it_into_is_refused():
 def test_load_kernels_takes_gravity_across_whichever_axis_has_walls():
     from sim.warmup import tiny_gas
 
-    assert tiny_gas((False, True), gravity=True, driven=True).gravity == (-1.0, 0.0)
-    assert tiny_gas((True, False), gravity=True, driven=True).wall_temperature == {"bottom": 1.0}
+    assert tiny_gas((False, True), gravity=True, thermal=True).gravity == (-1.0, 0.0)
+    assert tiny_gas((True, False), gravity=True, thermal=True).wall_temperature == {"bottom": 1.0}
+    shaken = tiny_gas((True, False), gravity=True, thermal=True, vibrating=True)
+    assert shaken.floor_vibration is not None and shaken.wall_temperature == {"top": 1.0}
 
 
 def test_energy_fraction_is_refused_under_gravity_which_trades_kinetic_energy_with_height():

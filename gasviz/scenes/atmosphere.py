@@ -131,7 +131,7 @@ class AtmosphereScene(Scene):
     maxwell = True  # at each height the velocities are Maxwell's at T_w, elastic
     periodic = (True, False)
     in_gravity = True
-    driven = True
+    thermal = True
     plots = {
         "height": "centre of mass height: measured, and theory's (elastic)",
         "temperature": "temperature: the gas's, and the floor's",

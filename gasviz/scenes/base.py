@@ -116,7 +116,8 @@ class Scene:
     timeline = "sim_time"  # the timeline the viewer opens on: sim_time, or frame (a cooling gas's clock runs away)
     periodic = (False, False)  # the box's kind, per axis: which kernels the run loads
     in_gravity = False  # whether its discs fall: which kernels the run loads
-    driven = False  # whether its walls put energy in (which kernels; the energy plot is then not capped)
+    thermal = False  # whether a wall is thermal: which kernels the run loads
+    vibrating = False  # whether its floor vibrates (it needs gravity): which kernels the run loads
     changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
@@ -189,8 +190,19 @@ class Scene:
 
     def kernels(self):
         """What the engine's kernels are compiled for in this scene's runs (sim.load_kernels' arguments):
-        the box's kind, and whether it has gravity and walls that drive."""
-        return {"periodic": self.periodic, "gravity": self.in_gravity, "driven": self.driven}
+        the box's kind, and whether it has gravity, thermal walls and a vibrating floor."""
+        return {
+            "periodic": self.periodic,
+            "gravity": self.in_gravity,
+            "thermal": self.thermal,
+            "vibrating": self.vibrating,
+        }
+
+    @property
+    def driven(self):
+        """Whether its walls put energy in (the energy plot is then not capped)."""
+        kinds = self.kernels()
+        return kinds["thermal"] or kinds["vibrating"]
 
     def parts(self):
         """(entity prefix, scene) for each simulation the scene runs: itself, by default."""

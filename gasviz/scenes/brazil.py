@@ -95,7 +95,7 @@ class BrazilNutScene(Scene):
     species = {SMALL: "small", INTRUDER: "intruder"}
     maxwell = False  # a shaken bed is no gas in equilibrium
     in_gravity = True
-    driven = True
+    vibrating = True
     plots = {"height": "heights: the intruder's, the bed's surface, the floor"}
     series = {"height/intruder": "intruder (centre)", "height/surface": "bed surface", "height/floor": "floor"}
     no_removal = "its intruder is followed by its number"

@@ -184,7 +184,7 @@ class CraterScene(Scene):
     no_removal = "its crater is measured disc by disc against where the bed's discs started"
 
     def prepare(self):
-        self.in_gravity = self.driven = self.gravity > 0  # its floor is held at the bed's temperature
+        self.in_gravity = self.thermal = self.gravity > 0  # its floor is held at the bed's temperature
         if self.in_gravity and self.energy_fraction != ENERGY_FRACTION:
             raise ParameterError(
                 "{energy_fraction} does not hold with {gravity}: the bed's energy goes into height "

@@ -816,7 +816,8 @@ class FileScene(Scene):
         self.engine_kinds = {
             "periodic": self.periodic,
             "gravity": driven["gravity"] is not None,
-            "driven": bool(driven["wall_temperature"] or driven["floor_vibration"]),
+            "thermal": bool(driven["wall_temperature"]),
+            "vibrating": driven["floor_vibration"] is not None,
         }
         self.changes = self.description["changes"]
         if self.description["initial_state"] is None:
@@ -874,7 +875,8 @@ class FileScene(Scene):
         self.engine_kinds = {
             "periodic": self.periodic,
             "gravity": initial.gravity is not None,
-            "driven": bool(initial.wall_temperature) or initial.floor_vibration is not None,
+            "thermal": bool(initial.wall_temperature),
+            "vibrating": initial.floor_vibration is not None,
         }
         self.tracked = {}
         self.start_time, self.start_collisions = initial.time, initial.collisions_per_disc
