@@ -9,9 +9,16 @@ often as the other. Reported: the median ratio of adjacent stretches and its
 quartiles (20-40 pairs resolve about 3 %).
 
     python benchmarks/compare.py HEAD~1 WORKTREE --n 50000 --eta 0.3 --per-disc 8 --rounds 40
+
+--physics gives the gas more of Simulation's arguments, as JSON, to time a
+change on the runs that use a physics (both revisions must know it):
+
+    python benchmarks/compare.py HEAD~1 HEAD --n 4096 --eta 0.3 --per-disc 20 --rounds 40 \
+        --physics '{"gravity": [0, -1], "wall_temperature": {"bottom": 1.0}}'
 """
 
 import argparse
+import json
 import shutil
 import statistics
 import subprocess
@@ -26,7 +33,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # it builds and warms up the gas once, then for every line read from stdin
 # runs one more stretch and prints its pair collisions per second of wall time.
 WORKER = """
-import sys, time
+import json, sys, time
 sys.path[:0] = [".", sys.argv[5]]
 import sim
 from gases import packed_gas
@@ -34,7 +41,7 @@ assert sim.__file__.startswith(sys.argv[1]), sim.__file__
 n, eta, per = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 if hasattr(sim, "load_kernels"):  # compiled in the fresh checkout, untimed (older revisions: in the warm-up)
     sim.load_kernels()
-s = packed_gas(n, eta, 0)
+s = packed_gas(n, eta, 0, **json.loads(sys.argv[6]))
 s.run(collisions_per_disc=2)
 print("ready", flush=True)
 for line in sys.stdin:
@@ -61,9 +68,19 @@ def checkout(revision, into):
 class Worker:
     """One revision's gas, built once, timed one stretch at a time on request."""
 
-    def __init__(self, directory, n, eta, per):
+    def __init__(self, directory, n, eta, per, physics):
         self.process = subprocess.Popen(
-            [sys.executable, "-c", WORKER, str(directory), str(n), str(eta), str(per), str(ROOT / "benchmarks")],
+            [
+                sys.executable,
+                "-c",
+                WORKER,
+                str(directory),
+                str(n),
+                str(eta),
+                str(per),
+                str(ROOT / "benchmarks"),
+                physics,
+            ],
             cwd=directory,
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
@@ -90,21 +107,28 @@ def main():
     parser.add_argument("--per-disc", type=float, default=1.0, help="collisions per disc per timed stretch")
     parser.add_argument("--rounds", type=int, default=20, help="pairs of stretches (half in each order)")
     parser.add_argument("--verbose", action="store_true", help="print every pair")
+    parser.add_argument("--physics", default="{}", help="more of Simulation's arguments, as a JSON object")
     args = parser.parse_args()
+    try:
+        if not isinstance(json.loads(args.physics), dict):
+            raise ValueError("not an object")
+    except ValueError as error:
+        parser.error(f"--physics must be a JSON object of Simulation's arguments, got {args.physics!r}: {error}")
     if args.rounds < 2 or args.rounds % 2:
         parser.error(f"--rounds must be even and at least 2 (each order as often), got {args.rounds}")
     with tempfile.TemporaryDirectory() as scratch:
         workers = {}
         try:
             for revision in (args.a, args.b):
-                workers[revision] = Worker(checkout(revision, scratch), args.n, args.eta, args.per_disc)
+                workers[revision] = Worker(checkout(revision, scratch), args.n, args.eta, args.per_disc, args.physics)
             ratios = compare(workers, args)
         finally:
             for worker in workers.values():
                 worker.close()
     quartiles = statistics.quantiles(ratios, n=4)
     print(
-        f"N = {args.n}, packing {args.eta}: {args.b} / {args.a} median {statistics.median(ratios):.3f} "
+        f"N = {args.n}, packing {args.eta}{'' if args.physics == '{}' else ', ' + args.physics}: "
+        f"{args.b} / {args.a} median {statistics.median(ratios):.3f} "
         f"(quartiles {quartiles[0]:.3f} to {quartiles[2]:.3f} over {len(ratios)} pairs)"
     )
 
