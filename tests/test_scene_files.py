@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -301,3 +302,31 @@ def test_a_periodic_box_from_a_file_runs_without_side_walls_and_draws_its_seams(
     (tmp_path / "bad.toml").write_text(PERIODIC.replace("[true, false]", "[true]"))
     code, output = gasviz("run", tmp_path / "bad.toml", "--no-save")
     assert code == 2 and "periodic = [true]: must be true, false, or [x, y]" in output
+
+
+@pytest.mark.parametrize(
+    "walls, kinds",
+    [
+        ("", {"thermal": False, "vibrating": False}),
+        ("[walls]\nleft = { temperature = 2.0 }\n", {"thermal": True, "vibrating": False}),
+        (
+            "[physics]\ngravity = [0.0, -1.0]\n\n"
+            "[walls]\nbottom = { vibration = { amplitude = 0.01, frequency = 2.0 } }\n",
+            {"thermal": False, "vibrating": True},
+        ),
+    ],
+)
+def test_a_file_loads_the_kernels_of_its_walls_and_a_driven_one_leaves_the_energy_plot_open(tmp_path, walls, kinds):
+    """Walls that put energy in take the gas above its starting energy: its plot is not capped there."""
+    from gasviz.recording.layout import plot_views
+    from gasviz.recording.record import Part
+
+    (tmp_path / "s.toml").write_text(
+        '[box]\nsize = [1.0, 1.0]\n\n[[group]]\nname = "gas"\nn = 50\nradius = 0.01\ntemperature = 1.0\n\n'
+        f"{walls}\n[stop]\nuntil_time = 1.0\n"
+    )
+    scene = scene_class(tmp_path / "s.toml")()
+    assert {key: scene.kernels()[key] for key in kinds} == kinds
+    part = Part("", scene, SimpleNamespace(simulation=scene.build()), None, False, False)
+    energy = plot_views(part, scene)[0]
+    assert ("ScalarAxis" not in energy.properties) == (kinds["thermal"] or kinds["vibrating"])
