@@ -367,8 +367,9 @@ for scene_class in SCENES.values():
 
 
 def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn, **values):
-    """Run a scene described in a TOML file (docs/scenes.md): options given here override the file's. A
-    session file (a built-in scene, its parameters and its changes) replays that session."""
+    """Run a scene described in a TOML file (docs/scenes.md), or replay a session file.
+
+    Options given here override the file's. A session file (a scene, its parameters, its changes) replays it."""
     from ..scenes.checks import ParameterError
     from ..scenes.from_file import load_toml, scene_class, session_of
 
