@@ -27,10 +27,19 @@ def grid(radii, box, cell_size, periods, floor_amplitude=0.0):
     a neighbour is then in the 3 x 3 cells around a disc, and only there);
     a periodic side shorter than 3 contact distances is refused. Above a
     vibrating floor of amplitude A the cells are at least A + the largest
-    radius tall: only discs of the lowest row then reach the floor."""
+    radius tall: only discs of the lowest row then reach the floor. A floor
+    that would squeeze the largest disc against the top wall at the top of its
+    stroke is refused: the two would meet it again and again at one instant."""
     size = _cell_size(radii, box, cell_size)
     if floor_amplitude > 0:
-        size = max(size, floor_amplitude + (float(np.max(radii)) if len(radii) else 0.0))
+        largest = float(np.max(radii)) if len(radii) else 0.0
+        if floor_amplitude + 2.0 * largest >= box[1]:
+            raise ValueError(
+                f"floor_vibration's amplitude {floor_amplitude:g} leaves no room under the top wall for the "
+                f"largest disc (diameter {2.0 * largest:g}) at the top of the floor's stroke: the box is "
+                f"{box[1]:g} tall"
+            )
+        size = max(size, floor_amplitude + largest)
     ncx, ncy = grid_shape(box, size)
     cells = [ncx, ncy]
     contact = largest_contact(radii)

@@ -232,11 +232,22 @@ def test_gravity_and_driven_walls_continue_bit_for_bit_after_saving(tmp_path, ph
             {"floor_vibration": (0.01, 10.0), "gravity": (0, -1), "wall_temperature": {"bottom": 1.0}},
             "either thermal or vibrating",
         ),
+        (
+            {"floor_vibration": (0.98, 1.0), "gravity": (0, -1)},
+            "floor_vibration's amplitude 0.98 leaves no room under the top wall for the largest disc (diameter 0.02)",
+        ),
     ],
 )
 def test_bad_physics_is_refused_with_a_message_naming_it(settings, message):
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
         sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], 0.01, 1.0, **settings)
+
+
+def test_a_floor_whose_stroke_leaves_the_largest_disc_room_under_the_top_wall_runs():
+    """At the top of its stroke (A = 0.97) the floor leaves a disc of diameter 0.02 a gap of 0.01."""
+    shaken = sim.Simulation([[0.5, 0.5]], [[0.0, 0.0]], 0.01, 1.0, gravity=(0.0, -1.0), floor_vibration=(0.97, 1.0))
+    assert shaken.run(until_time=10.0) == sim.StopReason.TIME and shaken.wall_collisions > 0
+    assert shaken.floor + 0.01 - 1e-12 <= shaken.positions[0, 1] <= 0.99 + 1e-12
 
 
 def test_a_disc_at_rest_against_a_wall_gravity_pulls_it_into_is_refused():
