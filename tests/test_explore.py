@@ -271,7 +271,7 @@ def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
         rows, columns = np.nonzero(projectile)
         # Its upper part (its velocity's label lies over the middle).
         click(page, box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2)))
-        page.get_by_text("collisions so far").wait_for(timeout=30_000)
+        page.get_by_text("collisions so far").wait_for(timeout=90_000)  # a loaded machine: tens of seconds
         text = page.get_by_text("collisions so far").inner_text()
     assert "projectile" in text and "mass 25" in text
 
@@ -339,7 +339,7 @@ def test_in_jupyterlab_a_click_in_the_crater_drops_a_projectile_above_it(tmp_pat
         corner = image[box][-int(0.3 * image[box].shape[0]) :, -int(0.2 * image[box].shape[1]) :]
         row, column = np.unravel_index(np.argmax(np.linalg.norm(corner, axis=-1)), corner.shape[:2])
         click(page, float(box[1].stop - corner.shape[1] + column), float(box[0].stop - corner.shape[0] + row))
-        page.get_by_text("collisions so far").wait_for(timeout=30_000)
+        page.get_by_text("collisions so far").wait_for(timeout=90_000)  # a loaded machine: tens of seconds
         story = page.get_by_text("collisions so far").inner_text()
         results = printed_results(page, 1)
     assert results["changes"] and results["changes"][0]["what"] == "add projectile: discs", results["status"]

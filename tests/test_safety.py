@@ -190,6 +190,10 @@ def test_an_interrupt_while_python_or_the_kernels_load_is_one_line(tmp_path, del
     output = run.communicate(timeout=60)[0]
     if run.returncode == 0 or "holds the run so far" in output:
         pytest.skip("the run had started before the interrupt (tested above)")
+    if run.returncode == -signal.SIGINT and f"{os.sep}gasviz{os.sep}" not in output:
+        # On a loaded machine Python's own start (site, runpy) can outlast the delay: no line of gasviz
+        # had run, so none could turn the interrupt into one line. From gasviz's first line on, one must.
+        pytest.skip("the interrupt came while Python itself started, before gasviz's first line")
     assert run.returncode == 130 and "Traceback" not in output and "Interrupted" in output, output
     assert len(output.strip().splitlines()) <= 2, output
     assert save.read_bytes() == EARLIER or save.read_bytes()[:4] == b"RRF2"

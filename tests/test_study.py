@@ -246,6 +246,21 @@ def test_scan_statistics_leave_out_stalled_runs_and_fits_find_a_line():
     assert fit["power_law_exponent"] == pytest.approx(np.polyfit(np.log([1, 2, 3]), np.log([11, 21, 31]), 1)[0])
 
 
+@pytest.mark.parametrize("values, scale", [([3, 10, 30, 100], "log"), ([5, 10, 20], "linear")])
+def test_a_scan_spanning_a_decade_is_drawn_on_a_log_axis(values, scale):
+    """A power law over gravity 3 to 100 reads as a line on a log axis; the study's mass ratios 5 to 20 keep
+    a linear one."""
+    from gasviz.study.plots import plt
+    from gasviz.study.scan import draw_scan, fits, statistics
+
+    stats = statistics(scan_rows(values, [10 * v for v in values]), "mass")
+    result = {"vary": "mass-ratio", "parameter": "mass", "rows": scan_rows(values, [10 * v for v in values])}
+    fig, axes = plt.subplots(1, 3)
+    draw_scan(axes, {**result, "statistics": stats, "fits": fits(stats)})
+    assert [ax.get_xscale() for ax in axes] == [scale] * 3
+    plt.close(fig)
+
+
 def test_a_measure_that_does_not_vary_has_no_r2():
     from gasviz.study.scan import fits, statistics
 

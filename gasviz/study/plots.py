@@ -9,7 +9,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
-__all__ = ["log_log", "plt", "save_figure"]
+__all__ = ["log_log", "plt", "save_figure", "scanned_axis"]
+
+# A scan whose values span this factor or more is read on a logarithmic axis (gravity 3 to 100, say).
+LOG_SPAN = 10.0
 
 
 def save_figure(fig, stem, caption, parameters, dpi=110):
@@ -22,6 +25,15 @@ def save_figure(fig, stem, caption, parameters, dpi=110):
         json.dumps({"caption": caption, "parameters": parameters}, indent=2, default=str)
     )
     return caption
+
+
+def scanned_axis(ax, values, label):
+    """The x axis of a scan over `values`: logarithmic where they are positive and span LOG_SPAN or more
+    (a power law reads as a line there), else linear; labelled."""
+    values = [float(v) for v in values]
+    if values and min(values) > 0 and max(values) >= LOG_SPAN * min(values):
+        ax.set_xscale("log")
+    ax.set_xlabel(label, fontsize=9)  # a parameter's words and unit: long beside three panels
 
 
 def log_log(ax, xlabel, ylabel):

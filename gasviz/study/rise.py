@@ -12,7 +12,7 @@ from pathlib import Path
 from ..scenes.brazil import SCANNED, BrazilNutScene
 from . import runs
 from .ensemble import run_all
-from .plots import plt, save_figure
+from .plots import plt, save_figure, scanned_axis
 from .scan import checked, described, scanned
 from .statistics import spread_of, summarize
 from .tables import write_rows
@@ -98,12 +98,12 @@ def plot_rise(result, stem):
         capsize=3,
         label="mean ± std",
     )
-    rise.set_xlabel(label)
+    scanned_axis(rise, [s["value"] for s in stats], label)
     rise.set_ylabel("rise time (floor cycles)")
     rise.legend(fontsize=7)
     share.plot([s["value"] for s in stats], [s["risen"] / s["runs"] for s in stats], "o-")
     share.set_ylim(-0.05, 1.05)
-    share.set_xlabel(label)
+    share.set_xlabel(label)  # the axis is shared with the rise's
     share.set_ylabel("share of runs that rose")
     seeds = sorted({r["seed"] for r in result["rows"]})
     caption = (

@@ -16,7 +16,7 @@ from ..scenes.parameters import renamed
 from . import runs
 from ..scenes.crater import FLOOR_RADII, SCANNED
 from .ensemble import run_all
-from .plots import plt, save_figure
+from .plots import plt, save_figure, scanned_axis
 from .statistics import fit_line, spread_of, summarize
 from .tables import write_rows
 
@@ -221,14 +221,14 @@ def draw_scan(axes, result):
                 + (f", exponent {fit['power_law_exponent']:.2f}" if "power_law_exponent" in fit else ""),
                 fontsize=9,
             )
-        ax.set_xlabel(axis_label(result))
+        scanned_axis(ax, x, axis_label(result))
         ax.set_ylabel(LABELS[measure])
     axes[0].legend(fontsize=7)
     return floored
 
 
 def plot_scan(result, stem):
-    fig, axes = plt.subplots(1, len(MEASURES), figsize=(11, 3.6), constrained_layout=True)
+    fig, axes = plt.subplots(1, len(MEASURES), figsize=(12, 3.6), constrained_layout=True)
     floored = draw_scan(axes, result)
     seeds = sorted({r["seed"] for r in result["rows"]})
     stalled = sum(s["stalled"] for s in result["statistics"])
