@@ -18,6 +18,7 @@ disc is listed once, in its own cell). The event tree is not stored: it is
 rebuilt from the discs' event times, which gives the same tree.
 """
 
+import math
 import os
 import secrets
 import zipfile
@@ -25,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import boundary, physics
+from . import boundary, inputs, physics
 from .queue import queue_build
 from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, PARAMS_2, allocate, box_positions, caller_order, velocities_at
 
@@ -233,6 +234,7 @@ def check(arrays, path):
     clock = arrays["engine/clock"][0]
     if arrays["periodic"].dtype != bool or arrays["engine/image"].dtype != np.int64:
         refuse("periodic must be two flags and engine/image whole numbers")
+    _check_physics(params[0], tuple(bool(flag) for flag in arrays["periodic"]), refuse)
     periods = boundary.periods((params[0]["lx"], params[0]["ly"]), arrays["periodic"])
     gravity, _, _ = physics.kinds(params[0])
     # Read back as Simulation reads its state: equal bit for bit to what it saved.
@@ -259,6 +261,30 @@ def check(arrays, path):
     kind, partner = event["kind"], event["partner"]
     if np.any((kind == EV_PAIR) & ((partner < 0) | (partner >= n))):
         refuse("a pair event names a disc that is not there")
+
+
+def _check_physics(params, periodic, refuse):
+    """The laws' numbers as Simulation would take them: the restitutions, t_c, and gravity and the driven
+    walls as sim.physics.settings checks them (they have no readable copy to agree with)."""
+    try:
+        inputs.check_fraction(params["xi"], "restitution")
+        inputs.check_fraction(params["xi_wall"], "wall_restitution")
+        inputs.check_tc(params["tc"])
+        kT = params["wall_kT"]
+        if not np.all(np.isfinite(kT) & (kT >= 0.0)):
+            raise ValueError(f"the walls' temperatures must be finite and not below 0, got {kT.tolist()}")
+        if not math.isfinite(params["floor_phase"]):
+            raise ValueError(f"the floor's phase must be finite, got {params['floor_phase']!r}")
+        vibrating = params["floor_amplitude"] != 0.0 or params["floor_omega"] != 0.0
+        physics.settings(
+            (params["gx"], params["gy"]) if params["gx"] != 0.0 or params["gy"] != 0.0 else None,
+            {name: kT[wall] for name, wall in physics.WALLS.items() if kT[wall] > 0.0},
+            (params["floor_amplitude"], params["floor_omega"]) if vibrating else None,
+            int(params["seed"]),
+            periodic,
+        )
+    except (ValueError, OverflowError) as error:
+        refuse(f"engine/params: {error}")
 
 
 def _check_cells(disc, event, head, ncx, ncy, refuse):

@@ -1,6 +1,7 @@
 """A saved state, loaded, continues bit for bit; a bad file is refused whole."""
 
 import os
+import re
 import zipfile
 
 import numpy as np
@@ -184,6 +185,32 @@ def inconsistent(arrays):
         ({"engine/params": layout}, "another layout"),
         ({"counters": arrays["counters"] + 1}, "counters disagree"),
     ]
+
+
+def params_with(arrays, **fields):
+    params = arrays["engine/params"].copy()
+    for name, value in fields.items():
+        params[0][name] = value
+    return {"engine/params": params}
+
+
+@pytest.mark.parametrize(
+    "fields, message",
+    [
+        ({"wall_kT": [0.0, 0.0, -1.0, 0.0]}, "engine/params: the walls' temperatures must be finite and not below 0"),
+        ({"wall_kT": [np.nan, 0.0, 0.0, 0.0]}, "the walls' temperatures must be finite"),
+        ({"gx": np.inf}, "engine/params: gravity must be finite"),
+        ({"floor_amplitude": 0.01, "floor_omega": -2.0}, "floor_vibration's amplitude and angular frequency"),
+        ({"floor_amplitude": 0.01, "floor_omega": 2.0}, "a vibrating floor needs gravity towards it"),
+        ({"floor_phase": np.nan}, "the floor's phase must be finite"),
+    ],
+)
+def test_a_state_whose_physics_simulation_would_refuse_is_refused_naming_it(saved, tmp_path, fields, message):
+    """Gravity and the walls' settings have no readable copy to agree with: they are checked as
+    Simulation checks them, so a damaged file cannot run a physics no one could ask for."""
+    path, arrays = saved
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sim.Simulation.load(rewrite(path, tmp_path / "bad.npz", **params_with(arrays, **fields)))
 
 
 def test_inconsistent_arrays_are_refused_with_what_is_wrong(saved, tmp_path):
