@@ -312,12 +312,16 @@ def test_a_periodic_box_from_a_file_runs_without_side_walls_and_draws_its_seams(
         (
             "[physics]\ngravity = [0.0, -1.0]\n\n"
             "[walls]\nbottom = { vibration = { amplitude = 0.01, frequency = 2.0 } }\n",
-            {"thermal": False, "vibrating": True},
+            {"gravity": True, "thermal": False, "vibrating": True},
         ),
+        ("[physics]\ngravity = [0.0, -1.0]\n", {"gravity": True, "thermal": False, "vibrating": False}),
     ],
 )
-def test_a_file_loads_the_kernels_of_its_walls_and_a_driven_one_leaves_the_energy_plot_open(tmp_path, walls, kinds):
-    """Walls that put energy in take the gas above its starting energy: its plot is not capped there."""
+def test_a_file_loads_the_kernels_of_its_physics_and_leaves_the_energy_plot_open_where_it_may_rise(
+    tmp_path, walls, kinds
+):
+    """Walls that put energy in, and gravity (discs gain kinetic energy as they fall), take the gas above
+    its starting energy: its plot is not capped there."""
     from gasviz.recording.layout import plot_views
     from gasviz.recording.record import Part
 
@@ -329,4 +333,4 @@ def test_a_file_loads_the_kernels_of_its_walls_and_a_driven_one_leaves_the_energ
     assert {key: scene.kernels()[key] for key in kinds} == kinds
     part = Part("", scene, SimpleNamespace(simulation=scene.build()), None, False, False)
     energy = plot_views(part, scene)[0]
-    assert ("ScalarAxis" not in energy.properties) == (kinds["thermal"] or kinds["vibrating"])
+    assert ("ScalarAxis" not in energy.properties) == any(kinds.values())

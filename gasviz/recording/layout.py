@@ -69,12 +69,14 @@ WHOLE_RUN = rrb.TimeAxis(
 
 
 def plot_views(part, scene):
-    """The energies (from 0 to just above the start's, unless a change heats the gas or adds discs: a
-    notebook's run may take any), the speed histograms, the scene's plots; with changes, their log and
-    the settings they change."""
+    """The energies (from 0 to just above the start's, unless something may take the gas above it: a
+    change that heats it or adds discs, a notebook's run, walls that put energy in, or gravity, under
+    which discs gain kinetic energy as they fall), the speed histograms, the scene's plots; with changes,
+    their log and the settings they change."""
     p, title = part.prefix, part.title
     kinds = {change["what"] for change in scene.changes}
-    top = None if kinds & {"heat", "kick", "add"} or part.resizable or scene.driven else 1.05 * part.initial_energy
+    rising = kinds & {"heat", "kick", "add"} or part.resizable or scene.driven or scene.kernels()["gravity"]
+    top = None if rising else 1.05 * part.initial_energy
     views = [
         rrb.TimeSeriesView(
             origin=f"/{p}energy",
