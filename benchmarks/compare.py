@@ -43,6 +43,9 @@ if hasattr(sim, "load_kernels"):  # compiled in the fresh checkout, untimed (old
     sim.load_kernels()
 s = packed_gas(n, eta, 0, **json.loads(sys.argv[6]))
 s.run(collisions_per_disc=2)
+# Past a re-basing: with a physics, its kernel (not loaded above) compiles at the first one.
+while s.sorts == 0 and s.collisions_per_disc < 100:
+    s.run(collisions_per_disc=s.collisions_per_disc + 2)
 print("ready", flush=True)
 for line in sys.stdin:
     p0, t = s.pair_collisions, time.perf_counter()

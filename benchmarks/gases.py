@@ -17,7 +17,7 @@ def packed_radius(n, packing):
 def packed_gas(n, packing, seed=0, cell_factor=None, **engine):
     """n equal discs (mass 1) at packing fraction `packing` in the unit box: at
     random up to 0.5, on a triangular lattice above; Gaussian velocities.
-    `engine`: Simulation's engine settings (cell_size, sort_interval, lookahead);
+    `engine`: more of Simulation's keyword arguments (cell_size, sort_interval, lookahead, physics);
     cell_factor sets cell_size as a multiple of the disc diameter."""
     radius = packed_radius(n, packing)
     if cell_factor is not None:

@@ -40,7 +40,7 @@ def main():
     )
     parser.add_argument("--until", type=float, default=128.0, help="the last time; stretches double up to it")
     args = parser.parse_args()
-    sim.load_kernels(gravity=True, driven=args.floor_temperature is not None)
+    sim.load_kernels(gravity=True, thermal=args.floor_temperature is not None)
     positions = sim.random_positions(args.n, args.radius, seed=1)
     velocities = 0.1 * np.random.default_rng(1).normal(size=(args.n, 2))
     print(f"N = {args.n}, radius {args.radius:g}, xi = {args.xi:g}, gravity (0, -1); nothing recorded")

@@ -2,7 +2,8 @@
 
 from .observables import kinetic_energies, speeds, sum_by_species, wall_pressure
 from .placement import lattice_positions, overlapping_pairs, random_positions
-from .simulation import Events, Frame, Simulation, StopReason
+from .frame import Events, Frame
+from .simulation import Simulation, StopReason
 from .warmup import load_kernels
 
 __version__ = "0.2.0"  # gasviz's too: the two are one distribution (pyproject.toml reads it here)

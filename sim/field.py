@@ -1,4 +1,4 @@
-"""Free flight under uniform gravity: when a coordinate on a parabola reaches a line.
+"""When a coordinate on a parabola reaches a line: the walls' and cells' times under gravity.
 
 Under gravity a disc's coordinate is x(t) = x + v t + a t^2 / 2, and a wall or
 a cell's side at `target` is reached at a root of

@@ -106,7 +106,7 @@ PARAMS = np.dtype(
         ("ncy", "i8"),  # cells along x and y
         ("sort_interval", "i8"),  # events between re-basings (0: never)
         ("lookahead", "i8"),  # tree levels searched for the next event to prefetch (0: none)
-        # Read only by the kernels compiled for them (sim.field, sim.driven):
+        # Read only by the kernels compiled for them (sim.flight, sim.field, sim.driven, collide's wall law):
         ("gx", "f8"),
         ("gy", "f8"),  # uniform gravity
         ("wall_kT", "f8", (4,)),  # each wall's temperature (as kT), in WALL_ order; 0: a plain wall

@@ -12,7 +12,9 @@ import pytest
 
 import sim
 import sim.cells
+import sim.driven
 import sim.engine
+import sim.field
 import sim.placement
 import sim.predict
 import sim.queue
@@ -65,8 +67,18 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
     assert sources_digest(copy) != sources_digest(ENGINE)
 
 
-@pytest.mark.parametrize("kinds", [{}, {"periodic": (True, False), "gravity": True, "thermal": True}])
-def test_after_loading_the_kernels_no_run_compiles_another(kinds):
+@pytest.mark.parametrize(
+    "kinds, physics",
+    [
+        ({}, {}),
+        (
+            {"periodic": (True, False), "gravity": True, "thermal": True},
+            {"periodic": (True, False), "gravity": (0.0, -2.0), "wall_temperature": {"bottom": 0.5}, "seed": 3},
+        ),
+        ({"gravity": True, "vibrating": True}, {"gravity": (0.0, -2.0), "floor_vibration": (0.005, 20.0)}),
+    ],
+)
+def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
     """load_kernels compiles the event loop on its own, from an empty state: its
     argument types must be those of every run of its kinds (sim.boundary,
     sim.physics), or runs would compile again."""
@@ -77,17 +89,12 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds):
     sim.load_kernels(**kinds)
     kernels = {
         f"{module.__name__}.{name}": kernel
-        for module in (sim.engine, sim.rebase, sim.placement, sim.queue, sim.cells, sim.predict)
+        for module in (sim.engine, sim.rebase, sim.placement, sim.queue, sim.cells, sim.predict, sim.field, sim.driven)
         for name, kernel in vars(module).items()
         if isinstance(kernel, CPUDispatcher)
     }
     before = {name: len(kernel.signatures) for name, kernel in kernels.items()}
     assert before["sim.engine.advance"] >= 1 and before["sim.rebase._renumber"] >= 1
-    physics = (
-        {"periodic": kinds["periodic"], "gravity": (0.0, -2.0), "wall_temperature": {"bottom": 0.5}, "seed": 3}
-        if kinds
-        else {}
-    )
     simulation = gas(
         300, 0.01, masses=np.linspace(1.0, 4.0, 300), restitution=0.9, tc=1e-4, sort_interval=300, **physics
     )

@@ -288,12 +288,13 @@ def test_energy_fraction_is_refused_under_gravity_which_trades_kinetic_energy_wi
 
 
 def test_a_weightless_run_between_plain_walls_compiles_no_kernel_for_gravity_or_driven_walls():
-    """In a fresh process, a walled run loads the event loop compiled for neither."""
+    """In a fresh process, a walled run loads the event loop compiled for none of gravity, a vibrating
+    floor and thermal walls (its last three arguments' types)."""
     code = (
         "import numpy as np, sim; from sim import engine\n"
         "sim.Simulation(sim.random_positions(50, 0.01, seed=0), np.ones((50, 2)), 0.01, 1.0)"
         ".run(collisions_per_disc=2)\n"
-        "print([str(s[-2:]) for s in engine.advance.signatures])"
+        "print([str(s[-3:]) for s in engine.advance.signatures])"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "['(none, none)']"
+    assert out.strip() == "['(none, none, none)']"

@@ -27,3 +27,27 @@ def test_three_gases_end_where_they_always_ended(n, radius, periodic, xi, tc, di
     )
     gas.run(collisions_per_disc=20)
     assert hashlib.sha256(gas.positions.tobytes() + gas.velocities.tobytes()).hexdigest()[:16] == digest
+
+
+@pytest.mark.parametrize(
+    "physics, xi, tc, kicked, digest",
+    [
+        ({"gravity": (0.0, -1.0), "wall_temperature": {"bottom": 0.5}}, 0.9, 1e-4, False, "9ed8b57a17d75335"),
+        ({"gravity": (0.0, -5.0), "floor_vibration": (0.02, 10.0)}, 0.8, 1e-4, True, "2469f6bf104ce916"),
+        ({"wall_temperature": {"left": 0.5, "top": 0.2}}, 0.9, 0.0, False, "40c98e407d144afa"),
+    ],
+)
+def test_gases_with_gravity_and_driven_walls_end_where_they_always_ended(physics, xi, tc, kicked, digest):
+    """A thermal floor, a vibrating one and thermal walls without gravity, each a kind compiled apart,
+    their digests taken before the driven walls' kinds were split in two: 400 discs run for 10 collisions
+    each, then (kicked) the first five sped up by half, a change made as a collision is, and 10 more."""
+    n, radius = 400, 0.01
+    velocities = np.random.default_rng(1).normal(size=(n, 2))
+    gas = sim.Simulation(
+        sim.random_positions(n, radius, seed=2), velocities, radius, 1.0, restitution=xi, tc=tc, **physics
+    )
+    gas.run(collisions_per_disc=10)
+    if kicked:
+        gas.set_velocities(gas.velocities[:5] * 1.5, discs=np.arange(5))
+    gas.run(collisions_per_disc=10)
+    assert hashlib.sha256(gas.positions.tobytes() + gas.velocities.tobytes()).hexdigest()[:16] == digest
