@@ -192,30 +192,18 @@ def test_run_all_keeps_task_order_and_rejects_no_workers():
         run_all(power, tasks, workers=0)
 
 
+def scan_on_an_unreachable_scheduler(tmp_path):
+    """A one-run crater scan sent to a Dask scheduler no one listens at."""
+    scan = ["scan", "crater", "--vary", "mass", "--values", "10", "--seeds", "1", "--n", "300"]
+    return [*scan, "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)]
+
+
 def test_an_unreachable_scheduler_is_a_one_line_error(monkeypatch, tmp_path):
     pytest.importorskip("distributed")
     from gasviz.study import ensemble
 
     monkeypatch.setattr(ensemble, "CONNECT_SECONDS", 0.5)
-    result = runner.invoke(
-        app,
-        [
-            "scan",
-            "crater",
-            "--vary",
-            "mass",
-            "--values",
-            "10",
-            "--seeds",
-            "1",
-            "--n",
-            "300",
-            "--scheduler",
-            "tcp://127.0.0.1:1",
-            "--out",
-            str(tmp_path),
-        ],
-    )
+    result = runner.invoke(app, scan_on_an_unreachable_scheduler(tmp_path))
     assert result.exit_code == 2 and "cannot reach the Dask scheduler at tcp://127.0.0.1:1" in result.output
 
 
@@ -282,23 +270,5 @@ def test_a_scheduler_without_dask_installed_says_which_extra_to_install(monkeypa
     import sys
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # as if the cluster extra were not installed
-    result = runner.invoke(
-        app,
-        [
-            "scan",
-            "crater",
-            "--vary",
-            "mass",
-            "--values",
-            "10",
-            "--seeds",
-            "1",
-            "--n",
-            "300",
-            "--scheduler",
-            "tcp://127.0.0.1:1",
-            "--out",
-            str(tmp_path),
-        ],
-    )
+    result = runner.invoke(app, scan_on_an_unreachable_scheduler(tmp_path))
     assert result.exit_code == 2 and "pip install -e .[cluster]" in result.output
