@@ -75,7 +75,9 @@ def plot_views(part, scene):
     their log and the settings they change."""
     p, title = part.prefix, part.title
     kinds = {change["what"] for change in scene.changes}
-    rising = kinds & {"heat", "kick", "add"} or part.resizable or scene.driven or scene.kernels()["gravity"]
+    physics = scene.kernels()
+    falling_or_driven = any(physics[kind] for kind in ("gravity", "thermal", "vibrating"))
+    rising = kinds & {"heat", "kick", "add"} or part.resizable or falling_or_driven
     top = None if rising else 1.05 * part.initial_energy
     views = [
         rrb.TimeSeriesView(

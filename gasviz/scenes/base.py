@@ -198,12 +198,6 @@ class Scene:
             "vibrating": self.vibrating,
         }
 
-    @property
-    def driven(self):
-        """Whether its walls put energy in (the energy plot is then not capped)."""
-        kinds = self.kernels()
-        return kinds["thermal"] or kinds["vibrating"]
-
     def parts(self):
         """(entity prefix, scene) for each simulation the scene runs: itself, by default."""
         return [("", self)]
