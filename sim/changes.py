@@ -9,8 +9,10 @@ pair of changed discs is then predicted with both new velocities, by the
 second of them, and no collision between them can be missed.
 """
 
+import numpy as np
+
 from .flight import advance_disc
-from .jit import kernel
+from .jit import kernel, unowned
 from .predict import predict
 
 
@@ -19,7 +21,9 @@ def change_velocities(st, discs, velocities, px, py, g, vibrating):
     """Discs `discs` (engine indices) take `velocities` ((k, 2)) at the engine's
     `now`, in a box of periods px, py (sim.boundary), under gravity g (sim.field),
     over a vibrating floor or not (sim.driven)."""
-    disc, event, head, params = st.disc, st.event, st.head, st.params
+    # Typed as the event loop's arguments (unowned views, an int64 `exclude`): one compiled predict for both.
+    disc, event, head, params = unowned(st.disc), unowned(st.event), unowned(st.head), unowned(st.params)
+    tree_t, tree_i, tree_off = unowned(st.tree_t), unowned(st.tree_i), unowned(st.tree_off)
     now = st.clock[0].now
     for k in range(discs.shape[0]):
         i = discs[k]
@@ -28,4 +32,4 @@ def change_velocities(st, discs, velocities, px, py, g, vibrating):
         disc[i].vy = velocities[k, 1]
         disc[i].counter += 1
     for k in range(discs.shape[0]):
-        predict(disc, event, head, st.tree_t, st.tree_i, st.tree_off, params, discs[k], now, -1, px, py, g, vibrating)
+        predict(disc, event, head, tree_t, tree_i, tree_off, params, discs[k], now, np.int64(-1), px, py, g, vibrating)

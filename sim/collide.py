@@ -9,6 +9,8 @@ a number held in a register per collision.
 
 import math
 
+import numpy as np
+
 from .draws import thermal_velocity
 from .driven import floor_height, floor_velocity
 from .jit import inline_kernel
@@ -88,7 +90,7 @@ def collide_wall(disc, event, last_collision, params, counts, clock, ident, i, w
     the disc off with a velocity drawn at its temperature, and a vibrating
     floor (sim.driven) applies the study's law in the floor's frame. Returns
     the contact point and the normal impulse given to the wall."""
-    xi = restitution(last_collision, params, counts, params[0].xi_wall, now, i, -1)
+    xi = restitution(last_collision, params, counts, params[0].xi_wall, now, i, np.int64(-1))
     d = disc[i]
     m = event[i].m
     vx = d.vx

@@ -52,10 +52,11 @@ def initialize(st, px, py, g, vibrating):
     over a vibrating floor or not (sim.driven)."""
     cells_build(st.disc, st.event, st.head, st.params)
     queue_build(st.tree_t, st.tree_i, st.tree_off, np.full(st.disc.shape[0], np.inf))
-    for i in range(st.disc.shape[0]):
-        predict(
-            st.disc, st.event, st.head, st.tree_t, st.tree_i, st.tree_off, st.params, i, 0.0, -1, px, py, g, vibrating
-        )
+    # The arguments typed as the event loop's (unowned views, an int64 `exclude`): one compiled predict for both.
+    disc, event, head, params = unowned(st.disc), unowned(st.event), unowned(st.head), unowned(st.params)
+    tree_t, tree_i, tree_off = unowned(st.tree_t), unowned(st.tree_i), unowned(st.tree_off)
+    for i in range(disc.shape[0]):
+        predict(disc, event, head, tree_t, tree_i, tree_off, params, i, 0.0, np.int64(-1), px, py, g, vibrating)
 
 
 @inline_kernel
@@ -103,7 +104,7 @@ def cross_cell(disc, event, head, tree_t, tree_i, tree_off, params, image, i, no
     across_x = 1 - along_x
     x0, x1 = cx + dx - across_x, cx + dx + across_x
     y0, y1 = cy + dy - along_x, cy + dy + along_x
-    dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, -1, px, py, g)
+    dt, j = nearest_pair(disc, head, params, i, now, best - now, x0, x1, y0, y1, np.int64(-1), px, py, g)
     if j >= 0:
         best = now + dt
         e.kind = EV_PAIR

@@ -9,7 +9,7 @@ import hashlib
 from pathlib import Path
 
 import numpy as np
-from llvmlite import ir
+from llvmlite import binding as llvm, ir
 from numba import carray, njit, types
 from numba.core import caching
 from numba.extending import intrinsic
@@ -52,7 +52,22 @@ caching.CacheImpl._locator_classes[:0] = [
 ]
 
 kernel = njit(cache=True, error_model="numpy", nogil=True)
-inline_kernel = njit(cache=True, error_model="numpy", inline="always")
+# The event loop's steps (predict, collide, cross a cell...) must end up inside
+# the loop: called as functions, they cost 27 % of its speed. Numba's own
+# inlining (inline="always") copies each callee's IR into every caller and
+# types it again there, which made compiling one kind of loop take 12 s; LLVM
+# inlines the compiled steps instead (Numba links them in before its last
+# optimization, for this) at no cost in speed (benchmarks/compare.py: 0.98-0.99)
+# with each step compiled once, in 7.7 s (22 December 2026, 2-core Xeon). Its
+# threshold is raised past the size of any step, so that every one is inlined
+# as inline="always" did. A process-wide LLVM setting: kernels compiled beside
+# gasviz's are inlined more freely too.
+llvm.set_option("", "--inline-threshold=100000")
+inline_kernel = njit(cache=True, error_model="numpy")
+# Tiny helpers typed for many argument types (unowned: one per kind of array)
+# stay with Numba's inlining, which costs them nothing: compiled apart, each
+# type would be a kernel of its own to compile.
+ir_inline_kernel = njit(cache=True, error_model="numpy", inline="always")
 
 
 @kernel
@@ -75,7 +90,7 @@ def _pointer_to(typingctx, address, like):
     return pointer(address, like), codegen
 
 
-@inline_kernel
+@ir_inline_kernel
 def unowned(array):
     """A view of `array` that Numba does not reference-count.
 

@@ -130,7 +130,7 @@ def nearest_pair(disc, head, params, i, now, limit, cx0, cx1, cy0, cy1, exclude,
             wrap_x = seam_x * ((column >= ncx) - (column < 0))
             cx = column - wrap_x * ncx
             qx = x if wrap_x == 0 else x - wrap_x * params[0].lx
-            j = head[unsigned(cy * ncx + cx)]
+            j = np.int64(head[unsigned(cy * ncx + cx)])  # int64 from the start, as disc.next is
             while j >= 0:
                 dt = time_to_meet(qx, qy, vx, vy, r, disc, params, j, now, g)
                 # Disc i meets itself never: their b is 0, their time inf.
@@ -157,8 +157,8 @@ def predict(disc, event, head, tree_t, tree_i, tree_off, params, i, now, exclude
     around it (not with `exclude`, -1 for none), and the moment it leaves its
     cell, in a box of periods px, py (sim.boundary), under gravity g (sim.field)
     and over a vibrating floor or not (sim.driven). Disc i must be at `now`."""
-    cx = event[i].cx
-    cy = event[i].cy
+    cx = np.int64(event[i].cx)  # as cross_cell's: one compiled on_ring for both
+    cy = np.int64(event[i].cy)
     best = np.inf
     kind = EV_NONE
     partner = -1

@@ -77,6 +77,7 @@ def compile_all_but_the_event_loop(periodic=False, gravity=False, thermal=False,
     """Compile (or load) placement, validation, set-up and re-basing."""
     gas = tiny_gas(periodic, gravity, thermal, vibrating)
     rebase_and_sort(gas._st, gas.gravity)
+    gas.set_velocities(gas.velocities[:1], discs=[0])  # a change: --changes, the notebook
 
 
 def load_kernels(periodic=False, gravity=False, thermal=False, vibrating=False):
