@@ -15,7 +15,8 @@ from gasviz.analysis import displaced
 from gasviz.cli.commands import app
 from gasviz.scenes import CraterScene, run_scene
 from gasviz.scenes.checks import ParameterError
-from gasviz.scenes.from_file import KEYS, key_rows, scene_class
+from gasviz.scenes.format import KEYS, key_rows
+from gasviz.scenes.from_file import scene_class
 from tests.test_recording import Recording
 
 from .helpers import run_of

@@ -280,7 +280,7 @@ KILLED_RUN = """
 import os, sys
 from gasviz.recording import record
 from gasviz.recording.record import Recorder
-from gasviz.scenes import CraterScene, base
+from gasviz.scenes import CraterScene, running
 
 record.PIPELINE_DEPTHS = (8, 8)  # as a large run's: 8 frames may wait for the recorder's thread
 
@@ -290,7 +290,7 @@ class Dies(Recorder):
         if self.frames == 25:
             os._exit(9)  # as a hard kill: no flush, no footer
 
-base.run_scene(CraterScene(n=300), Dies(sys.argv[1], flush_seconds=0.0))
+running.run_scene(CraterScene(n=300), Dies(sys.argv[1], flush_seconds=0.0))
 """
 
 

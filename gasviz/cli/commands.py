@@ -27,7 +27,8 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from . import options, report
 from .options import given, keyword
 from ..scenes import SCENES
-from ..scenes.base import PICTURE_NAMES, QUALITIES, progress_of
+from ..scenes.base import PICTURE_NAMES, QUALITIES
+from ..scenes.running import progress_of
 from ..scenes.brazil import SCANNED as RISE_SCANNED
 from ..scenes.crater import FLOOR_RADII, SCANNED
 from ..scenes.parameters import RUN, Renamed, declared, numbers_in, spelling
@@ -191,15 +192,14 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
     from ..files import OutputError, check_target, free_bytes, write_text
     from ..resources import memory_available, memory_needed, recording_size
     from ..scenes import RunInterrupted, run_scene
-    from ..scenes.base import state_paths
+    from ..scenes.running import state_paths
     from ..scenes.checks import ParameterError
 
     try:
         with notes(scene_class):
             scene = scene_class(quality=quality, **given)
         if changes is not None:  # a file of [[change]] tables, or the changes a session file read
-            from ..changes import check
-            from ..scenes.from_file import read_changes
+            from ..scenes.changes import check, read_changes
 
             scene.changes = read_changes(changes) if isinstance(changes, Path) else changes
             check(scene.changes, scene)
@@ -307,7 +307,7 @@ def load_engine(kernels):
 
     import sim
 
-    from ..scenes.base import interrupt
+    from ..scenes.running import interrupt
 
     start, loaded = time.perf_counter(), threading.Event()
 
@@ -371,7 +371,8 @@ def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn
 
     Options given here override the file's. A session file (a scene, its parameters, its changes) replays it."""
     from ..scenes.checks import ParameterError
-    from ..scenes.from_file import load_toml, scene_class, session_of
+    from ..scenes.format import load_toml
+    from ..scenes.from_file import scene_class, session_of
 
     outputs = Outputs(save, no_save, summary, final_state, spawn)
     overrides = given(ctx, values)

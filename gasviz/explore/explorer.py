@@ -13,8 +13,6 @@ controls and the viewer's callbacks call (`run`, `select`, `at_time`,
 notebook or a test drives the app without a browser.
 """
 
-import html
-import io
 import math
 import json
 import os
@@ -44,19 +42,17 @@ import rerun as rr
 
 import sim
 
+from .controls import LABELLED, as_text, control, in_background, log_span, value_of
 from .live import LiveControls
+from .logs import PartLog, RunLog, toml_value
+from .pictures import story_plot
 from ..recording.picture import species_colour
-from ..recording.record import FOLLOWED, Recorder, frame_scalars, recording_id
+from ..recording.record import FOLLOWED, Recorder
 from ..scenes import SCENES, run_scene
-from ..scenes.base import QUALITIES, RunInterrupted, progress_of
-from ..scenes.checks import ParameterError
-from ..scenes.parameters import declared, numbers_in, renamed
+from ..scenes.base import QUALITIES
+from ..scenes.running import RunInterrupted, progress_of
+from ..scenes.parameters import declared, renamed
 
-# A slider spans at most this ratio of its parameter's default either way
-# where the declared range is open or wider (mass 1e-6 to 1e6, say).
-SLIDER_DECADES = 3
-SLIDER_STEPS = 1000
-INT_SLIDER_MOST = 10_000  # a count with a wider range gets a box, not a slider
 VIEWER_HEIGHT = 620
 STORY_ENTITY = "story"  # under a part's box: the picked disc's path
 # Runs whose frames the panel keeps (16 bytes a disc a frame: 3 MB for the
@@ -64,23 +60,6 @@ STORY_ENTITY = "story"  # under a part's box: the picked disc's path
 # older recordings, their stories are gone.
 KEPT_RUNS = 4
 PROGRESS_RATE = 10.0  # progress bar updates a second, at most
-
-
-def in_background(button, status, job, name):
-    """Run `job` on a thread of its own (the kernel stays free for the viewer's
-    events; the engine's kernels release the GIL) with `button` disabled; what
-    it returns, or the error it raises, goes into `status`, where the user looks."""
-
-    def work():
-        button.disabled = True
-        try:
-            status.value = job() or status.value
-        except Exception as error:
-            status.value = f"<span style='color:#c00'>{html.escape(str(error) or type(error).__name__)}</span>"
-        finally:
-            button.disabled = False
-
-    threading.Thread(target=work, name=name, daemon=True).start()
 
 
 def scene_of(scene):
@@ -95,146 +74,6 @@ def scene_of(scene):
 
         return scene_class(path)
     raise ValueError(f"scene must be one of {', '.join(SCENES)}, a scene file (.toml) or a Scene class, got {scene!r}")
-
-
-LABELLED = dict(style={"description_width": "190px"}, layout=widgets.Layout(width="470px"))
-
-
-def label_of(parameter):
-    return parameter.name.replace("_", " ") + (f" ({parameter.unit})" if parameter.unit else "")
-
-
-def control(parameter, value):
-    """The widget for one declared parameter, showing `value`: a slider over the
-    parameter's range for a number (logarithmic where it spans decades), a
-    choice for a choice, a box for a flag, text for a list or an optional value."""
-    common = dict(description=label_of(parameter), tooltip=parameter.described(), **LABELLED)
-    kind = parameter.kind
-    if kind == "choice":
-        return widgets.Dropdown(options=list(parameter.choices), value=value, **common)
-    if kind == "flag":
-        return widgets.Checkbox(value=bool(value), indent=False, **common)
-    if kind == "numbers" or parameter.optional:
-        return widgets.Text(value=as_text(value), placeholder="default" if parameter.optional else "", **common)
-    if kind == "count":
-        low, high = int(parameter.low), int(min(parameter.high, 2**31 - 1))
-        if high - low <= INT_SLIDER_MOST:
-            return widgets.IntSlider(value=value, min=low, max=high, **common)
-        return widgets.BoundedIntText(value=value, min=low, max=high, **common)
-    low, high = parameter.low, parameter.high
-    if math.isfinite(high) and (
-        low < 0 or (low == 0 and parameter.low_included) or (low > 0 and high / low <= 10**SLIDER_DECADES)
-    ):
-        # A closed range of a few decades (restitution 0 to 1): the whole of it, linear.
-        low = min(low + (0.0 if parameter.low_included else (high - low) / SLIDER_STEPS), value)
-        slider = widgets.FloatSlider(
-            min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g", **common
-        )
-    elif value > 0 and low >= 0:
-        # Decades either side of the value, on a logarithmic scale (a mass ratio, a speed).
-        low, high = log_span(parameter, value)
-        slider = widgets.FloatLogSlider(
-            base=10, min=low, max=high, step=(high - low) / SLIDER_STEPS, readout_format=".3g", **common
-        )
-    else:
-        # A value no logarithmic scale reaches (t_c = 0: off): typed.
-        return widgets.BoundedFloatText(value=value, min=max(low, -1e300), max=min(high, 1e300), **common)
-    slider.value = value  # after the ends: given with them, it is clamped to the default ends first
-    return slider
-
-
-def log_span(parameter, value):
-    """A logarithmic slider's ends (as exponents): SLIDER_DECADES either side of `value`, within the range."""
-    return (
-        math.log10(max(parameter.low, value * 10.0**-SLIDER_DECADES)),
-        math.log10(min(parameter.high, value * 10.0**SLIDER_DECADES)),
-    )
-
-
-def as_text(value):
-    """A value as a text control shows it: numbers separated by commas, nothing for None."""
-    return "" if value is None else ", ".join(f"{v:g}" for v in np.atleast_1d(value))
-
-
-def value_of(parameter, widget):
-    """What a control says, as the parameter takes it (text read as numbers)."""
-    if isinstance(widget, widgets.Text):
-        text = widget.value.strip()
-        if not text:
-            return None
-        try:
-            numbers = numbers_in(text)
-        except ValueError as error:
-            raise ParameterError(f"{{{parameter.name}}} {error}", parameter.name) from None
-        if parameter.kind == "numbers":
-            return numbers
-        if len(numbers) > 1:
-            raise ParameterError(f"{{{parameter.name}}} takes one value, got {text!r}", parameter.name)
-        return int(numbers[0]) if parameter.kind == "count" and numbers[0].is_integer() else numbers[0]
-    return widget.value
-
-
-class PartLog:
-    """What the panel needs of one simulation, frame by frame, kept as the run goes.
-    Its lists grow on the run's thread; `times` last, so that a reader taking
-    len(times) frames finds every list that long."""
-
-    def __init__(self, prefix, scene, simulation):
-        self.prefix, self.scene = prefix, scene
-        self.masses = simulation.masses
-        self.radii = simulation.radii
-        self.species = simulation.species
-        present = set(np.unique(self.species).tolist())
-        self.named = {s: name for s, name in scene.species.items() if s in present}
-        self.times, self.positions, self.velocities, self.collisions, self.scalars = [], [], [], [], []
-
-    def add(self, frame, run):
-        self.positions.append(frame.positions.astype(np.float32))
-        self.velocities.append(frame.velocities.astype(np.float32))
-        self.collisions.append(run.simulation.collision_counts.astype(np.int32))
-        self.scalars.append({k: float(v) for k, v in frame_scalars(self.scene, self.named, frame, run).items()})
-        self.times.append(frame.time)
-
-    def index_at(self, t):
-        """The last frame at or before simulated time t (the first, before it; the last, for None)."""
-        frames = len(self.times)
-        if t is None:
-            return frames - 1
-        return max(int(np.searchsorted(self.times[:frames], t, side="right")) - 1, 0)
-
-
-def toml_value(value):
-    """A number, flag, text or table of them as TOML writes it (a float exactly: its repr)."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(float(value))  # a numpy float's repr names its type
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k} = {toml_value(v)}" for k, v in value.items() if v is not None) + "}"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(toml_value(v) for v in value) + "]"
-    return json.dumps(value) if isinstance(value, str) else str(value)
-
-
-class RunLog:
-    """One run of the explorer: its scene, recording, summary and each part's log; the parameters it
-    ran with and the changes made to it (its session)."""
-
-    def __init__(self, scene, name):
-        self.scene = scene
-        self.parameters = {}
-        self.made = []
-        self.name = name
-        self.recording_id = recording_id(scene, name)  # the Recorder's, for the same scene and name
-        self.parts = {}
-        self.run = None  # the Run going on (or the last), whose discs a change acts on
-        self.summary = None
-
-    def part(self, prefix):
-        if prefix not in self.parts:
-            names = ", ".join(repr(p) for p in self.parts) or "none yet"
-            raise ValueError(f"part must be one of the run's parts ({names}), got {prefix!r}")
-        return self.parts[prefix]
 
 
 class Explorer:
@@ -307,8 +146,7 @@ class Explorer:
         "radius", "mass", "velocity"}, say) or remove ({"discs": [k, ...]} or {"group": name}), as a
         scene file's [[change]] says them.
         A bad value, or no run going on, is refused with a ValueError or RuntimeError saying so."""
-        from ..changes import check
-        from ..scenes.from_file import changes_of
+        from ..scenes.changes import changes_of, check
 
         self._live_run()
         live = self._live
@@ -686,99 +524,4 @@ def box_point(position):
     return float(position[0]), -float(position[1])
 
 
-def story_plot(story):
-    """The picked disc's speed and kinetic energy against time, as PNG bytes."""
-    from ..study.plots import plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(7.2, 2.2), constrained_layout=True)
-    left.plot(story["time"], story["speed"], ".-", ms=3)
-    left.set_xlabel("simulated time")
-    left.set_ylabel("speed (length / time)")
-    right.plot(story["time"], story["kinetic_energy"], ".-", ms=3, color="C1")
-    right.set_xlabel("simulated time")
-    right.set_ylabel("kinetic energy (energy)")
-    return png_of(fig)
-
-
-def png_of(fig):
-    """A matplotlib figure as PNG bytes (and closed)."""
-    from ..study.plots import plt
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=90)
-    plt.close(fig)
-    return buffer.getvalue()
-
-
-class CraterScan:
-    """The crater's parameter scan as a widget: the quantity scanned, its
-    values and the number of seeds; the plot of the crater's measures against
-    the value grows as each run finishes (runs go one by one, in this process)."""
-
-    def __init__(self, vary="mass-ratio", values=(1, 2, 4), seeds=2, **crater):
-        from ..scenes.crater import SCANNED
-        from ..study.scan import scanned
-
-        self.crater = crater
-        self.vary = widgets.Dropdown(options=list(SCANNED), value=scanned(vary), description="vary")
-        self.values_text = widgets.Text(value=as_text(values), description="values")
-        self.seeds = widgets.BoundedIntText(value=seeds, min=1, max=100, description="seeds")
-        self.button = widgets.Button(description="Scan", button_style="primary", icon="play")
-        self.button.on_click(
-            lambda _: in_background(self.button, self.status, lambda: f"{len(self.scan())} runs", "gasviz-scan")
-        )
-        self.progress = widgets.IntProgress(value=0, min=0, max=1, description="runs")
-        self.status = widgets.HTML()
-        self.plot = widgets.Image(format="png")
-        self.rows = []
-        self._busy = threading.Lock()
-
-    def scan(self):
-        """Run every (value, seed), updating the plot after each; returns the rows (as `gasviz scan crater`'s)."""
-        from ..study import runs
-        from ..study.scan import check_scan, scan_row
-
-        if not self._busy.acquire(blocking=False):
-            raise RuntimeError("a scan is going on: wait for it to end")
-        try:
-            try:
-                values = numbers_in(self.values_text.value)
-            except ValueError as error:
-                raise ParameterError(f"{{values}} {error}", "values") from None
-            vary, seeds = self.vary.value, self.seeds.value
-            name, values, crater = check_scan(vary, values, seeds, self.crater)
-            tasks = [(value, seed) for value in values for seed in range(seeds)]
-            self.rows, self.progress.max, self.progress.value = [], len(tasks), 0
-            for value, seed in tasks:
-                self.rows.append(scan_row(name, value, runs.crater(**{**crater, name: value, "seed": seed})))
-                self.progress.value += 1
-                self.plot.value = scan_plot(self.rows, vary)
-            return self.rows
-        finally:
-            self._busy.release()
-
-    def _ipython_display_(self):
-        from IPython.display import display
-
-        display(
-            widgets.VBox(
-                [
-                    widgets.HBox([self.vary, self.values_text, self.seeds]),
-                    widgets.HBox([self.button, self.progress, self.status]),
-                    self.plot,
-                ]
-            )
-        )
-
-
-def scan_plot(rows, vary):
-    """The scan's plot so far (as `gasviz scan crater` draws it), as PNG bytes."""
-    from ..study.plots import plt
-    from ..study.scan import MEASURES, draw_scan, scan_result
-
-    fig, axes = plt.subplots(1, len(MEASURES), figsize=(9, 2.8), constrained_layout=True)
-    draw_scan(axes, scan_result(rows, {}, vary))
-    return png_of(fig)
-
-
-__all__ = ["CraterScan", "Explorer"]
+__all__ = ["Explorer"]

@@ -10,7 +10,7 @@ import html
 
 import ipywidgets as widgets
 
-from ..changes import settings
+from ..scenes.changes import settings
 
 EVERY_DISC = "every disc"
 FACTORS = (-1.0, 1.0)  # a heat's and a kick's factor span these decades either side of 1

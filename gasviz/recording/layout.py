@@ -4,7 +4,7 @@ scene's own plots. Every view is titled in words."""
 
 import rerun.blueprint as rrb
 
-from ..changes import SETTINGS
+from ..scenes.changes import SETTINGS
 from .picture import BOX_BACKGROUND, FIELDS, FLOW_CELLS
 
 LEGEND_DEPTH = 0.18  # room under the box, as a fraction of its height, for the colour legend

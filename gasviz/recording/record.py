@@ -32,7 +32,6 @@ and sent as columns at each flush, every `flush_seconds` of wall time (a log
 call costs about 70 us, a column of many rows little more).
 """
 
-import datetime
 import hashlib
 import json
 import math
@@ -45,23 +44,21 @@ import numpy as np
 import pyarrow.compute  # noqa: F401  rerun's annotation context needs it (0.06-0.09 s): loaded with rerun, not mid-run
 import rerun as rr
 
-import gasviz
 import sim
 
 from . import picture
-from ..changes import RESIZING, SETTINGS, settings
-from .columns import LATEST_TIME, Bars, Images, Rows, time_columns
+from ..scenes.changes import SETTINGS
+from .columns import LATEST_TIME, Bars, Rows, time_columns
 from ..files import OutputError, Partial, check_target, free_bytes
-from .layout import LEGEND_DEPTH, blueprint
+from .layout import blueprint
+from .part import ARROW_LENGTH, Part, disc_looks, frame_scalars, moved
 from .pipeline import Pipeline
+from . import statics
 from ..resources import QUEUED_BYTES
-from ..scenes.parameters import declared
 
 FOLLOWED = "disc_"  # a disc followed from a frame on (the notebook's kicked one) is drawn as disc_<number>
-BACKGROUND_ORDER = -100.0  # a clickable box's background: below the fields' images (rerun's default -10)
 FLUSH_SECONDS = 0.5  # wall time between flushes: a live viewer updates twice a second; a killed run keeps all but these
 COLLISION_POINTS = 50_000  # the most collision points a frame draws (the study's scenes make under 15 000)
-MIN_HISTOGRAM = 10  # discs of a species below which it gets no speed histogram
 # Streams whose file writer died, kept from the garbage collector until the process ends.
 ABANDONED = []
 STUCK_FLUSH_SECONDS = 5.0  # a flush that writes nothing for this long never will (healthy ones write at disk speed)
@@ -73,39 +70,7 @@ STUCK_FLUSH_SECONDS = 5.0  # a flush that writes nothing for this long never wil
 FRAME_BYTES = 48
 PIPELINE_DEPTHS = (8, 64)
 STEM = 0.3  # width of the Maxwell law's bars, in bins: drawn inside the histogram's
-ARROW_LENGTH = 0.1  # a tracked disc's velocity arrow at its initial speed, in box widths
 VIEWER_PORT = 9876  # rerun's default
-
-
-def counted(parameters, key, value):
-    """A property's value with one type per name, as its declaration among
-    `parameters` says (a whole number for a count, else a float): rerun keeps
-    the first type a name is logged with in a process (fps = 200 after fps =
-    200.0 is refused)."""
-    if isinstance(value, (int, float, np.number)) and not isinstance(value, bool):
-        parameter = declared(parameters, key)
-        return int(value) if parameter is not None and parameter.kind == "count" else float(value)
-    return value
-
-
-def moved(last, value):
-    """Whether `value` differs from the `last` one logged (None: nothing yet) beyond round-off."""
-    return last is None or abs(value - last) > 1e-9 * abs(last)
-
-
-def frame_scalars(scene, species, frame, run):
-    """What is logged at every frame of `run`: the kinetic energy in all and of
-    each species in `species` (label -> name), the collisions per disc and the
-    scene's own scalars (Scene.observe)."""
-    energy = np.bincount(frame.species, weights=frame.kinetic_energies, minlength=max(species) + 1)
-    scalars = {
-        "energy/total": energy.sum(),
-        "collisions_per_disc": 2.0 * frame.pair_collisions / len(frame.masses),
-        **scene.observe(frame, run),
-    }
-    for s, name in species.items():
-        scalars[f"energy/{name}"] = energy[s]
-    return scalars
 
 
 def launch_viewer(port=VIEWER_PORT, timeout=20.0):
@@ -134,66 +99,6 @@ def recording_id(scene, name=None):
     named = {} if name is None else {"name": name}
     key = json.dumps({"scene": scene.name, **scene.parameters(), **scene.drawing(), **named}, sort_keys=True)
     return hashlib.sha256(key.encode()).hexdigest()[:32]
-
-
-class Part:
-    """What the recorder keeps of one simulation of a scene while it runs."""
-
-    def __init__(self, prefix, scene, run, color, fields, collisions, changes=(), live=False):
-        simulation = run.simulation
-        self.prefix, self.scene, self.run, self.simulation = prefix, scene, run, simulation
-        # The settings the scene's changes set, at their values now (before the run; a live run's, from
-        # its first change of each), and the first and last frames seen.
-        now = settings(simulation)
-        self.live = live
-        self.settings = {what: now[what] for what in SETTINGS if what in {change["what"] for change in changes}}
-        self.first = self.previous = self.last = None
-        self.title = scene.title
-        self.box = simulation.box
-        self.floor = simulation.floor_vibration  # (A, w) of a vibrating floor, drawn where it is; else None
-        self.labels = simulation.species
-        self.radii = simulation.radii
-        self.n = simulation.n
-        # Where discs may come and go, their radii and species are logged at the frames they hold from
-        # (`restyle`: at the next snapshot), not once for all time.
-        self.resizable = self.restyle = live or any(change["what"] in RESIZING for change in changes)
-        self.initial_energy = simulation.initial_kinetic_energy
-        self.color = color
-        self.collisions = collisions
-        self.fields = [f for f in scene.fields_drawn if fields and (f != "collisions" or collisions)]
-        self.flow = fields and scene.flow
-        self.grid = picture.FieldGrid(self.box, self.n) if self.fields else None
-        masses = simulation.masses
-        present = {int(s): float(masses[self.labels == s][0]) for s in np.unique(self.labels)}
-        self.species = {s: (name, present[s]) for s, name in scene.species.items() if s in present}
-        self.histograms = [
-            (s, name, m) for s, (name, m) in self.species.items() if (self.labels == s).sum() >= MIN_HISTOGRAM
-        ]
-        self.start = simulation.positions
-        self.radius = float(simulation.radii.min())
-        self.to_scale = self.radius >= picture.SMALLEST_TO_SCALE * max(self.box)
-        velocities = simulation.velocities
-        kT = picture.temperatures(
-            scene.temperature, sim.kinetic_energies(velocities, masses), self.labels, list(self.species)
-        )
-        self.speed_range = max(picture.speed_top(m, kT[s]) for s, (_, m) in self.species.items())
-        self.tracked = dict(scene.tracked)
-        self.paths = {name: [] for name in self.tracked}
-        self.arrow_scale = {
-            name: ARROW_LENGTH * self.box[0] / (np.hypot(*velocities[i]) or self.speed_range)
-            for name, i in self.tracked.items()
-        }
-        self.tops, self.laws = {}, {}  # last logged histogram range and law temperature per species
-        self.images = None  # the fields' image builder
-        self.unrecorded = None  # the last frame, if it got no snapshot
-        self.profiles = None  # the scene's profiles at the latest frame (Scene.profile_bars)
-        self.placed = set()  # the profiles whose bars' places and colours are logged
-
-
-def disc_looks(part):
-    """The discs' radii (to scale, or a few points where too small to see) and species labels."""
-    radii = part.radii if part.to_scale else rr.components.Radius.ui_points(picture.SMALL_DISC_POINTS)
-    return {"radii": radii, "class_ids": part.labels}
 
 
 class Recorder:
@@ -271,10 +176,10 @@ class Recorder:
             if self.spawn:
                 sinks.append(rr.GrpcSink(launch_viewer()))
             self.rec.set_sinks(*sinks, default_blueprint=layout)
-        self.describe()
+        statics.describe(self.rec, scene, self.drawing, self.every, self.about, self.parts)
         self.annotate(scene.species)
         for part in self.parts.values():
-            self.statics(part)
+            statics.draw_part(self.rec, part, self.bars, self.clickable)
 
     def wants_events(self, prefix):
         return self.parts[prefix].collisions
@@ -371,171 +276,17 @@ class Recorder:
             )
         return f"could not write the recording {self.path}: {error}"
 
-    # ---- the recording's fixed content ----
-    def describe(self):
-        """The recording's name and properties: what was run, and how it is drawn."""
-        scene, rec = self.scene, self.rec
-        parameters = scene.parameters()
-        rec.send_recording_name(" · ".join([scene.name, scene.started_from(), scene.quality]))
-        rec.send_property(
-            "scene",
-            rr.AnyValues(name=scene.name, **{k: counted(scene.PARAMETERS, k, v) for k, v in parameters.items()}),
-        )
-        run = {
-            "command": " ".join(sys.argv),
-            "quality": scene.quality,
-            **self.about,
-            "disc_colors": self.drawing["color"],
-            "fields": ", ".join(next(iter(self.parts.values())).fields) or "none",
-            "collision_points": "drawn" if self.drawing["collisions"] else "not drawn",
-            "box_every": self.every,
-            "gasviz": gasviz.__version__,
-            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        }
-        rec.send_property("run", rr.AnyValues(**run))
-
-    def statics(self, part):
-        """Per part: the y-up frame, walls, disc radii and species, legends, styles."""
-        p, rec = part.prefix, self.rec
-        lx, ly = part.box
-        rec.log(f"{p}box", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
-        strips, colours = picture.box_sides(part.box, part.simulation.periodic)
-        rec.log(f"{p}box/walls", rr.LineStrips2D(strips, colors=colours), static=True)
-        if not part.resizable:
-            rec.log(f"{p}box/discs", rr.Points2D.from_fields(**disc_looks(part)), static=True)
-        if self.clickable:  # two pixels a side, under everything drawn in the box
-            rec.log(f"{p}box/background", rr.Transform3D(scale=[lx / 2.0, ly / 2.0, 1.0]), static=True)
-            rec.log(
-                f"{p}box/background",
-                rr.Image(np.full((2, 2, 3), picture.BOX_BACKGROUND, np.uint8), draw_order=BACKGROUND_ORDER),
-                static=True,
-            )
-        if part.floor is not None:
-            rec.log(
-                f"{p}box/floor",
-                rr.LineStrips2D.from_fields(colors=[picture.FLOOR_COLOUR], radii=rr.components.Radius.ui_points(2.0)),
-                static=True,
-            )
-        if part.collisions:
-            rec.log(
-                f"{p}box/collisions",
-                rr.Points2D.from_fields(radii=rr.components.Radius.ui_points(0.6), colors=[picture.COLLISION_COLOUR]),
-                static=True,
-            )
-        for name in part.tracked:
-            self.track_style(part, name)
-        if part.color == "species":
-            names = list(part.species.items())
-            xs = [lx * (k + 0.5) / len(names) for k in range(len(names))]
-            rec.log(
-                f"{p}box/legend/swatches",
-                rr.Points2D(
-                    [[x, -0.25 * LEGEND_DEPTH * ly] for x in xs],
-                    radii=rr.components.Radius.ui_points(5.0),
-                    class_ids=[s for s, _ in names],
-                    show_labels=False,
-                ),
-                static=True,
-            )
-            self.labels(f"{p}box/legend/labels", part, xs, [name for _, (name, _) in names])
-        elif part.color == "speed":
-            self.scale(
-                f"{p}box/legend",
-                part,
-                picture.colormap(picture.DISC_COLORMAP),
-                ["0", "speed / rms now", f"{picture.RANGE_RMS:g}"],
-            )
-        else:
-            self.scale(
-                f"{p}box/legend",
-                part,
-                picture.colormap(picture.DISC_COLORMAP),
-                ["0", "displacement in radii", f"{picture.DISPLACEMENT_RADII:g}"],
-            )
-        if part.grid is not None:
-            part.images = Images(part.grid.shape)
-            for name in part.fields:
-                rec.log(f"{p}box/fields/{name}", rr.Transform3D(scale=[*part.grid.cell, 1.0]), static=True)
-                rec.log(f"{p}box/fields/{name}", part.images.format, static=True)
-            self.scale(
-                f"{p}box/fields/legend",
-                part,
-                picture.colormap(picture.FIELD_COLORMAP),
-                ["0", "mean", f"{picture.FIELD_TOP:g} x"],
-            )
-        if part.flow:
-            rec.log(
-                f"{p}box/flow",
-                rr.Arrows2D.from_fields(colors=[picture.FLOW_COLOUR], radii=rr.components.Radius.ui_points(0.8)),
-                static=True,
-            )
-        for s, name, _ in part.histograms:
-            rec.log(f"{p}speed/{name}", self.bars.color(picture.species_colour(s)), static=True)
-            if part.scene.maxwell:
-                rec.log(f"{p}speed/{name}/maxwell", self.bars.color(picture.LAW_COLOUR), static=True)
-
+    # ---- the recording's fixed content (gasviz.recording.statics), and what is added to it later ----
     def annotate(self, species):
-        """Each species label's name and colour, for the whole recording."""
+        """Each species label's name and colour, for the whole recording (again when a change adds one)."""
         self.annotated = set(species)
-        self.rec.log(
-            "/",
-            rr.AnnotationContext(
-                [
-                    rr.AnnotationInfo(id=label, label=name, color=picture.species_colour(label))
-                    for label, name in species.items()
-                ]
-            ),
-            static=True,
-        )
+        statics.annotate(self.rec, species)
 
     def start_following(self, part, name, disc, arrow_scale):
         """Follow disc number `disc` as `name` from the next frame on: its path and velocity (its arrow at
         `arrow_scale`)."""
         part.tracked[name], part.paths[name], part.arrow_scale[name] = disc, [], arrow_scale
-        self.track_style(part, name)
-
-    def track_style(self, part, name):
-        """How a tracked disc's path and velocity are drawn."""
-        p = part.prefix
-        self.rec.log(
-            f"{p}box/{name}/path",
-            rr.LineStrips2D.from_fields(colors=[picture.TRACK_COLOUR], radii=rr.components.Radius.ui_points(1.0)),
-            static=True,
-        )
-        self.rec.log(f"{p}box/{name}/velocity", rr.Arrows2D.from_fields(colors=[picture.ARROW_COLOUR]), static=True)
-
-    def scale(self, entity, part, colormap, labels):
-        """A colour bar under the box, labelled at its start, middle and end."""
-        lx, ly = part.box
-        rec = self.rec
-        # Two rows: rerun reads an image of one row as a column.
-        strip = colormap.image(np.tile(np.linspace(0.0, 1.0, colormap.levels), (2, 1)), 1.0)
-        rec.log(
-            f"{entity}/bar",
-            rr.Transform3D(
-                translation=[0.0, -0.3 * LEGEND_DEPTH * ly, 0.0],
-                scale=[lx / colormap.levels, 0.1 * LEGEND_DEPTH * ly, 1.0],
-            ),
-            static=True,
-        )
-        rec.log(f"{entity}/bar", rr.Image(strip), static=True)
-        # The end labels a little inside: a label is centred on its point, and views sit side by side.
-        self.labels(f"{entity}/labels", part, [0.03 * lx, 0.5 * lx, 0.97 * lx], labels)
-
-    def labels(self, entity, part, xs, texts):
-        """Texts under the box's legend, at `xs` (points of no size carry them)."""
-        ly = part.box[1]
-        self.rec.log(
-            entity,
-            rr.Points2D(
-                [[x, -0.55 * LEGEND_DEPTH * ly] for x in xs],
-                radii=0.0,
-                labels=texts,
-                show_labels=True,
-                colors=[picture.WALL_COLOUR],
-            ),
-            static=True,
-        )
+        statics.track_style(self.rec, part, name)
 
     # ---- on the recorder's thread ----
     def handle(self, item):

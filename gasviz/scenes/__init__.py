@@ -1,7 +1,8 @@
 """The scenes of the study, one per problem."""
 
 from .atmosphere import AtmosphereScene
-from .base import RunInterrupted, Scene, run_scene
+from .base import Scene
+from .running import RunInterrupted, run_scene
 from .brazil import BrazilNutScene
 from .cooling import CoolingScene
 from .crater import CraterScene

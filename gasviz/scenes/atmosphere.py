@@ -207,17 +207,17 @@ class AtmosphereScene(Scene):
         return {"until_time": self.until_time}
 
     def initial_state(self, simulation):
-        # counts, energies: per bin of height, summed over the frames from `settle` on; frames: how many;
-        # heights: the discs' mean heights summed over them.
+        # bin_counts, bin_energies: per bin of height, summed over the frames from `settle` on; frames: how
+        # many; heights: the discs' mean heights summed over them.
         bins = len(self.edges) - 1
-        return {"counts": np.zeros(bins), "energies": np.zeros(bins), "frames": 0, "heights": 0.0}
+        return {"bin_counts": np.zeros(bins), "bin_energies": np.zeros(bins), "frames": 0, "heights": 0.0}
 
     def track(self, frame, run):
         if frame.time < self.settle:
             return
         heights = frame.positions[:, 1]
-        run.counts += np.histogram(heights, self.edges)[0]
-        run.energies += np.histogram(heights, self.edges, weights=frame.kinetic_energies)[0]
+        run.bin_counts += np.histogram(heights, self.edges)[0]
+        run.bin_energies += np.histogram(heights, self.edges, weights=frame.kinetic_energies)[0]
         run.heights += heights.mean()
         run.frames += 1
 
@@ -258,10 +258,10 @@ class AtmosphereScene(Scene):
         """(heights of the bins' middles, density of centres, temperature, counts) averaged over the
         frames so far from `settle` on; temperature NaN where no disc came."""
         middles = 0.5 * (self.edges[1:] + self.edges[:-1])
-        density = run.counts / (max(run.frames, 1) * self.width * self.bin)
+        density = run.bin_counts / (max(run.frames, 1) * self.width * self.bin)
         with np.errstate(invalid="ignore", divide="ignore"):
-            temperature = np.where(run.counts > 0, run.energies / run.counts, np.nan)
-        return middles, density, temperature, run.counts
+            temperature = np.where(run.bin_counts > 0, run.bin_energies / run.bin_counts, np.nan)
+        return middles, density, temperature, run.bin_counts
 
     def profile_bars(self, run):
         """The density and temperature profiles so far against height, beside theory's (elastic: the

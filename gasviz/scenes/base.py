@@ -1,16 +1,11 @@
-"""What every scene shares: build a Simulation, run it frame by frame to its
-stop rule, hand each frame to a recorder, and sum up the run."""
+"""What every scene is: its parameters, how it builds its Simulation and what
+it follows a run by (Scene), and one run's own state (Run). Running one is
+gasviz.scenes.running's."""
 
-import dataclasses
-import datetime
 import hashlib
 import math
-import time
-from pathlib import Path
 
 import numpy as np
-
-import gasviz
 
 from ..recording.picture import COLORINGS
 from .checks import MOST_DISCS, ParameterError
@@ -19,12 +14,6 @@ from .parameters import RECORDING, RUN, Parameter, resolve, spelling
 # The engine (Numba) is imported where it is used: the command line reads the
 # scenes' declarations to build its options, and --help should not wait for it.
 
-FAR = 1e300  # a frame interval no run reaches
-# The collisions a frame keeps for the picture (about 60 bytes each): an
-# inelastic collapse can make billions within one frame.
-FRAME_EVENTS = 1 << 22
-EVENT_BUDGET = 100_000
-MIN_EVENT_BUDGET = 10_000_000
 
 QUALITIES = ("draft", "standard", "precise")
 # Where and when the presets' costs (each scene's MEASURED) were measured, by benchmarks/presets.py.
@@ -118,7 +107,7 @@ class Scene:
     in_gravity = False  # whether its discs fall: which kernels the run loads
     thermal = False  # whether a wall is thermal: which kernels the run loads
     vibrating = False  # whether its floor vibrates (it needs gravity): which kernels the run loads
-    changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.changes)
+    changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.scenes.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
     # Frames every `fps`-th of simulated time, or, where set, every this many
@@ -301,10 +290,13 @@ class Run:
         self.start = counters(simulation)
         self.species = dict(species)  # the scene's, and the groups its changes add
         self.species_start = species_state(species, simulation)
-        self.changes = []  # what the scene's changes did, in order (gasviz.changes.make)
+        self.changes = []  # what the scene's changes did, in order (gasviz.scenes.changes.make)
         self.made = []  # the changes themselves, each at the time it was made: a session's [[change]] tables
         # (frame index, kinetic energy) where the energy was last set: at the start, then after each change.
         self.energies = [(-1, simulation.initial_kinetic_energy)]
+        clash = sorted(set(state) & set(vars(self)))
+        if clash:  # a scene's name for its own state would hide the run's (and break its changes)
+            raise TypeError(f"a scene's run state may not be named {', '.join(clash)}: the run's own names")
         self.__dict__.update(state)
 
     def energy_since(self, frame):
@@ -362,313 +354,6 @@ def species_summary(run):
         }
         for name, state in end.items()
     }
-
-
-def event_budget(simulation):
-    """Events a run may take before it is stopped as a runaway (stop reason
-    max_events): EVENT_BUDGET per disc, at least MIN_EVENT_BUDGET. The study's
-    runs take under 400 per disc; two discs losing all their speed at every
-    bounce (xi near 0) can go on bouncing for ever at ever larger times."""
-    return max(MIN_EVENT_BUDGET, EVENT_BUDGET * simulation.n)
-
-
-def frames_of(scene, simulation, events, progress):
-    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`).
-    A stop rule's max_events counts the events of the whole run, from its start."""
-    import sim
-
-    stop = dict(scene.stop)
-    budget = min(event_budget(simulation), stop.pop("max_events", math.inf))
-    if scene.frame_collisions is None:
-        yield from simulation.frames(
-            1.0 / scene.fps,
-            events=events,
-            frame_events=FRAME_EVENTS,
-            progress=progress,
-            max_events=max(budget - simulation.events, 1),
-            **stop,
-        )
-        return
-    target = stop["collisions_per_disc"]
-    first, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
-    while True:
-        # Counted from the first, not summed step by step: a sum of steps falls short of the target by
-        # round-off, and the last frame would be one of a single collision.
-        goal = min(first + (index + 1) * scene.frame_collisions, target)
-        goal = target if target - goal <= 1e-12 * target else goal
-        # One step: frames() yields the state it starts from (already yielded, but for the first), then the
-        # step's end with the collisions since its start; its frame interval is beyond any run's length.
-        steps = simulation.frames(
-            FAR,
-            events=events,
-            frame_events=FRAME_EVENTS,
-            progress=progress,
-            max_events=max(budget - simulation.events, 1),
-            collisions_per_disc=goal,
-        )
-        start = next(steps)
-        if index == 0:
-            yield start  # before the step runs: whoever looks at it sees the simulation at that frame
-        (end,) = steps
-        index += 1
-        yield dataclasses.replace(end, index=index)
-        if simulation.stop_reason != sim.StopReason.COLLISIONS or goal >= target:
-            return
-
-
-def progress_of(scene):
-    """Fraction of the run done, from the scene's stop rule."""
-    stop = scene.stop
-    if "collisions_per_disc" in stop:
-        target = stop["collisions_per_disc"]
-        return lambda s: s.collisions_per_disc / target, f"{target:g} collisions per disc"
-    if "until_time" in stop:
-        until = stop["until_time"]
-        return lambda s: s.time / until, f"t = {until:g}"
-    if "energy_fraction" not in stop:
-        most = stop["max_events"]
-        return lambda s: s.events / most, f"{most:,} events"
-    left = stop["energy_fraction"]
-    return (
-        lambda s: (1.0 - s.kinetic_energy() / s.initial_kinetic_energy) / (1.0 - left),
-        f"{left:.0%} of the energy left",
-    )
-
-
-def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=(), live=None):
-    """Run one simulation of `scene` to its stop rule, logging under `prefix`;
-    `tally` counts as they pass (an interrupted run reports them too) its
-    frames, the seconds of this thread's CPU the engine took (its kernels and
-    the frames read from it) and the seconds the scene's own measures took
-    (track, observer): without a recording they are the run's time. `changes` (the whole scene's) are
-    made at the first frame at or after each one's time, and those put in `live` (a queue.Queue: the
-    notebook's, as the run goes) at the first frame after they came; one of those the run cannot take
-    (an add onto a disc) is handed to its `refused` callable, and the run goes on without it."""
-    from ..changes import make
-
-    events = recorder is not None and recorder.wants_events(prefix)
-    frames = frames_of(scene, run.simulation, events, progress)
-    pending = list(changes)
-    while True:
-        cpu = time.thread_time()
-        frame = next(frames, None)
-        tally["engine"] += time.thread_time() - cpu
-        if frame is None:
-            break
-        t = time.perf_counter()
-        scene.track(frame, run)
-        if observer is not None:
-            observer(frame, run, prefix)
-        tally["measures"] += time.perf_counter() - t
-        if recorder is not None:
-            recorder.frame(frame, prefix, scene.profile_bars(run) if scene.profiles else None)
-        tally["frames"] += 1  # last: a frame an interrupt cut off is neither recorded nor counted
-        due = []
-        while pending and pending[0]["at"] <= frame.time:
-            due.append(pending.pop(0))
-        while live is not None and not live.empty():  # asked for while the run goes on: made now
-            due.append({**live.get(), "at": frame.time})
-        for change in due:
-            # An add's draws: from the seed and the change's place in the run, the same on every replay.
-            rng = np.random.default_rng([getattr(scene, "seed", 0), len(run.changes)])
-            try:
-                run.changes.append(make(change, run.simulation, run.species, rng))
-            except ValueError as error:  # a ParameterError too: refused, the run as it was
-                if "refused" not in change:
-                    raise
-                change["refused"](error)  # a live change: the run goes on without it
-                continue
-            run.made.append({k: v for k, v in change.items() if k != "refused"})
-            run.energies.append((frame.index, run.simulation.kinetic_energy()))
-            if recorder is not None:
-                recorder.change(run.changes[-1], run, frame, prefix)
-    if recorder is not None:
-        recorder.end_part(prefix)
-
-
-# The units of every quantity a summary gives: the simulation's own.
-UNITS = {
-    "length": "the unit the box's sides are given in (the study's box is 1 x 1; 'box' gives the sides)",
-    "mass": "the unit the scene's masses are given in (the crater's: a bed disc's mass)",
-    "time": "a length over the unit of speed (a disc at speed 1 crosses the study's box in 1)",
-    "energy": "mass x (length / time)^2",
-}
-
-
-def part_name(scene, prefix):
-    """A part's name in the summary: its prefix without the slash (xi_0.9), or the scene's name."""
-    return prefix.strip("/") or scene.name
-
-
-def part_summary(scene, part, prefix, run, tally, wall, recorded, interrupted=False):
-    """What one simulation of `scene` (its part `part`, under `prefix`) did in `run`, counted from the run's
-    own start (see docs/summary.md); `tally` holds its frames and times (see run_part). Where it was
-    `recorded`, the time the recording added to it is at least what the engine and the measures leave of
-    its wall time (the waiting for the recorder; the engine's slowing beside it shows as engine CPU)."""
-    simulation = run.simulation
-    now = counters(simulation)
-    done = {name: now[name] - run.start[name] for name in COUNTERS}
-    e0, e1 = run.start["kinetic_energy"], now["kinetic_energy"]
-    summary = {
-        "name": part_name(scene, prefix),
-        "parameters": part.parameters(),
-        "discs": simulation.n,
-        "box": list(simulation.box),
-        "start": {
-            "simulated_time": run.start["simulated_time"],
-            "pair_collisions": run.start["pair_collisions"],
-            "events": run.start["events"],
-        },
-        "simulated_time": simulation.time,
-        "duration": simulation.time - run.start["simulated_time"],
-        "wall_time": wall,
-        "engine_time": tally["engine"],
-        "recording_time": max(wall - tally["engine"] - tally["measures"], 0.0) if recorded else 0.0,
-        "frames": tally["frames"],
-        **done,
-        "collisions_per_disc": 2.0 * done["pair_collisions"] / simulation.n,
-        "pair_collisions_per_second": done["pair_collisions"] / max(wall, 1e-12),
-        "stop_reason": "interrupted" if interrupted else simulation.stop_reason.value,
-        "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
-        "species": species_summary(run),
-    }
-    summary.update(part.summary(run))
-    if run.changes:
-        summary["changes"] = run.changes
-    collapse = part.collapse(run)
-    if collapse is not None:
-        summary["collapse"] = collapse
-    return summary
-
-
-class RunInterrupted(KeyboardInterrupt):
-    """A run cut short (Ctrl-C, or a signal turned into one): its recording is
-    closed and kept, and `summary` says what was done, where it stopped
-    ("interrupted": the part, its simulated time and frames)."""
-
-    def __init__(self, summary):
-        super().__init__("interrupted")
-        self.summary = summary
-
-
-def interrupt(error):
-    """Whether `error` is an interrupt: a KeyboardInterrupt, or the SystemError
-    Numba turns one into when it arrives while a kernel loads."""
-    return isinstance(error, KeyboardInterrupt) or (
-        isinstance(error, SystemError) and isinstance(error.__context__, KeyboardInterrupt)
-    )
-
-
-def state_paths(scene, path):
-    """Where each part's final state goes: `path` for a scene of one simulation,
-    else `path` with the part's name added (final-xi_0.9.npz)."""
-    path = Path(path)
-    prefixes = [prefix for prefix, _ in scene.parts()]
-    if len(prefixes) == 1:
-        return {prefixes[0]: path}
-    return {prefix: path.with_name(f"{path.stem}-{prefix.strip('/')}{path.suffix or '.npz'}") for prefix in prefixes}
-
-
-def save_states(built, paths, summary):
-    """Save each built part's simulation where `paths` says, and name the file in its run's summary."""
-    from ..files import OutputError
-
-    for prefix, part, run in built:
-        try:
-            Path(paths[prefix]).parent.mkdir(parents=True, exist_ok=True)
-            run.simulation.save(paths[prefix], species_names=part.species)
-        except OSError as error:
-            raise OutputError(f"--final-state {paths[prefix]}: {error.strerror or error}") from None
-        for entry in summary["runs"]:
-            if entry["name"] == part_name(part, prefix):
-                entry["final_state"] = str(paths[prefix])
-
-
-def run_scene(scene, recorder=None, progress=None, observer=None, final_state=None):
-    """Run `scene` to its stop rule; log every frame to `recorder` (or nothing),
-    hand each to `observer(frame, run, prefix)` (on this thread, as the run
-    goes) and return the summary (a JSON-ready dict of the shape docs/summary.md
-    gives: the scene, and under "runs" a list of what each of its simulations
-    did). A scene made of parts (one simulation each, see `Scene.parts`) runs
-    them one after the other into one recording, each under its own entity
-    subtree. On an interrupt the recording keeps the run so far and
-    RunInterrupted carries its summary; on an error it is removed. With
-    `final_state` (a path) each simulation's state is saved at the end, or
-    where an interrupt stopped it, for `sim.Simulation.load` to continue
-    (`state_paths` says where). The engine's kernels are loaded first, untimed."""
-    import sim
-
-    sim.load_kernels(**scene.kernels())
-    start = time.perf_counter()
-    date = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-    built, summaries = [], {}
-    setup = 0.0
-    recorded = {"opening_time": 0.0, "closing_time": 0.0} if recorder is not None else None
-    current = None  # (prefix, part, run, start time, tally) of the part running
-    try:
-        built = [(prefix, part, part.start()) for prefix, part in scene.parts()]
-        setup = time.perf_counter() - start
-        if recorder is not None:
-            t = time.perf_counter()
-            recorder.begin(scene, built)
-            recorded["opening_time"] = time.perf_counter() - t
-        for prefix, part, run in built:
-            current = (prefix, part, run, time.perf_counter(), {"frames": 0, "engine": 0.0, "measures": 0.0})
-            run_part(part, run, recorder, observer, prefix, progress, current[4], scene.changes, scene.live)
-            summaries[prefix] = part_summary(
-                scene, part, prefix, run, current[4], time.perf_counter() - current[3], recorder is not None
-            )
-            current = None
-    except BaseException as error:
-        stopped = interrupt(error)
-        if recorder is not None:
-            recorder.end(keep=stopped)  # the run so far, after an interrupt
-        if not stopped:
-            raise
-        if not built:  # before anything ran (while the kernels loaded, say)
-            raise KeyboardInterrupt from None
-        where = {"run": None, "simulated_time": None, "frames": 0}
-        if current is not None:
-            prefix, part, run, began, tally = current
-            summaries[prefix] = part_summary(
-                scene, part, prefix, run, tally, time.perf_counter() - began, recorder is not None, interrupted=True
-            )
-            where = {"run": part_name(scene, prefix), "simulated_time": run.simulation.time, "frames": tally["frames"]}
-        summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recorded, date)
-        summary["interrupted"] = where
-        if final_state is not None:
-            save_states(built, state_paths(scene, final_state), summary)
-        raise RunInterrupted(summary) from None
-    if recorder is not None:
-        t = time.perf_counter()
-        recorder.end()
-        recorded["closing_time"] = time.perf_counter() - t
-    summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recorded, date)
-    if final_state is not None:
-        save_states(built, state_paths(scene, final_state), summary)
-    return summary
-
-
-def assemble(scene, built, summaries, wall, setup, recorded, date):
-    """The scene's summary from its parts' (those that ran, in order); `date` is when it started.
-    With a recorder, `recorded` holds the seconds its opening and closing took; "recording" adds what
-    it added to the runs (see part_summary)."""
-    runs = [summaries[prefix] for prefix, _, _ in built if prefix in summaries]
-    summary = {
-        "gasviz": gasviz.__version__,
-        "date": date,
-        "scene": scene.name,
-        "quality": scene.quality,
-        "units": UNITS,
-        "parameters": scene.parameters(),
-        "wall_time": wall,
-        "setup_time": setup,
-        "frames": sum(r["frames"] for r in runs),
-        "runs": runs,
-    }
-    if recorded is not None:
-        summary["recording"] = {**recorded, "added_time": sum(r["recording_time"] for r in runs)}
-    return summary
 
 
 def random_directions(n, speed, rng):

@@ -77,7 +77,8 @@ def cooling_series(seed, xi, **parameters):
     stop rule: times and the mean kinetic energy per disc of all discs and of
     each species (rows: frames; columns: all, light, heavy); whether and where
     it collapsed; the TC model's share of the collisions and the wall time."""
-    from ..scenes.base import Run, event_budget
+    from ..scenes.base import Run
+    from ..scenes.running import event_budget
 
     scene = DissipationScene(seed=seed, xis=(xi,), **parameters).runs[0]
     simulation = scene.build()

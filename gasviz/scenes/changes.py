@@ -1,15 +1,17 @@
 """Changes to a running scene: a scene file's [[change]] tables, or those of
-`--changes FILE.toml`, made at the scene's frames. Each is checked before the
-run starts (`check`), made with the engine's own change methods (`make`) at
-the first frame at or after its time, and reported where it happened."""
+`--changes FILE.toml`, made at the scene's frames. Each is read and checked
+as a table (`changes_of`), checked against the scene before the run starts
+(`check`), made with the engine's own change methods (`make`) at the first
+frame at or after its time, and reported where it happened."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 
-from sim import kinetic_energies
-
-from .scenes.checks import ParameterError
+from .checks import ParameterError
+from .format import CHANGES, SceneFileError, load_toml, table
+from .groups import group_positions, velocities_of
 
 
 # What a change can set (the others heat, kick, add or remove discs); the recording draws each as a step in its value.
@@ -52,6 +54,8 @@ def make(change, simulation, species, rng):
     """Make `change` to `simulation` at its current time; returns what it did, as the summary and the
     recording give it: {time, what, from, to}. `species` ({label: name}, the run's) gains the group an
     add brings; `rng` draws an add's placement and velocities."""
+    from sim import kinetic_energies  # here: reading a file's changes (the command line's --help) needs no engine
+
     what, value = change["what"], change["value"]
     if what in SETTINGS:
         before, after = settings(simulation)[what], value
@@ -110,8 +114,6 @@ def in_range(discs, n, change):
 
 def add(group, simulation, species, rng, where):
     """Add a group-like table's discs to `simulation` (see make); returns the number of discs before."""
-    from .scenes.from_file import group_positions, velocities_of
-
     label = next((s for s, name in species.items() if name == group["name"]), max(species, default=-1) + 1)
     n = group["n"]
     positions = group_positions(
@@ -127,3 +129,42 @@ def add(group, simulation, species, rng, where):
     )
     species[label] = group["name"]
     return before
+
+
+def changes_of(raw, path):
+    """The [[change]] tables of a file, checked, in order of their times: each a dict with `at` and
+    one change (see KEYS["change"])."""
+    if not isinstance(raw, list):
+        raise SceneFileError(f"{path}: change must be an array of tables ([[change]]), got {raw!r}")
+    out = []
+    for k, entry in enumerate(raw):
+        where = f"change number {k + 1}"
+        change = table(entry, "change", path, where=where)
+        if change["at"] is None:
+            raise SceneFileError(f"{path}: {where}: give its time, at")
+        given = [key for key in CHANGES if change[key] is not None]
+        if len(given) != 1:
+            raise SceneFileError(
+                f"{path}: {where}: give one of {', '.join(CHANGES)}" + (f", not {' and '.join(given)}" if given else "")
+            )
+        # `given`: the change as written (a session file writes it back so).
+        out.append(
+            {
+                "at": change["at"],
+                "what": given[0],
+                "value": change[given[0]],
+                "given": entry[given[0]],
+                "where": f"{path}: {where}",
+            }
+        )
+    return sorted(out, key=lambda c: c["at"])
+
+
+def read_changes(path):
+    """A file of [[change]] tables alone (gasviz <scene> --changes FILE.toml), checked."""
+    path = Path(path)
+    raw = load_toml(path)
+    other = sorted(set(raw) - {"change"})
+    if other:
+        raise SceneFileError(f"{path}: a changes file holds [[change]] tables alone, not {', '.join(other)}")
+    return changes_of(raw.get("change", []), path)
