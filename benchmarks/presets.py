@@ -3,13 +3,16 @@ in the presets' help text (each scene's MEASURED) and in docs/tradeoffs.md.
 
 Each point runs the real command (`gasviz <scene> --quality Q --seed S`, with
 its recording, Numba's kernel loading included) for several seeds, one at a
-time, and prints the mean wall time, the recording's size and the error:
+time, and prints the mean wall time, the recording's size and the error, as
+its mean over the seeds and, after ±, its spread (the standard deviation over
+them: what one run may show):
 - equilibrium: the KS distance of the final speeds from Maxwell-Boltzmann;
 - mixture: |T(heavy) / T(light) - 1| at the end (theory: 0);
-- dissipation: the spread over seeds (std) of the final T(heavy)/T(light) at xi = 0.8;
-- crater: the spread over seeds (std / mean) of the crater size;
-- cooling: |Haff's rate / Enskog's - 1|;
-- atmosphere: the density profile's largest deviation from hydrostatic balance (Henderson).
+- dissipation: the spread over seeds (std) of the final T(heavy)/T(light) at xi = 0.8 (one number);
+- crater: the spread over seeds (std / mean) of the crater size (one number);
+- cooling: Haff's rate / Enskog's - 1 (signed: below 0, the gas cools slower);
+- atmosphere: the density profile's largest deviation from hydrostatic balance (Henderson);
+- brazil-nut: the floor cycles the intruder took to reach the surface (among the seeds where it did).
 
     python benchmarks/presets.py                 # every scene (several minutes)
     python benchmarks/presets.py --scene crater --seeds 5
@@ -59,21 +62,38 @@ def run_named(summary, name):
 
 
 def error(scene, summaries):
+    """(what is measured, its values over the seeds), or (what, one number over them, None)."""
+    first = [s["runs"][0] for s in summaries]
     if scene == "equilibrium":
-        return "KS distance", float(np.mean([s["runs"][0]["maxwell"]["discs"]["ks"] for s in summaries]))
+        return "KS distance", [r["maxwell"]["discs"]["ks"] for r in first]
     if scene == "mixture":
-        return "|T ratio - 1|", float(np.mean([abs(s["runs"][0]["temperature_ratio"] - 1.0) for s in summaries]))
+        return "|T ratio - 1|", [abs(r["temperature_ratio"] - 1.0) for r in first]
     if scene == "dissipation":
         ratios = [run_named(s, "xi_0.8")["temperature_ratio"] for s in summaries]
-        return "std of T ratio (xi 0.8)", float(np.std(ratios, ddof=1))
+        return "std of T ratio (xi 0.8)", float(np.std(ratios, ddof=1)), None
     if scene == "atmosphere":
-        deviations = [s["runs"][0]["atmosphere"]["density_deviation"]["henderson"] for s in summaries]
-        return "density's deviation from Henderson's hydrostatics", float(np.mean(deviations))
+        return "density's deviation from Henderson's hydrostatics", [
+            r["atmosphere"]["density_deviation"]["henderson"] for r in first
+        ]
     if scene == "cooling":
-        rates = [s["runs"][0]["cooling"]["cooling_rate_over_theory"] for s in summaries]
-        return "|Haff rate / Enskog's - 1|", float(np.mean(np.abs(np.array(rates) - 1.0)))
-    sizes = np.array([s["runs"][0]["crater"]["size"] for s in summaries], float)
-    return "crater size std/mean", float(sizes.std(ddof=1) / sizes.mean())
+        return "Haff rate / Enskog's - 1", [r["cooling"]["cooling_rate_over_theory"] - 1.0 for r in first]
+    if scene == "brazil-nut":
+        return "floor cycles to the surface", [
+            r["brazil_nut"]["rise_cycles"] for r in first if r["brazil_nut"]["risen"]
+        ]
+    sizes = np.array([r["crater"]["size"] for r in first], float)
+    return "crater size std/mean", float(sizes.std(ddof=1) / sizes.mean()), None
+
+
+def shown(measured):
+    """An error as printed: its mean ± its spread over the seeds, or the one number."""
+    if len(measured) == 3:
+        return f"{measured[0]} {measured[1]:.3g}"
+    name, values = measured
+    if not values:
+        return f"{name}: none"
+    deviation = np.std(values, ddof=1) if len(values) > 1 else float("nan")
+    return f"{name} {np.mean(values):.3g} ± {deviation:.2g} ({len(values)} seeds)"
 
 
 def main():
@@ -91,11 +111,8 @@ def main():
                     walls.append(wall)
                     sizes.append(size)
                     summaries.append(summary)
-            name, value = error(scene, summaries)
-            print(
-                f"{scene:12} {quality:9} {np.mean(walls):7.2f} {np.mean(sizes) / 1e6:7.1f}  {name} {value:.3g}",
-                flush=True,
-            )
+            measured = shown(error(scene, summaries))
+            print(f"{scene:12} {quality:9} {np.mean(walls):7.2f} {np.mean(sizes) / 1e6:7.1f}  {measured}", flush=True)
 
 
 if __name__ == "__main__":

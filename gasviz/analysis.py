@@ -192,6 +192,18 @@ def haff_slope(times, temperatures):
     return float(np.polyfit(np.asarray(times, float), np.asarray(temperatures, float) ** -0.5, 1)[0])
 
 
+def batch_error(values, batches):
+    """The standard error of the mean of `values` (in order, correlated from one to the next) by batch
+    means: the spread of the means of `batches` consecutive stretches over sqrt(batches); None where
+    fewer than two stretches of two values or more fit."""
+    values = np.asarray(values, float)
+    batches = min(batches, len(values) // 2)
+    if batches < 2:
+        return None
+    means = [part.mean() for part in np.array_split(values, batches)]
+    return float(np.std(means, ddof=1) / math.sqrt(batches))
+
+
 def growth_rate(cooling, amplitudes):
     """d ln A / d ln(T0 / T): how fast amplitudes A grow as the gas cools
     (`cooling`: ln(T0 / T) at each), fitted by least squares."""

@@ -43,15 +43,23 @@ def check_finite(arr, name):
         raise ValueError(f"{name} must be finite; not so for disc(s) {_first(bad)}")
 
 
+def number(value, name):
+    """`value` as a float, or a ValueError naming it (float('a') would name neither)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+
+
 def check_fraction(value, name):
-    value = float(value)
+    value = number(value, name)
     if not 0.0 <= value <= 1.0:
         raise ValueError(f"{name} must be between 0 and 1, got {value!r}")
     return value
 
 
 def check_tc(value):
-    value = float(value)
+    value = number(value, "tc")
     if not (math.isfinite(value) and value >= 0):
         raise ValueError(f"tc must be non-negative and finite, got {value!r}")
     return value

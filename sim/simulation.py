@@ -229,6 +229,8 @@ class Simulation:
         is rebuilt (see _rebuild): every disc's event is predicted again."""
         positions, velocities = inputs.vectors(positions, "positions"), inputs.vectors(velocities, "velocities")
         k = len(positions)
+        if len(velocities) != k:  # checked here, not with the discs there: those would be counted in
+            raise ValueError(f"the new discs: velocities has {len(velocities)} rows but positions has {k}")
         added = (
             positions,
             velocities,

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import engine
-from .placement import random_positions
+from .placement import clear_of, random_positions
 from .rebase import rebase_and_sort
 from .boundary import periods
 from .inputs import periodic_flags
@@ -74,10 +74,12 @@ def compile_the_event_loop(periodic=False, gravity=False, thermal=False, vibrati
 
 
 def compile_all_but_the_event_loop(periodic=False, gravity=False, thermal=False, vibrating=False):
-    """Compile (or load) placement, validation, set-up and re-basing."""
+    """Compile (or load) placement (beside discs already there too: a change's added discs), validation,
+    set-up, re-basing and a change of velocities (--changes, the notebook's)."""
     gas = tiny_gas(periodic, gravity, thermal, vibrating)
     rebase_and_sort(gas._st, gas.gravity)
-    gas.set_velocities(gas.velocities[:1], discs=[0])  # a change: --changes, the notebook
+    gas.set_velocities(gas.velocities[:1], discs=[0])
+    clear_of((gas.positions, gas.radii), 0.01)(gas.positions[:1])
 
 
 def load_kernels(periodic=False, gravity=False, thermal=False, vibrating=False):
@@ -122,9 +124,7 @@ def _load(periodic, gravity, thermal, vibrating):
         timer.join()
         for process in helper:
             process.wait()
-        tiny_gas(periodic, gravity, thermal, vibrating).run(
-            collisions_per_disc=1
-        )  # everything else, now from the cache
+        compile_all_but_the_event_loop(periodic, gravity, thermal, vibrating)  # now from the cache
     finally:
         timer.cancel()
         for process in helper:  # an interrupt: leave no process behind

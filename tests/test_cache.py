@@ -81,7 +81,9 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
 def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
     """load_kernels compiles the event loop on its own, from an empty state: its
     argument types must be those of every run of its kinds (sim.boundary,
-    sim.physics), or runs would compile again."""
+    sim.physics), or runs would compile again. Changes too (a scene file's, the
+    notebook's) compile nothing more: a first run with changes compiled for seconds
+    in the middle of its run, and its recording was blamed."""
     from numba.core.registry import CPUDispatcher
 
     from tests.helpers import gas
@@ -89,7 +91,17 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
     sim.load_kernels(**kinds)
     kernels = {
         f"{module.__name__}.{name}": kernel
-        for module in (sim.engine, sim.rebase, sim.placement, sim.queue, sim.cells, sim.predict, sim.field, sim.driven)
+        for module in (
+            sim.engine,
+            sim.rebase,
+            sim.placement,
+            sim.queue,
+            sim.cells,
+            sim.predict,
+            sim.field,
+            sim.driven,
+            sim.changes,
+        )
         for name, kernel in vars(module).items()
         if isinstance(kernel, CPUDispatcher)
     }
@@ -101,4 +113,20 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
     assert sum(len(frame.events.t) for frame in simulation.frames(0.02, until_time=0.1, buffer=64)) > 64
     simulation.run(collisions_per_disc=simulation.collisions_per_disc + 2)
     assert simulation.sorts > 0
+    # Every change a scene makes, as gasviz.scenes.changes makes it (an add placed clear of the discs there).
+    from gasviz.scenes.changes import changes_of, make
+
+    species = {0: "gas"}
+    for table in (
+        {"heat": {"factor": 2.0}},
+        {"kick": {"disc": 3, "factor": 2.0}},
+        {"restitution": 0.5},
+        {"tc": 1e-5},
+        {"add": {"name": "gas", "n": 2, "radius": 0.005, "speed": 1.0}},
+        {"add": {"name": "gas", "positions": [[0.999, 0.999]], "radius": 0.0005, "velocity": [0.0, 0.0]}},
+        {"remove": {"discs": [1, 2]}},
+    ):
+        (change,) = changes_of([{"at": 0.0, **table}], "changes.toml")
+        make(change, simulation, species, np.random.default_rng(0))
+    simulation.run(collisions_per_disc=simulation.collisions_per_disc + 1)
     assert {name: len(kernel.signatures) for name, kernel in kernels.items()} == before

@@ -364,3 +364,74 @@ def test_discs_removed_and_added_mid_run_change_the_gas_drawn_and_counted(tmp_pa
     assert {sizes[min(sizes)], sizes[max(sizes)]} == {1000, 1010} and 990 in sizes.values()
     species = dict(rec.rows("/box/discs", "Points2D:class_ids"))
     assert sorted(set(species[max(species)])) == [0, 1]  # the new group is a species of its own
+
+
+# ---- every built-in scene takes every change it allows, from a file and live ----
+
+# Each scene small enough to run in a second or so.
+SMALL = {
+    "equilibrium": dict(n=300, radius=0.01, collisions_per_disc=8.0, frames=16),
+    "mixture": dict(n=300, radius=0.01, collisions_per_disc=8.0, frames=16),
+    "dissipation": dict(n=300, radius=0.01, collisions_per_disc=8.0, frames=16, xis=(0.8,)),
+    "crater": dict(n=300, until_time=0.2, fps=100.0),
+    "cooling": dict(n=200, collisions_per_disc=40.0, frames=20),
+    "atmosphere": dict(n=150, width=20.0, until_time=30.0, settle=5.0, fps=1.0),
+    "brazil-nut": dict(n=200, until_time=4.0, fps=5.0),
+}
+
+
+def every_change(scene):
+    """Each change `scene` takes, in order, as (kind, value) the way a [[change]] table writes them: the
+    settings, a heat, a kick, one disc added where there is room, and a disc removed where it may be;
+    and the discs it starts with."""
+    start = scene.parts()[0][1].build()
+    radius = 0.5 * float(np.min(start.radii))
+    kinds = [
+        ("restitution", 0.7),
+        ("wall_restitution", 0.9),
+        ("tc", 1e-5),
+        ("heat", {"factor": 2.0}),
+        ("kick", {"disc": 0, "factor": 2.0}),
+        ("add", {"name": "extra", "n": 1, "radius": radius, "speed": 0.5}),
+    ]
+    return kinds + ([] if scene.no_removal else [("remove", {"discs": [2]})]), start.n
+
+
+@pytest.mark.parametrize("name", list(SMALL))
+def test_every_scene_takes_every_change_it_allows_from_a_file(name):
+    from gasviz.scenes import SCENES, run_scene
+    from gasviz.scenes.changes import changes_of, check
+
+    scene = SCENES[name](**SMALL[name])
+    kinds, discs = every_change(scene)
+    span = scene.parts()[0][1].expected_duration()
+    tables = [{"at": span * (k + 1) / (len(kinds) + 2), kind: value} for k, (kind, value) in enumerate(kinds)]
+    scene.changes = changes_of(tables, "changes.toml")
+    check(scene.changes, scene)
+    for run in run_scene(scene)["runs"]:
+        made = run["changes"]
+        assert len(made) == len(kinds) and "changes_not_made" not in run, (run["name"], made)
+        assert [entry["time"] for entry in made] == sorted(entry["time"] for entry in made)
+        heat = made[3]
+        assert heat["to"] == pytest.approx(2.0 * heat["from"], rel=1e-9)
+        assert made[5]["to"] == made[5]["from"] + 1  # the disc added
+        assert run["discs"] == discs + 1 - (0 if scene.no_removal else 1)
+
+
+def test_a_change_due_after_the_run_ends_is_said_and_listed_not_made(tmp_path):
+    output, run, _ = run_with_changes(
+        tmp_path,
+        "[[change]]\nat = 0.05\nheat = {factor = 2}\n\n[[change]]\nat = 1000\nrestitution = 0.5\n",
+        "crater",
+        "--n",
+        "300",
+    )
+    (made,) = run["changes"]
+    (late,) = run["changes_not_made"]
+    assert late == {
+        "at": 1000.0,
+        "restitution": 0.5,
+        "why": f"the run ended at t = {run['simulated_time']:.6g}, before its time",
+    }
+    assert f"  change at t = {made['time']:.6g}: heat every disc: kinetic energy" in output
+    assert f"Warning: change not made: restitution = 0.5 (due at t = 1000): {late['why']}" in output

@@ -14,7 +14,8 @@ from typer.testing import CliRunner
 
 from gasviz import analysis, theory
 from gasviz.cli.commands import app
-from gasviz.scenes import CoolingScene
+from gasviz.scenes import CoolingScene, run_scene
+from gasviz.scenes.changes import changes_of
 from gasviz.scenes.cooling import HOMOGENEOUS
 from gasviz.study import cooling
 
@@ -206,3 +207,37 @@ def test_the_box_is_sized_by_the_critical_length():
     assert s.periodic == (True, True) and s.box == (scene.side, scene.side)
     assert np.abs(s.momentum).max() < 1e-12 * scene.n
     assert analysis.granular_temperature(s.velocities, s.masses) == pytest.approx(1.0, rel=1e-12)
+
+
+def test_a_box_too_small_for_a_gas_is_refused_saying_from_what_size_it_holds_one():
+    result = runner.invoke(app, ["cooling", "--size", "0.01", "--no-save"])
+    assert result.exit_code == 2 and result.output.count("\n") == 1, result.output
+    assert "--size 0.01" in result.output and "needs at least 5" in result.output
+    smallest = float(result.output.split("give --size ")[1].split()[0])
+    assert CoolingScene(size=1.01 * smallest).n >= 5
+
+
+def test_a_gas_cooled_to_round_off_stops_there_with_its_measures_of_the_gas_before():
+    """At xi = 0.5, 300 collisions per disc would cool a gas by e^-110, far past the round-off of its
+    centre of mass's velocity: the scene stops at 1e-20 of the start's temperature and says why."""
+    result = runner.invoke(app, ["cooling", "--xi", "0.5", "--size", "0.5", "--no-save"])
+    assert result.exit_code == 0 and "stopped at round-off" in result.output, result.output
+    assert "stopped by the scene itself: the gas had cooled to 1e-20" in result.output
+    run = run_of(run_scene(CoolingScene(xi=0.5, size=0.5)))
+    assert run["stop_reason"] == "round_off" and 100 < run["collisions_per_disc"] < 300
+    assert 1e-21 < run["cooling"]["kT"] <= 1e-20
+    assert run["cooling"]["shear"]["largest"] < 2 * HOMOGENEOUS  # no artefact of a gas at round-off
+    assert run["events"] < 10 * run["pair_collisions"]  # nor the crossings of a crowd drifting together
+
+
+def test_the_measures_come_from_the_gas_before_its_first_change_with_their_errors():
+    def cooled(changes):
+        scene = CoolingScene(n=400, packing=0.05, collisions_per_disc=60.0, frames=60)
+        scene.changes = changes_of(changes(scene.expected_duration()), "changes.toml")
+        return run_of(run_scene(scene))["cooling"]
+
+    whole, changed = cooled(lambda t: []), cooled(lambda t: [{"at": 0.3 * t, "restitution": 0.5}])
+    assert "measured_before" not in whole and changed["measured_before"]["what"] == "restitution"
+    assert 3 <= changed["homogeneous_frames"] < whole["homogeneous_frames"] - 10
+    for c in (whole, changed):
+        assert 0 < c["cooling_rate_error"] < 0.2 and 0 < c["a2_error"]["discs"] < 0.05

@@ -500,7 +500,7 @@ def test_a_live_crater_session_of_a_heat_a_restitution_and_a_click_replays_bit_f
         app.change("heat", {"factor": 2.0, "group": "heavy"})
     app.change("heat", {"factor": 4.0})  # a heat factor of 4: the kinetic energy steps by 4
     app.change("restitution", 0.6)
-    what, table = app.click(0.2, 0.1)  # a click anywhere in the box: a projectile above the point
+    what, table, _ = app.click(0.2, 0.1)  # a click anywhere in the box: a projectile above the point
     app.resume()
     worker.join()
     log = app.runs[-1]
@@ -614,3 +614,68 @@ def test_a_session_refuses_a_live_change_to_one_of_several_simulations():
     assert sum("changes" in run for run in app.runs[-1].summary["runs"]) == 1  # the one running then
     with pytest.raises(ValueError, match="runs 2 simulations, and a change made live acted on one of them"):
         app.session()
+
+
+@pytest.mark.parametrize("name", ["equilibrium", "dissipation", "crater", "cooling", "atmosphere", "brazil-nut"])
+def test_every_scene_takes_every_change_it_allows_live(name):
+    """The live twin of test_changes' file test (the mixture is the equilibrium's code): each change asked
+    for at a paused first frame is made there, and each Future gives what the summary lists."""
+    from .test_changes import SMALL, every_change
+
+    app = explore.Explorer(name, **SMALL[name])
+    app.start(paused=True)  # held at its first frame: every change below is made there
+    kinds, discs = every_change(app.current.scene)
+    futures = [app.change(kind, value) for kind, value in kinds]
+    app.resume()
+    run = app.wait(timeout=120)["runs"][0]
+    assert [future.result(timeout=0) for future in futures] == run["changes"]
+    assert {c["time"] for c in run["changes"]} == {0.0} and "changes_not_made" not in run
+    assert run["discs"] == discs + 1 - (0 if app.current.scene.no_removal else 1)
+
+
+def test_a_live_run_stopped_writes_a_session_that_replays_to_where_it_stopped(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    import sim
+    from gasviz.cli.commands import app as command_line
+
+    app = explore.Explorer("crater", n=300, seed=4, until_time=3.0)
+    app.start(paused=True)
+    app.change("heat", {"factor": 2.0})
+    app.resume()
+    while len(app.current.parts[""].times) < 6:
+        time.sleep(0.001)
+    app.stop()
+    stopped = app.wait(timeout=60)
+    where = stopped["interrupted"]
+    assert stopped["runs"][0]["stop_reason"] == "interrupted" and where["simulated_time"] < 3.0
+    session = app.session()
+    assert f"[stop]  # stopped at t = {where['simulated_time']!r}\nframe = {where['frame']}\n" in session
+    (tmp_path / "session.toml").write_text(session)
+    result = CliRunner().invoke(
+        command_line,
+        ["run", str(tmp_path / "session.toml"), "--no-save", "--summary", str(tmp_path / "replay.json")]
+        + ["--final-state", str(tmp_path / "final.npz")],
+    )
+    assert result.exit_code == 0, result.output
+    replay = json.loads((tmp_path / "replay.json").read_text())["runs"][0]
+    assert replay["stop_reason"] == "stop_frame" and replay["simulated_time"] == where["simulated_time"]
+    assert "stopped at the frame its session was stopped at" in result.output
+    final, live = sim.Simulation.load(tmp_path / "final.npz"), app.runs[-1].run.simulation
+    assert np.array_equal(final.positions, live.positions) and np.array_equal(final.velocities, live.velocities)
+
+
+def test_a_live_change_the_run_refuses_is_a_future_that_says_why_and_the_summary_lists_it():
+    app = explore.Explorer("crater", **CRATER)
+    app.start(paused=True)
+    on_a_disc = app.current.run.simulation.positions[0].tolist()
+    refused = app.change("add", {"name": "projectile", "positions": [on_a_disc], "radius": 0.02, "velocity": [0, 0]})
+    app.resume()
+    summary = app.wait(timeout=60)
+    with pytest.raises(ValueError, match="lies on a disc already there"):
+        refused.result(timeout=0)
+    (not_made,) = summary["runs"][0]["changes_not_made"]
+    assert not_made["at"] == 0.0 and "lies on a disc already there" in not_made["why"]
+    assert "lies on a disc" in app.live.status.value and "1 change not made" in app.status.value

@@ -166,3 +166,26 @@ def test_the_default_recording_is_named_after_what_distinguishes_the_run(tmp_pat
         if "RecordingInfo:name" in (batch := chunk.to_record_batch()).schema.names
     ]
     assert names == ["resume · from state.npz · standard"]  # the run that made it, not a seed it never used
+
+
+def test_a_run_the_event_budget_stops_says_so_and_why(tmp_path, monkeypatch):
+    from gasviz.scenes import running
+
+    monkeypatch.setattr(running, "MIN_EVENT_BUDGET", 5000)
+    monkeypatch.setattr(running, "EVENT_BUDGET", 1)
+    summary, output = summary_and_output(tmp_path, "equilibrium", *GAS, "--no-save")
+    jsonschema.validate(summary, SCHEMA)
+    run = run_of(summary)
+    assert run["stop_reason"] == "event_budget" and run["event_budget"] == 5000 and run["events"] <= 5000
+    assert "stopped on the event budget" in output and "Warning: the run was stopped after 5,000 events" in output
+
+
+def test_a_collapse_after_a_change_advises_the_change_that_fits_the_command_in_plain_text(tmp_path):
+    (tmp_path / "xi.toml").write_text("[[change]]\nat = 0.001\nrestitution = 0.1\n")
+    gas = ["--n", "1000", "--radius", "0.01", "--collisions-per-disc", "300"]
+    summary, output = summary_and_output(tmp_path, "equilibrium", *gas, "--changes", tmp_path / "xi.toml", "--no-save")
+    assert "collapse" in run_of(summary)
+    assert "a restitution change keeps its t_c at 0: change tc too" in output
+    assert "(a [[change]] with tc = a contact time, docs/scenes.md)" in output  # brackets printed, not eaten
+    summary, output = summary_and_output(tmp_path, "dissipation", "--n", "500", "--xi", "0", "--tc", "0", "--no-save")
+    assert "Give --tc a contact time to run through it." in output

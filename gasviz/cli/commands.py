@@ -22,6 +22,7 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 from rich.markup import escape
+from rich.text import Text
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from . import options, report
@@ -100,6 +101,29 @@ def notes(scene_class):
         console.print(f"[yellow]Note:[/yellow] {escape(message)}")
 
 
+def say(line):
+    """A report's line as the plain text it is, its "Warning:" in yellow."""
+    text = Text(line)
+    if line.startswith(report.WARNING):
+        text.stylize("yellow", 0, len(report.WARNING) - 1)
+    console.print(text, highlight=False)
+
+
+def collapse_advice(scene_class):
+    """What to do about an inelastic collapse in `scene_class`'s command: the option that sets t_c, the
+    scene file's key, or (an elastic scene, made inelastic by a change) a t_c change of its own."""
+    from ..scenes.from_file import FileScene
+
+    if issubclass(scene_class, FileScene):
+        return "Give [physics] tc a contact time in the scene file to run through it."
+    if declared(scene_class.PARAMETERS, "tc"):
+        return "Give --tc a contact time to run through it."
+    return (
+        f"The {scene_class.name} scene is elastic, and a restitution change keeps its t_c at 0: change tc too, "
+        f"with the restitution (a [[change]] with tc = a contact time, docs/scenes.md), to run through it."
+    )
+
+
 def fail(message):
     console.print(f"[red]Error:[/red] {escape(message)}")  # the message's own [brackets] are text, not markup
     raise typer.Exit(2)
@@ -172,7 +196,7 @@ def output_options():
     ]
 
 
-def run(scene, quality, given, outputs, changes=None):
+def run(scene, quality, given, outputs, changes=None, stop_frame=None):
     """Build `scene` from the options `given` on the command line, the quality
     preset filling in the others, check that it can run and that its files can
     be written, run it, record it, report it. Nothing is written before the run
@@ -181,13 +205,13 @@ def run(scene, quality, given, outputs, changes=None):
 
     with signals_interrupt() as received:
         try:
-            prepare_and_run(scene, quality, given, outputs, received, changes)
+            prepare_and_run(scene, quality, given, outputs, received, changes, stop_frame)
         except KeyboardInterrupt:  # an interrupt the run itself did not catch: it had not begun
             console.print(f"Interrupted ({received.name}) before the run started; nothing was written.")
             exit_now(received.exit_code)
 
 
-def prepare_and_run(scene_class, quality, given, outputs, received, changes=None):
+def prepare_and_run(scene_class, quality, given, outputs, received, changes=None, stop_frame=None):
     os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines: gasviz reports what goes wrong itself
     from ..files import OutputError, check_target, free_bytes, write_text
     from ..resources import memory_available, memory_needed, recording_size
@@ -203,6 +227,7 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
 
             scene.changes = read_changes(changes) if isinstance(changes, Path) else changes
             check(scene.changes, scene)
+        scene.stop_frame = stop_frame  # a session's: where its run was stopped
     except ParameterError as error:
         fail_on(error, scene_class)
     save, summary, spawn = outputs.save, outputs.summary, outputs.spawn
@@ -274,9 +299,8 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
         )
     else:
         result.pop("recording", None)  # nothing was saved (a live viewer alone, or an interrupt before any frame)
-    tc = "--tc" if declared(scene_class.PARAMETERS, "tc") else "[physics] tc"
-    for line in report.lines(result, tc):
-        console.print(line, highlight=False)
+    for line in report.lines(result, collapse_advice(scene_class)):
+        say(line)
     if summary is not None:
         try:
             write_text(summary, json.dumps(result, indent=2), "--summary")
@@ -381,13 +405,13 @@ def run_file_command(ctx, scene_file, save, no_save, summary, final_state, spawn
         if "scene" not in raw:
             run(scene_class(scene_file), Quality.standard.value, overrides, outputs)
             return
-        scene, parameters, changes = session_of(scene_file, raw)
+        scene, parameters, changes, stop = session_of(scene_file, raw)
     except ParameterError as error:
         fail(str(error))
     foreign = sorted(set(overrides) - {p.name for p in scene.PARAMETERS})
     if foreign:
         fail(f"{scene_file} replays the {scene.name} scene, which has no {', '.join(foreign)}")
-    run(scene, Quality.standard.value, {**parameters, **overrides}, outputs, changes)
+    run(scene, Quality.standard.value, {**parameters, **overrides}, outputs, changes, stop)
 
 
 def file_options():
@@ -603,7 +627,7 @@ def scan_keywords(scene, scanned, example, **helps):
             ...,
             f"the {scene.name} parameter to scan, by its option's name: {', '.join(scanned)}",
             SCAN,
-            metavar="|".join(scanned),
+            metavar="NAME",  # the choices are in the help, which wraps them between words
         ),
         keyword("values", str, ..., f"comma-separated values, e.g. {example}", SCAN, callback=values_list),
         keyword(

@@ -6,6 +6,7 @@ in the rest as it does for `Scene(quality=...)` in Python."""
 
 import functools
 import inspect
+import sys
 from enum import Enum
 from typing import Annotated, Optional
 
@@ -13,6 +14,10 @@ import typer
 import typer.core
 from rich.markup import escape
 
+
+# click's UsageError, whose kinds (a bad value, a missing argument, an unknown option) typer raises: read
+# off typer's public BadParameter, since typer 0.29 carries a copy of click of its own.
+UsageError = next(kind for kind in typer.BadParameter.__mro__ if kind.__name__ == "UsageError")
 
 # A flag takes no value: its help shows no type (typer would show <bool>).
 FLAG = {"metavar": ""}
@@ -89,7 +94,23 @@ class Command(PlainHelp, typer.core.TyperCommand):
 
 
 class Group(PlainHelp, typer.core.TyperGroup):
-    """A group of gasviz's commands (see PlainHelp)."""
+    """A group of gasviz's commands (see PlainHelp). An option's bad value or type, a missing argument
+    or an unknown option ends the command with one line naming it, and exit code 2, as every other bad
+    value does (click would print its usage and a box around the message)."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            result = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except UsageError as error:
+            command = error.ctx.command_path if error.ctx is not None else "gasviz"
+            typer.echo(f"Error: {error.format_message()} ({command} --help lists what it takes)", err=True)
+            sys.exit(error.exit_code)
+        except typer.Abort:  # end of input at a prompt
+            typer.echo("Aborted.", err=True)
+            sys.exit(1)
+        sys.exit(result if isinstance(result, int) else 0)
 
 
 CONTEXT = inspect.Parameter("ctx", inspect.Parameter.POSITIONAL_OR_KEYWORD, annotation=typer.Context)

@@ -1,22 +1,40 @@
 """What a finished run says on the terminal: its summary (docs/summary.md) in
 lines a reader takes in at a glance. Each run's line says where it started
-and stopped and at what speed, then its energy, each species from its start
-to its end, and what the scene is about: the distance from Maxwell-Boltzmann
-beside the sampling noise, the temperature ratio, the crater. Warnings name
-the run they belong to."""
+and stopped, why, and at what speed, then its energy, the changes made to it
+(and those not made, and why), each species from its start to its end, and
+what the scene is about: the distance from Maxwell-Boltzmann beside the
+sampling noise, the temperature ratio, the crater, the cooling state beside
+theory with each measure's spread. Warnings name the run they belong to.
 
-from rich.markup import escape
+The lines are plain text: whatever a summary holds (a file's name, a scene
+file's [physics] table) is printed as it is, never read as markup."""
 
-WARNING = "[yellow]Warning:[/yellow] "
+WARNING = "Warning: "
+
+# Why a run stopped, in words (the summary's stop_reason).
+STOPPED = {
+    "time": "at its end time",
+    "collisions_per_disc": "at its collisions per disc",
+    "energy_fraction": "at its share of the energy left",
+    "max_events": "at its max_events",
+    "event_budget": "on the event budget",
+    "no_events": "with nothing left to happen (every disc at rest)",
+    "stalled": "stalled",
+    "interrupted": "interrupted",
+    "stop_frame": "at the frame its session was stopped at",
+    "round_off": "at round-off",
+    "frame_budget": "on the frame budget",
+}
+DEFAULT_ADVICE = "Give the TC model a contact time (tc) to run through it."
 
 
-def lines(result, tc_option="the TC model"):
-    """The report of a summary `result`, as lines of rich markup; `tc_option`
-    names what sets t_c (an option, where the scene has one)."""
+def lines(result, collapse_advice=DEFAULT_ADVICE):
+    """The report of a summary `result`, as plain lines; `collapse_advice` says what to do about an
+    inelastic collapse in the command that ran (the option, or the change, that sets t_c)."""
     out = []
     several = len(result["runs"]) > 1
     for run in result["runs"]:
-        out += run_lines(run, result["scene"], run["name"] if several else None, tc_option)
+        out += run_lines(run, result["scene"], run["name"] if several else None, collapse_advice)
     if "recording" in result:
         out += recording_lines(result)
     states = [run["final_state"] for run in result["runs"] if "final_state" in run]
@@ -28,8 +46,9 @@ def lines(result, tc_option="the TC model"):
     return out
 
 
-def run_lines(run, scene, name, tc_option):
+def run_lines(run, scene, name, collapse_advice):
     title = f"{scene} {name}" if name else scene
+    where = f"{name}: " if name else ""
     start = run["start"]
     resumed = start["events"] > 0
     began = (
@@ -39,15 +58,26 @@ def run_lines(run, scene, name, tc_option):
         else ""
     )
     more = " more" if resumed else ""
+    reason = run["stop_reason"]
     out = [
-        f"[bold]{escape(title)}[/bold]: {began}stopped on {run['stop_reason']} at t = {run['simulated_time']:.4g} "
+        f"{title}: {began}stopped {STOPPED.get(reason, 'on ' + reason)} at t = {run['simulated_time']:.4g} "
         f"after {run['pair_collisions']:,}{more} pair collisions ({run['collisions_per_disc']:.1f} per disc) and "
         f"{run['events']:,} events in {run['wall_time']:.2f} s: {run['pair_collisions_per_second'] / 1e6:.2f} M "
         f"pair collisions/s" + (" with the recording" if run["recording_time"] else "")
     ]
+    if reason == "event_budget":
+        out.append(
+            f"{WARNING}{where}the run was stopped after {run['event_budget']:,} events, the event budget (100,000 "
+            f"a disc, at least 10 million): a guard against a run that never ends, such as discs bouncing for ever "
+            f"with ever less speed at ever larger times. It stopped before its own stop rule: what follows is of "
+            f"a run cut short"
+        )
+    if "stop_note" in run:
+        out.append(f"  stopped by the scene itself: {run['stop_note']}")
     energy = run["energy"]
     change = f" ({energy['fraction'] - 1:+.3e} relative)" if energy["fraction"] is not None else ""
     out.append(f"kinetic energy {energy['initial']:.6g} -> {energy['final']:.6g}{change}")
+    out += change_lines(run, where)
     for species, entry in run["species"].items():
         out.append("  " + species_line(species, entry))
     for species, distance in run.get("maxwell", {}).items():
@@ -61,53 +91,98 @@ def run_lines(run, scene, name, tc_option):
     if "crater" in run:
         out += crater_lines(run)
     if "cooling" in run:
-        out += cooling_lines(run["cooling"])
+        out += cooling_lines(run["cooling"], run["discs"])
     if "atmosphere" in run:
         out += atmosphere_lines(run["atmosphere"])
     if "brazil_nut" in run:
         b = run["brazil_nut"]
         out.append(
-            f"  the intruder reached the surface at t = {b['rise_time']:.4g} ({b['rise_cycles']:.3g} cycles of "
-            f"the floor) and stayed at {b['height_after_rise']:.2f} of its height on average"
+            f"  the intruder's top reached the bed's surface at t = {b['rise_time']:.4g} ({b['rise_cycles']:.3g} "
+            f"cycles of the floor); from then on its centre stood on average at {b['height_after_rise']:.2f} of "
+            f"the surface's height above the floor"
             if b["risen"]
-            else f"  the intruder did not reach the surface: it ended at {b['final_height']:.2f} of its height"
+            else f"  the intruder did not reach the bed's surface: its centre ended at {b['final_height']:.2f} of "
+            f"the surface's height above the floor"
         )
     if "collapse" in run:
         c = run["collapse"]
-        where = f"{escape(name)}: " if name else ""
         out.append(
-            f"{WARNING}{where}inelastic collapse at t = {c['simulated_time']:.4g} ({escape(c['sign'])}): a "
-            f"cluster colliding ever faster at almost one instant; what comes after is not physics. Give "
-            f"{tc_option} a contact time to run through it."
+            f"{WARNING}{where}inelastic collapse at t = {c['simulated_time']:.4g} ({c['sign']}): a cluster "
+            f"colliding ever faster at almost one instant; what comes after is not physics. {collapse_advice}"
         )
     return out
 
 
-def cooling_lines(c):
-    """A cooling gas against theory: its box against L_c, Haff's rate, a2, the temperature ratio, the shear wave."""
-    out = [f"  box {c['box_over_critical']:.3g} critical lengths wide (L_c = {c['critical_length']:.4g} diameters)"]
+def change_lines(run, where):
+    """The changes made to a run, one a line, and those never made, each a warning saying why."""
+    out = [
+        f"  change at t = {c['time']:.6g}: {c['what']} {c['from']:.6g} -> {c['to']:.6g}" for c in run.get("changes", ())
+    ]
+    for c in run.get("changes_not_made", ()):
+        what = next(key for key in c if key not in ("at", "why"))
+        due = f" (due at t = {c['at']:.6g})" if c["at"] is not None else ""
+        out.append(f"{WARNING}{where}change not made: {what} = {c[what]}{due}: {c['why']}")
+    return out
+
+
+def spread(value, error, digits=3):
+    """`value`, with ± its error where there is one."""
+    return f"{value:.{digits}f}" + (f" ± {error:.2g}" if error is not None else "")
+
+
+def cooling_lines(c, discs):
+    """A cooling gas against theory: its box against L_c, Haff's rate, a2, the temperature ratio, the shear
+    wave; each measure with its standard error from the run's own frames (batch means), and what one run
+    of so few discs or frames cannot tell."""
+    asked = f", asked {c['asked_size']:g}: the box holds a whole number of discs" if "asked_size" in c else ""
+    out = [
+        f"  box {c['box_over_critical']:.3g} critical lengths wide (L_c = {c['critical_length']:.4g} diameters{asked})"
+    ]
+    if "measured_before" in c:
+        first = c["measured_before"]
+        out.append(
+            f"  measured up to the first change (t = {first['time']:.6g}, {first['what']}): theory is the "
+            f"starting gas's, and the gas after it is another"
+        )
     if "cooling_rate_over_theory" in c:
-        a2 = ", ".join(f"{escape(name)} {value:.3f}" for name, value in c["a2"].items())
+        errors = c.get("a2_error", {})
+        a2 = ", ".join(f"{name} {spread(value, errors.get(name))}" for name, value in c["a2"].items())
         sonine = f" (Sonine: {c['sonine_a2']:.3f})" if "sonine_a2" in c else ""
         out.append(
             f"  homogeneous over {c['homogeneous_frames']} frames: cooling rate "
-            f"{c['cooling_rate_over_theory']:.3f} of Enskog's; a2 {a2}{sonine}"
+            f"{spread(c['cooling_rate_over_theory'], c.get('cooling_rate_error'))} of Enskog's; a2 {a2}{sonine}"
         )
         if "temperature_ratio" in c:
             t = c["temperature_ratio"]
-            out.append(f"  temperature ratio {t['measured']:.4f} (Garzó and Dufty: {t['theory']:.4f})")
+            out.append(
+                f"  temperature ratio {spread(t['measured'], t.get('error'), 4)} (Garzó and Dufty: {t['theory']:.4f})"
+            )
+        out.append(
+            "  (± : standard errors from this run's frames, by batch means; seeds spread about as much: "
+            "docs/study.md gives these measures over many seeds)"
+        )
     else:
-        out.append(f"  homogeneous over {c['homogeneous_frames']} frames: too few to fit Haff's law")
+        out.append(
+            f"  homogeneous over {c['homogeneous_frames']} frames: too few to fit Haff's law (3 or more after the "
+            f"first 10 collisions per disc, before the shear wave stands 3 times above its noise). More frames: "
+            f"--frames; a longer homogeneous stretch: a box below 1 critical length (--size)"
+        )
     shear = c["shear"]
-    growth = (
-        f", growing {shear['growth']:.3f} per ln(T0 / T) (theory {shear['growth_theory']:.3f})"
-        if shear["growth"] is not None and shear["growth_theory"] > 0
-        else ""
-    )
+    growth = ""
+    if shear["growth"] is not None and shear["growth_theory"] > 0:
+        growth = (
+            f", growing {shear['growth']:.3f} per ln(T0 / T) (theory {shear['growth_theory']:.3f}; one wave's growth "
+            f"varies from seed to seed by tens of per cent: compare a few with --seed)"
+        )
     out.append(
         f"  longest shear wave up to {shear['largest']:.3g} x its noise{growth}; density variance up "
         f"{c['density_variance_rise']:.3g} x"
     )
+    if discs < 100:
+        out.append(
+            f"  {discs} discs: each frame's a2 carries a sampling noise of 1/sqrt(N) = {discs**-0.5:.2f}, and a gas "
+            f"this small departs from the theory of a large one (docs/study.md)"
+        )
     return out
 
 
@@ -141,10 +216,10 @@ def species_line(name, entry):
     """A group from its start to its end: temperature and mean speed; a single disc: speed and kinetic energy."""
     start, end = entry["start"], entry["end"]
     if not start:
-        return f"{escape(name)}: {entry['discs']:,} discs added as it ran"
+        return f"{name}: {entry['discs']:,} discs added as it ran"
     if "speed" in start and "speed" in end:
         return (
-            f"{escape(name)}: one disc, speed {start['speed']:.4g} -> {end['speed']:.4g}, kinetic energy "
+            f"{name}: one disc, speed {start['speed']:.4g} -> {end['speed']:.4g}, kinetic energy "
             f"{start['kinetic_energy']:.4g} -> {end['kinetic_energy']:.4g}"
         )
     # One disc at one end and a group at the other (discs added or removed): its energy is their mean.
@@ -155,7 +230,7 @@ def species_line(name, entry):
         }
         for side in (start, end)
     )
-    who = f"{entry['discs']:,} discs" if name == "discs" else f"{escape(name)}: {entry['discs']:,} discs"
+    who = f"{entry['discs']:,} discs" if name == "discs" else f"{name}: {entry['discs']:,} discs"
     return (
         f"{who}, temperature (mean kinetic energy) {start['temperature']:.4g} "
         f"-> {end['temperature']:.4g}, mean speed {start['mean_speed']:.4g} -> {end['mean_speed']:.4g}"
@@ -169,7 +244,7 @@ def maxwell_line(name, distance, kT):
         if distance["p_value"] >= 0.01
         else "beyond the sampling noise: not Maxwellian (yet)"
     )
-    who = "" if name == "discs" else f"{escape(name)}: "
+    who = "" if name == "discs" else f"{name}: "
     return (
         f"{who}distance from Maxwell-Boltzmann at kT = {kT:.4g}: KS {distance['ks']:.2g}; exact "
         f"samples of the law give {distance['noise']:.2g} ± {distance['noise_std']:.1g} (p = "

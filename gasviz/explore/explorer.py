@@ -13,8 +13,9 @@ controls and the viewer's callbacks call (`run`, `select`, `at_time`,
 notebook or a test drives the app without a browser.
 """
 
-import math
+import concurrent.futures
 import json
+import math
 import os
 import queue
 import threading
@@ -122,6 +123,7 @@ class Explorer:
         self._recorder = None  # the run's recorder, which draws a kicked disc's path from then on
         self._going = threading.Event()  # cleared by pause: the run waits at its next frame
         self._stopping = threading.Event()  # set by stop: the run ends at its next frame
+        self._started = None  # a run begun by start(): its thread and what it ended with
         self.live = LiveControls(self)
 
     # ---- what the callbacks call ----
@@ -139,13 +141,56 @@ class Explorer:
         finally:
             self._busy.release()
 
+    def start(self, paused=False, **changes):
+        """Begin a run as `run` does, on a thread of its own, and return once it has reached its first
+        frame: from then on `change`, `click`, `pause`, `resume` and `stop` act on it. With `paused` it
+        is held at that frame (what is asked for meanwhile is made when `resume` lets it go on), so that
+        a run over in a fraction of a second can be acted on too. `wait` returns its summary. A run that
+        cannot start (a bad value, say) raises here."""
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError("a run is going on: wait for it to end")
+        begun, outcome = threading.Event(), {}
+
+        def work():
+            try:
+                outcome["summary"] = self._run(renamed(self.scene_class.PARAMETERS, changes), paused, begun)
+            except BaseException as error:  # handed to whoever waits for it
+                outcome["error"] = error
+            finally:
+                self._busy.release()
+                begun.set()  # a run that ended (or failed) before its first frame
+
+        thread = threading.Thread(target=work, name="gasviz-start", daemon=True)
+        self._started = (thread, outcome)
+        thread.start()
+        begun.wait()
+        if "error" in outcome:
+            raise outcome["error"]
+
+    def wait(self, timeout=None):
+        """Wait for the run `start` began to end (at most `timeout` seconds: TimeoutError past it) and
+        return its summary, or raise what it raised."""
+        if self._started is None:
+            raise RuntimeError("no run was begun with start()")
+        thread, outcome = self._started
+        thread.join(timeout)
+        if thread.is_alive():
+            raise TimeoutError(f"the run is still going on after {timeout:g} s")
+        if "error" in outcome:
+            raise outcome["error"]
+        return outcome["summary"]
+
     def change(self, what, value):
         """Change the run going on from its next frame: `what` one of restitution, wall_restitution
         or tc (`value`: the new setting), heat ({"factor": f, "group": a group's name, or left out
         for every disc}), kick ({"disc": k, "factor": f}), add (a group's table: {"name", "positions",
         "radius", "mass", "velocity"}, say) or remove ({"discs": [k, ...]} or {"group": name}), as a
         scene file's [[change]] says them.
-        A bad value, or no run going on, is refused with a ValueError or RuntimeError saying so."""
+        A bad value, or no run going on, is refused at once with a ValueError or RuntimeError saying so.
+        Returns a concurrent.futures.Future: its result() is what the change did as the summary lists
+        it ({time, what, from, to}), or raises why the run could not take it (a disc added onto
+        another: ValueError; the run ended before its next frame: RuntimeError). Either way the run's
+        summary lists it, under changes or changes_not_made."""
         from ..scenes.changes import changes_of, check
 
         self._live_run()
@@ -160,7 +205,10 @@ class Explorer:
                 name=scene.name, species=dict(run.species), n=run.simulation.n, no_removal=scene.no_removal
             ),
         )
-        live.put({**{key: change[key] for key in ("what", "value", "given", "where")}, "refused": self.live.failed})
+        future = concurrent.futures.Future()
+        future.add_done_callback(lambda done: self.live.failed(done.exception()) if done.exception() else None)
+        live.put({**{key: change[key] for key in ("what", "value", "given", "where")}, "future": future})
+        return future
 
     def pause(self):
         """Hold the run going on at its next frame (the changes asked for meanwhile are made when it goes on)."""
@@ -184,7 +232,8 @@ class Explorer:
         to the run going on: where the scene adds discs at a click (the crater: a projectile like the
         first, falling from above the point) it adds them; in a gas, the disc clicked is kicked (its
         velocity times the panel's kick factor), its path drawn from the next frame on and its story
-        told. Returns the change asked for, as `change` takes it: (what, value)."""
+        told. Returns the change asked for, as `change` takes it, and what `change` returned: (what,
+        value, future)."""
         self._live_run()
         if part != self._running:
             raise ValueError(
@@ -193,23 +242,23 @@ class Explorer:
             )
         table = self.current.part(part).scene.added_at(x, y)
         if table is not None:
-            self.change("add", table)
-            return "add", table
+            return "add", table, self.change("add", table)
         if disc is None:
             raise ValueError("a click in a gas acts on a disc: click on one")
         kick = {"disc": int(disc), "factor": self.live.kick_factor.value}
-        self.change("kick", kick)
+        future = self.change("kick", kick)
         self._recorder.follow(int(disc), part)
         self.select(int(disc), part)
-        return "kick", kick
+        return "kick", kick, future
 
     def _live_run(self):
         if self._live is None or self.current is None:
             raise RuntimeError("no run is going on: a change acts on a run from its next frame")
 
     def session(self):
-        """The last run as a session file (docs/scenes.md): its scene, its parameters and every change
-        made, each at the time it took effect. `gasviz run` replays it bit for bit."""
+        """The last run as a session file (docs/scenes.md): its scene, its parameters, every change
+        made, each at the time it took effect, and where it was stopped, if it was. `gasviz run`
+        replays it bit for bit, to the frame it stopped at."""
         if not self.runs or self.runs[-1].summary is None:
             raise RuntimeError("no run has ended yet")
         log = self.runs[-1]
@@ -224,6 +273,11 @@ class Explorer:
             )
         lines = [f"scene = {json.dumps(log.scene.name)}", "", "[parameters]"]
         lines += [f"{name} = {toml_value(value)}" for name, value in log.parameters.items() if value is not None]
+        stopped = log.summary.get("interrupted")
+        if stopped is not None and stopped.get("frame") is not None:
+            lines += ["", f"[stop]  # stopped at t = {stopped['simulated_time']!r}", f"frame = {stopped['frame']}"]
+            if len(runs) > 1:
+                lines.append(f"run = {json.dumps(stopped['run'])}")
         for change in log.made:
             lines += [
                 "",
@@ -240,7 +294,7 @@ class Explorer:
         disc by its index in the scene (what a click in the viewer gives)."""
         log = self._shown()
         record = log.part(part)
-        n = len(record.masses)
+        n = len(record.positions[record.index_at(self.time)])  # the discs at the panel's frame
         tracked = record.scene.tracked
         if isinstance(disc, str):
             if disc not in tracked:
@@ -277,7 +331,9 @@ class Explorer:
             return None
         part, i = self.picked
         record = self._shown().part(part)
-        frames = slice(0, record.index_at(self.time) + 1)
+        end = record.index_at(self.time) + 1
+        # From the first frame it is in (a disc added as the run went is not in those before).
+        frames = slice(next(k for k in range(end) if len(record.positions[k]) > i), end)
         velocity = np.array([v[i] for v in record.velocities[frames]], dtype=float)
         speed = np.hypot(velocity[:, 0], velocity[:, 1])
         collisions = np.array([c[i] for c in record.collisions[frames]], dtype=np.int64)
@@ -286,7 +342,7 @@ class Explorer:
         return {
             "disc": i,
             "part": part,
-            "species": record.scene.species[int(record.species[i])],
+            "species": record.named[int(record.species[i])],
             "mass": float(record.masses[i]),
             "radius": float(record.radii[i]),
             "now": {
@@ -318,7 +374,9 @@ class Explorer:
         self.viewer.display()
         display(self.panel)
 
-    def _run(self, changes):
+    def _run(self, changes, paused=False, begun=None):
+        """A run (see `run`); with `begun` (a threading.Event) set at its first frame, held there while
+        `paused`."""
         for name, value in changes.items():
             self._show(name, value)
         values = self.values()
@@ -334,9 +392,6 @@ class Explorer:
         self.status.value = f"running {scene.name} ({self.started})…"
 
         def observer(frame, run, prefix):
-            self._going.wait()  # paused: hold here
-            if self._stopping.is_set():
-                raise KeyboardInterrupt  # the run ends as an interrupted one: its recording and summary kept
             if prefix not in log.parts:
                 log.parts[prefix] = PartLog(prefix, parts[prefix], run.simulation)
                 log.made = run.made  # the changes made to it, as they are made
@@ -346,6 +401,11 @@ class Explorer:
                 self.live.running(run.simulation, parts[prefix], run.species)
             log.run = run
             log.parts[prefix].add(frame, run)
+            if begun is not None:
+                begun.set()  # start() returns: the run can be acted on from here
+            self._going.wait()  # paused: hold here
+            if self._stopping.is_set():
+                raise KeyboardInterrupt  # the run ends as an interrupted one: its recording and summary kept
 
         shown = [-math.inf]
 
@@ -358,7 +418,7 @@ class Explorer:
                 self.progress.value = min(max(fraction(simulation), 0.0), 1.0)
 
         self._recorder = Recorder(viewer=self.viewer, name=log.name, clickable=True)
-        self._going.set()
+        (self._going.clear if paused else self._going.set)()
         self._stopping.clear()
         self._live = scene.live
         for widget in self._setup_widgets():
@@ -378,8 +438,8 @@ class Explorer:
         self.progress.value = 1.0 if stopped is None else self.progress.value
         pairs = sum(run["pair_collisions"] for run in log.summary["runs"])
         ended = "" if stopped is None else f"stopped at t = {stopped['simulated_time']:.4g}, "
-        late = scene.live.qsize()  # asked for after the last frame: never made
-        ended += f"{late} change{'s' * (late > 1)} asked for after its last frame not made, " if late else ""
+        late = sum(len(run.get("changes_not_made", ())) for run in log.summary["runs"])
+        ended += f"{late} change{'s' * (late > 1)} not made (the summary says why), " if late else ""
         self.status.value = f"run {self.started}: {ended}{pairs:,} pair collisions, {log.summary['wall_time']:.1f} s"
         self._refresh()
         return log.summary

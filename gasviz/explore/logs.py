@@ -16,14 +16,21 @@ class PartLog:
 
     def __init__(self, prefix, scene, simulation):
         self.prefix, self.scene = prefix, scene
-        self.masses = simulation.masses
-        self.radii = simulation.radii
-        self.species = simulation.species
-        present = set(np.unique(self.species).tolist())
-        self.named = {s: name for s, name in scene.species.items() if s in present}
+        self.discs(simulation, {})
+        self.changes_seen = 0
         self.times, self.positions, self.velocities, self.collisions, self.scalars = [], [], [], [], []
 
+    def discs(self, simulation, species):
+        """The discs as they are now (after a change that adds or removes some): masses, radii, species
+        labels, and the names of the species present (the scene's and `species`, those changes brought)."""
+        self.masses, self.radii, self.species = simulation.masses, simulation.radii, simulation.species
+        present = set(np.unique(self.species).tolist())
+        self.named = {s: name for s, name in {**self.scene.species, **species}.items() if s in present}
+
     def add(self, frame, run):
+        if len(run.changes) != self.changes_seen:  # changes made since the last frame: the discs may differ
+            self.discs(run.simulation, run.species)
+            self.changes_seen = len(run.changes)
         self.positions.append(frame.positions.astype(np.float32))
         self.velocities.append(frame.velocities.astype(np.float32))
         self.collisions.append(run.simulation.collision_counts.astype(np.int32))

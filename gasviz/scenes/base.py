@@ -110,6 +110,10 @@ class Scene:
     changes = ()  # changes made as it runs ([[change]] tables, checked: see gasviz.scenes.changes)
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
+    # Stops the scene makes itself, at a frame (see `guarded`; none asked for them): the reason the summary
+    # gives -> why the scene stops there.
+    guards = {}
+    stop_frame = None  # {"run": a part's name or None, "frame": k}: a session's run stopped at frame k
     # Frames every `fps`-th of simulated time, or, where set, every this many
     # pair collisions per disc (a gas whose clock slows as it cools still gets
     # its frames spread over its run, not piled up at its end).
@@ -150,10 +154,8 @@ class Scene:
             )
             return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
 
-        return (
-            "; ".join(told(quality) for quality in QUALITIES) + f". Parameters given win over it. Times: the "
-            f"whole command with its recording, {MEASURED_ON}"
-        )
+        measured = f" Times: the whole command with its recording, {MEASURED_ON}" if cls.MEASURED else ""
+        return "; ".join(told(quality) for quality in QUALITIES) + f". Parameters given win over it.{measured}"
 
     def recording_name(self, quality, given):
         """The default recording's file name: the scene's name, the quality where
@@ -218,6 +220,10 @@ class Scene:
     def added_at(self, x, y):
         """The discs a click in the box at (x, y) adds as the scene runs, as an add change's group table
         (see docs/scenes.md); None where a click picks or kicks a disc instead (a gas)."""
+        return None
+
+    def guarded(self, frame, run):
+        """Which of the scene's `guards` ends `run` at `frame` (after `track`), or None: it goes on."""
         return None
 
     def observe(self, frame, run):
@@ -292,6 +298,10 @@ class Run:
         self.species_start = species_state(species, simulation)
         self.changes = []  # what the scene's changes did, in order (gasviz.scenes.changes.make)
         self.made = []  # the changes themselves, each at the time it was made: a session's [[change]] tables
+        self.not_made = []  # the changes never made, and why (see gasviz.scenes.running.not_made)
+        self.stopped_at_frame = None  # the frame it stopped at, where a session's stop said so
+        self.guard = None  # the scene's guard that stopped it, if one did (Scene.guards)
+        self.event_budget = None  # the events it may take (gasviz.scenes.running.event_budget)
         # (frame index, kinetic energy) where the energy was last set: at the start, then after each change.
         self.energies = [(-1, simulation.initial_kinetic_energy)]
         clash = sorted(set(state) & set(vars(self)))

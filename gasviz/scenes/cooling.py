@@ -45,6 +45,17 @@ LN10 = math.log(10.0)
 # Thermal speeds (c = v / sqrt(2 T / m)) beyond which the tail is counted: Maxwell's law leaves exp(-c^2) of
 # the discs there, 1.8 % and 0.19 %, enough to count in a gas of thousands.
 TAIL = (2.0, 2.5)
+# The fewest discs a box may hold: fewer have no temperature, a2 or shear wave to speak of.
+FEWEST = 5
+# The gas stops at the frame its temperature is down to this share of the start's. The round-off of the
+# velocities' sum (the centre of mass moving at about 1e-16 of the thermal speed, for ever: no collision
+# stops it) holds about 1e-32 of the start's energy; here it holds 1e-12 of the gas's, and below the
+# gas's measures would be of round-off. (At xi = 0.5 the gas gets there in 130 collisions per disc; at
+# the default 0.9 its 300 take it to 4e-13.) The temperature is read from the velocities at each frame:
+# the engine's running kinetic energy, summed collision by collision, errs by round-off of the start's.
+ROUND_OFF = 1e-20
+# Batches the homogeneous frames are cut into to estimate how far a measure strays (batch means).
+BATCHES = 4
 
 
 def tail_key(c):
@@ -158,6 +169,11 @@ class CoolingScene(Scene):
     flow = True
     timeline = "frame"
     periodic = (True, True)
+    guards = {
+        "round_off": f"the gas had cooled to {ROUND_OFF:g} of its starting temperature, where round-off "
+        f"begins to count (its centre of mass drifts with about 1e-32 of its energy, which no collision takes "
+        f"away): the cooling scene stops there, before the collisions per disc asked for"
+    }
 
     def prepare(self):
         if self.fraction == 0.0 and (self.mass_ratio != 1.0 or self.radius_ratio != 1.0):
@@ -185,13 +201,29 @@ class CoolingScene(Scene):
         mean_area = sum(x * math.pi * d**2 / 4.0 for x, d in zip(self.fractions, self.diameters))
         self.density = self.packing / mean_area  # discs per unit area
         self.critical = self.critical_length()
+        self.asked_size = self.size
         if self.n is None:
             self.size = SIZE if self.size is None else self.size
-            self.n = max(2, round(self.density * (self.size * self.critical) ** 2))
+            held = self.density * (self.size * self.critical) ** 2
+            self.n = round(held)
             if not self.n <= checks.MOST_DISCS:
                 raise ParameterError(
                     f"{{size}} {self.size:g} takes {self.n:.3g} discs, more than {checks.MOST_DISCS:,}", "size"
                 )
+            if self.n < FEWEST:
+                least = math.sqrt(FEWEST / self.density) / self.critical
+                raise ParameterError(
+                    f"{{size}} {self.size:g}: a box {self.size:g} critical lengths wide "
+                    f"({self.size * self.critical:.3g} "
+                    f"diameters; L_c = {self.critical:.4g} at {{xi}} {self.xi:g}) holds {held:.2g} discs at "
+                    f"{{packing}} {self.packing:g}, and a cooling gas needs at least {FEWEST}: give {{size}} "
+                    f"{least:.2g} or more",
+                    "size",
+                    "xi",
+                    "packing",
+                )
+        elif self.n < FEWEST:
+            raise ParameterError(f"{{n}} {self.n}: a cooling gas needs at least {FEWEST} discs", "n")
         self.side = math.sqrt(self.n / self.density)
         self.size = self.side / self.critical
         self.second = round(self.fraction * self.n)
@@ -308,6 +340,10 @@ class CoolingScene(Scene):
     def stop(self):
         return {"collisions_per_disc": self.collisions_per_disc}
 
+    def guarded(self, frame, run):
+        measured = run.measures[frame.index]["kT"]
+        return "round_off" if measured <= ROUND_OFF * run.measures[min(run.measures)]["kT"] else None
+
     def initial_state(self, simulation):
         # measures: frame index -> what that frame measured (see measure); grid: the density's cells.
         return {"measures": {}, "grid": FieldGrid(simulation.box, simulation.n)}
@@ -391,23 +427,45 @@ class CoolingScene(Scene):
         """The cooling rate of the homogeneous measures `calm` over Enskog's (Haff's law's slope)."""
         return 2.0 * analysis.haff_slope([m["time"] for m in calm], [m["kT"] for m in calm]) / self.zeta0
 
+    def batch_rate_error(self, calm):
+        """The standard error of cooling_rate_over_theory over `calm`: the spread of the rates fitted to
+        BATCHES stretches of it (3 frames each at least) over sqrt(their number); None where two do not fit."""
+        batches = min(BATCHES, len(calm) // 3)
+        if batches < 2:
+            return None
+        rates = [self.cooling_rate_over_theory(list(part)) for part in np.array_split(np.array(calm), batches)]
+        return float(np.std(rates, ddof=1) / math.sqrt(batches))
+
     def summary(self, run):
         """The box against L_c, and what the homogeneous frames measured beside theory: the cooling
-        rate over Enskog's, a2, the temperature ratio; the shear wave's growth, the density's variance."""
+        rate over Enskog's, a2, the temperature ratio, each with its standard error where the frames
+        allow one (batch means over BATCHES stretches of them); the shear wave's growth, the density's
+        variance. Only frames before the first change are measured (theory is the start's gas's)."""
         measures = [run.measures[k] for k in sorted(run.measures)]
-        calm = self.homogeneous(measures)
         out = {
             "critical_length": self.critical,
             "box_over_critical": self.size,
-            "homogeneous_frames": len(calm),
             "kT": measures[-1]["kT"],
         }
+        if self.asked_size is not None and abs(self.size / self.asked_size - 1.0) > 0.01:
+            out["asked_size"] = self.asked_size  # the box holds a whole number of discs: its size moved
+        if run.changes:  # the gas after a change is not the one theory was worked out for
+            first = run.changes[0]
+            measures = [m for m in measures if m["time"] <= first["time"]]
+            out["measured_before"] = {"time": first["time"], "what": first["what"]}
+        calm = self.homogeneous(measures)
+        out["homogeneous_frames"] = len(calm)
         if len(calm) >= 3:
             out["cooling_rate_over_theory"] = self.cooling_rate_over_theory(calm)
+            out["cooling_rate_error"] = self.batch_rate_error(calm)
             out["a2"] = {name: float(np.mean([m["a2"][name] for m in calm])) for name in self.species.values()}
+            out["a2_error"] = {
+                name: analysis.batch_error([m["a2"][name] for m in calm], BATCHES) for name in self.species.values()
+            }
             if self.fraction > 0:
                 out["temperature_ratio"] = {
                     "measured": float(np.mean([m["ratio"] for m in calm])),
+                    "error": analysis.batch_error([m["ratio"] for m in calm], BATCHES),
                     "theory": self.temperature_ratio(),
                 }
         if self.fraction == 0:

@@ -51,6 +51,7 @@ BED, PROJECTILE = 0, 1
 ABOVE_BED = 0.5  # the box's height above the bed; the projectile starts half way up it
 FLOOR_RADII = 3.0  # a gap under the projectile's lowest point of fewer of its radii: it reached the floor
 ENERGY_FRACTION = 0.1  # the study's stop: a tenth of the kinetic energy left
+BED_TEMPERATURE = 1e-3  # the floor's, in gravity: in bed disc weights x diameters
 SETTLE_FALLS = 6.0  # a bed in gravity settles for this many times sqrt(2 depth / g) (its surface stops by 2)
 # ... with t_c this many times sqrt(d / g), d a disc's diameter: long beside the time between a resting disc's
 # collisions, so that inside the bed they are elastic and the warm floor holds it at its temperature (at the
@@ -130,7 +131,7 @@ class CraterScene(Scene):
         ),
         Parameter(
             "bed_temperature",
-            1e-3,
+            BED_TEMPERATURE,
             "with --gravity, the floor's temperature, which keeps the bed at rest from "
             "cooling for ever (and colliding ever faster)",
             unit="bed disc weight x diameter",
@@ -185,6 +186,13 @@ class CraterScene(Scene):
 
     def prepare(self):
         self.in_gravity = self.thermal = self.gravity > 0  # its floor is held at the bed's temperature
+        if not self.in_gravity and self.bed_temperature != BED_TEMPERATURE:
+            raise ParameterError(
+                "{bed_temperature} is the floor's temperature under {gravity}, where the bed is poured and "
+                "settles; without gravity the bed is the study's, at rest, and has none: give {gravity} too",
+                "bed_temperature",
+                "gravity",
+            )
         if self.in_gravity and self.energy_fraction != ENERGY_FRACTION:
             raise ParameterError(
                 "{energy_fraction} does not hold with {gravity}: the bed's energy goes into height "

@@ -208,6 +208,17 @@ KEYS = {
             "{discs} or {group}: discs taken out; the others are numbered again from 0, in their order",
         ),
     },
+    "session stop": {
+        "frame": Key("seed", None, "", "the frame the run was stopped at (its index: the first frame is 0)"),
+        "run": Key(
+            "text",
+            None,
+            "",
+            said="the scene's one run",
+            help="in a scene of several runs, the one it was stopped in (by its name: xi_0.9); those after "
+            "it never ran",
+        ),
+    },
     "heat": {
         "factor": Key(
             "non-negative", None, "", "what the kinetic energies are multiplied by (their speeds by its square root)"

@@ -102,19 +102,27 @@ def read(path):
             )
         scene["state_file"] = str(state)
     elif not scene["groups"]:
+        if set(raw) == {"change"}:
+            raise SceneFileError(
+                f"{path}: holds [[change]] tables alone, no discs: a file of changes is made to a scene as it "
+                f"runs: gasviz <scene> --changes {path}"
+            )
         raise SceneFileError(f"{path}: no discs: give at least one [[group]], or initial_state")
     return scene
 
 
 def session_of(path, raw):
     """A session file: a built-in scene (top-level `scene`), its [parameters] by their names (those of its
-    options with _ for -) and its [[change]] tables, checked: (the scene's class, parameters, changes)."""
+    options with _ for -), its [[change]] tables and, where its run was stopped, [stop] (the frame, and in
+    a scene of several runs the run), each checked: (the scene's class, parameters, changes, stop or None)."""
     from . import SCENES
+    from .checks import ParameterError
+    from .parameters import declared
 
-    other = sorted(set(raw) - {"scene", "parameters", "change"})
+    other = sorted(set(raw) - {"scene", "parameters", "change", "stop"})
     if other:
         raise SceneFileError(
-            f"{path}: a session file holds scene, [parameters] and [[change]] alone, not {', '.join(other)}"
+            f"{path}: a session file holds scene, [parameters], [stop] and [[change]] alone, not {', '.join(other)}"
         )
     name = raw["scene"]
     if name not in SCENES:
@@ -124,10 +132,17 @@ def session_of(path, raw):
     if not isinstance(parameters, dict):
         raise SceneFileError(f"{path}: [parameters] must be a table, got {parameters!r}")
     known = [p.name for p in cls.PARAMETERS]
-    for key in parameters:
+    for key, value in parameters.items():
         if key not in known:
             raise SceneFileError(f"{path}: [parameters]: unknown key {key!r}; {name}'s are {', '.join(known)}")
-    return cls, parameters, changes_of(raw.get("change", []), path)
+        try:
+            declared(cls.PARAMETERS, key).check(value)
+        except ParameterError as error:  # named as the file has it, not as an option
+            raise SceneFileError(f"{path}: [parameters]: {error.spelled(str)}") from None
+    stop = table(raw["stop"], "session stop", path, where="[stop]") if "stop" in raw else None
+    if stop is not None and stop["frame"] is None:
+        raise SceneFileError(f"{path}: [stop]: give frame, the frame the run was stopped at")
+    return cls, parameters, changes_of(raw.get("change", []), path), stop
 
 
 def default_tc(scene):

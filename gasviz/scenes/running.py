@@ -14,37 +14,37 @@ import numpy as np
 import gasviz
 
 from .base import COUNTERS, counters, species_summary
-
+from .checks import MOST_FRAMES
 
 FAR = 1e300  # a frame interval no run reaches
-
-
 # The collisions a frame keeps for the picture (about 60 bytes each): an
 # inelastic collapse can make billions within one frame.
 FRAME_EVENTS = 1 << 22
-
-
 EVENT_BUDGET = 100_000
-
-
 MIN_EVENT_BUDGET = 10_000_000
+# A run stops after its frame MOST_FRAMES (checks.MOST_FRAMES: more than a viewer shows, files of many
+# GB), whatever its stop rule: a scene's frames are sized by how long kinetic theory expects the run to
+# take, and a gas of a few discs can take far longer.
+FRAME_BUDGET_NOTE = (
+    "it made {frames:,} frames, the most a run makes (more than a viewer shows, and files of many GB), "
+    "long before its own stop rule came: fewer frames a unit of time (--fps, or frames) run longer"
+)
 
 
 def event_budget(simulation):
     """Events a run may take before it is stopped as a runaway (stop reason
-    max_events): EVENT_BUDGET per disc, at least MIN_EVENT_BUDGET. The study's
+    event_budget): EVENT_BUDGET per disc, at least MIN_EVENT_BUDGET. The study's
     runs take under 400 per disc; two discs losing all their speed at every
     bounce (xi near 0) can go on bouncing for ever at ever larger times."""
     return max(MIN_EVENT_BUDGET, EVENT_BUDGET * simulation.n)
 
 
-def frames_of(scene, simulation, events, progress):
-    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`).
-    A stop rule's max_events counts the events of the whole run, from its start."""
+def frames_of(scene, simulation, events, progress, budget):
+    """The frames of one run of `scene`, by its frame rule (see `Scene.frame_collisions`), within
+    `budget` events (counted, as a stop rule's max_events, from the whole run's start)."""
     import sim
 
-    stop = dict(scene.stop)
-    budget = min(event_budget(simulation), stop.pop("max_events", math.inf))
+    stop = {key: value for key, value in scene.stop.items() if key != "max_events"}
     if scene.frame_collisions is None:
         yield from simulation.frames(
             1.0 / scene.fps,
@@ -55,7 +55,7 @@ def frames_of(scene, simulation, events, progress):
             **stop,
         )
         return
-    target = stop["collisions_per_disc"]
+    target = stop.pop("collisions_per_disc")
     first, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
     while True:
         # Counted from the first, not summed step by step: a sum of steps falls short of the target by
@@ -71,6 +71,7 @@ def frames_of(scene, simulation, events, progress):
             progress=progress,
             max_events=max(budget - simulation.events, 1),
             collisions_per_disc=goal,
+            **stop,  # the other stop rules (a scene's own guard: the cooling gas's round-off)
         )
         start = next(steps)
         if index == 0:
@@ -101,19 +102,26 @@ def progress_of(scene):
     )
 
 
-def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=(), live=None):
+def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=(), live=None, last_frame=None):
     """Run one simulation of `scene` to its stop rule, logging under `prefix`;
     `tally` counts as they pass (an interrupted run reports them too) its
     frames, the seconds of this thread's CPU the engine took (its kernels and
     the frames read from it) and the seconds the scene's own measures took
-    (track, observer): without a recording they are the run's time. `changes` (the whole scene's) are
-    made at the first frame at or after each one's time, and those put in `live` (a queue.Queue: the
-    notebook's, as the run goes) at the first frame after they came; one of those the run cannot take
-    (an add onto a disc) is handed to its `refused` callable, and the run goes on without it."""
+    (track, observer): without a recording they are the run's time, and the
+    index of the frame it is at. `changes` (the whole scene's) are made at
+    the first frame at or after each one's time, and those put in `live` (a
+    queue.Queue: the notebook's, as the run goes) at the first frame after
+    they came; one of those the run cannot take (an add onto a disc) is
+    refused through its `future` (a concurrent.futures.Future, which gets what
+    a change made otherwise), and the run goes on without it. What is never
+    made is noted in `run.not_made`, with why. With `last_frame` the run stops
+    at that frame, before the changes due at it (a session replaying a run
+    stopped there)."""
     from .changes import make
 
     events = recorder is not None and recorder.wants_events(prefix)
-    frames = frames_of(scene, run.simulation, events, progress)
+    run.event_budget = min(event_budget(run.simulation), scene.stop.get("max_events", math.inf))
+    frames = frames_of(scene, run.simulation, events, progress, run.event_budget)
     pending = list(changes)
     while True:
         cpu = time.thread_time()
@@ -121,6 +129,7 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
         tally["engine"] += time.thread_time() - cpu
         if frame is None:
             break
+        tally["index"] = frame.index
         t = time.perf_counter()
         scene.track(frame, run)
         if observer is not None:
@@ -129,6 +138,12 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
         if recorder is not None:
             recorder.frame(frame, prefix, scene.profile_bars(run) if scene.profiles else None)
         tally["frames"] += 1  # last: a frame an interrupt cut off is neither recorded nor counted
+        if last_frame is not None and frame.index >= last_frame:
+            run.stopped_at_frame = frame.index
+            break
+        run.guard = "frame_budget" if frame.index >= MOST_FRAMES else scene.guarded(frame, run)
+        if run.guard is not None:
+            break
         due = []
         while pending and pending[0]["at"] <= frame.time:
             due.append(pending.pop(0))
@@ -137,19 +152,39 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
         for change in due:
             # An add's draws: from the seed and the change's place in the run, the same on every replay.
             rng = np.random.default_rng([getattr(scene, "seed", 0), len(run.changes)])
+            future = change.get("future")
             try:
                 run.changes.append(make(change, run.simulation, run.species, rng))
             except ValueError as error:  # a ParameterError too: refused, the run as it was
-                if "refused" not in change:
+                if future is None:
                     raise
-                change["refused"](error)  # a live change: the run goes on without it
+                run.not_made.append(not_made(change, str(error)))
+                future.set_exception(error)  # a live change: the run goes on without it
                 continue
-            run.made.append({k: v for k, v in change.items() if k != "refused"})
+            run.made.append({k: v for k, v in change.items() if k != "future"})
             run.energies.append((frame.index, run.simulation.kinetic_energy()))
+            if future is not None:
+                future.set_result(run.changes[-1])
             if recorder is not None:
                 recorder.change(run.changes[-1], run, frame, prefix)
+    ended = f"the run ended at t = {run.simulation.time:.6g}, before its time"
+    run.not_made += [not_made(change, ended) for change in pending]
     if recorder is not None:
         recorder.end_part(prefix)
+
+
+def not_made(change, why):
+    """A change never made, as the summary lists it: when it was due (for a live one, the frame it was
+    refused at; None where it waited for a frame that never came), what it was (as written) and why not."""
+    return {"at": change.get("at"), change["what"]: change["given"], "why": why}
+
+
+def refuse_waiting(live, run, why):
+    """The live changes still waiting in `live` once `run` is over: never made, each future told why."""
+    while live is not None and not live.empty():
+        change = live.get()
+        run.not_made.append(not_made(change, why))
+        change["future"].set_exception(RuntimeError(f"not made: {why}"))
 
 
 # The units of every quantity a summary gives: the simulation's own.
@@ -194,17 +229,39 @@ def part_summary(scene, part, prefix, run, tally, wall, recorded, interrupted=Fa
         **done,
         "collisions_per_disc": 2.0 * done["pair_collisions"] / simulation.n,
         "pair_collisions_per_second": done["pair_collisions"] / max(wall, 1e-12),
-        "stop_reason": "interrupted" if interrupted else simulation.stop_reason.value,
+        "stop_reason": "interrupted" if interrupted else stop_reason(part, run),
         "energy": {"initial": e0, "final": e1, "fraction": e1 / e0 if e0 else None},
         "species": species_summary(run),
     }
+    if summary["stop_reason"] == "event_budget":
+        summary["event_budget"] = int(run.event_budget)
+    if summary["stop_reason"] in part.guards:
+        summary["stop_note"] = part.guards[summary["stop_reason"]]
+    elif summary["stop_reason"] == "frame_budget":
+        summary["stop_note"] = FRAME_BUDGET_NOTE.format(frames=MOST_FRAMES)
     summary.update(part.summary(run))
     if run.changes:
         summary["changes"] = run.changes
+    if run.not_made:
+        summary["changes_not_made"] = run.not_made
     collapse = part.collapse(run)
     if collapse is not None:
         summary["collapse"] = collapse
     return summary
+
+
+def stop_reason(scene, run):
+    """Why `run` of `scene` stopped, as the summary says it: the engine's reason, but for the stops no one
+    asked for by name: the event budget (the engine's max_events where the stop rule gave none, or a
+    larger one), a scene's own guard (Scene.guards) and a session's last frame."""
+    if run.stopped_at_frame is not None:
+        return "stop_frame"
+    if run.guard is not None:
+        return run.guard
+    reason = run.simulation.stop_reason.value
+    if reason == "max_events" and scene.stop.get("max_events", math.inf) > run.event_budget:
+        return "event_budget"
+    return reason
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -278,13 +335,33 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
             t = time.perf_counter()
             recorder.begin(scene, built)
             recorded["opening_time"] = time.perf_counter() - t
-        for prefix, part, run in built:
+        last = scene.stop_frame
+        names = [part_name(scene, prefix) for prefix, _, _ in built]
+        if last is not None and last["run"] not in (None, *names):
+            raise ValueError(f"[stop] run = {last['run']!r}: the {scene.name} scene's runs are {', '.join(names)}")
+        for k, (prefix, part, run) in enumerate(built):
             current = (prefix, part, run, time.perf_counter(), {"frames": 0, "engine": 0.0, "measures": 0.0})
-            run_part(part, run, recorder, observer, prefix, progress, current[4], scene.changes, scene.live)
+            stops_here = last is not None and last["run"] in (None, part_name(scene, prefix))
+            run_part(
+                part,
+                run,
+                recorder,
+                observer,
+                prefix,
+                progress,
+                current[4],
+                scene.changes,
+                scene.live,
+                last["frame"] if stops_here else None,
+            )
+            if stops_here or k == len(built) - 1:
+                refuse_waiting(scene.live, run, "the run had ended before its next frame")
             summaries[prefix] = part_summary(
                 scene, part, prefix, run, current[4], time.perf_counter() - current[3], recorder is not None
             )
             current = None
+            if stops_here:  # the session's run was stopped in this part: those after it never ran
+                break
     except BaseException as error:
         stopped = interrupt(error)
         if recorder is not None:
@@ -296,10 +373,13 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
         where = {"run": None, "simulated_time": None, "frames": 0}
         if current is not None:
             prefix, part, run, began, tally = current
+            refuse_waiting(scene.live, run, "the run was stopped before its next frame")
             summaries[prefix] = part_summary(
                 scene, part, prefix, run, tally, time.perf_counter() - began, recorder is not None, interrupted=True
             )
             where = {"run": part_name(scene, prefix), "simulated_time": run.simulation.time, "frames": tally["frames"]}
+            if "index" in tally:
+                where["frame"] = tally["index"]  # the frame the stop came at (the last one taken)
         summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recorded, date)
         summary["interrupted"] = where
         if final_state is not None:

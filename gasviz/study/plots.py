@@ -2,6 +2,7 @@
 matplotlib draws without a display (its Agg backend)."""
 
 import json
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -13,6 +14,7 @@ __all__ = ["log_log", "plt", "save_figure", "scanned_axis"]
 
 # A scan whose values span this factor or more is read on a logarithmic axis (gravity 3 to 100, say).
 LOG_SPAN = 10.0
+LABEL_WIDTH = 42  # characters of an axis label's line under a panel of a row of three
 
 
 def save_figure(fig, stem, caption, parameters, dpi=110):
@@ -33,7 +35,9 @@ def scanned_axis(ax, values, label):
     values = [float(v) for v in values]
     if values and min(values) > 0 and max(values) >= LOG_SPAN * min(values):
         ax.set_xscale("log")
-    ax.set_xlabel(label, fontsize=9)  # a parameter's words and unit: long beside three panels
+    # A parameter's words and unit: long beside three panels, wrapped to stay under its own (the last
+    # panel's would otherwise run off the figure).
+    ax.set_xlabel("\n".join(textwrap.wrap(label, LABEL_WIDTH)), fontsize=9)
 
 
 def log_log(ax, xlabel, ylabel):
