@@ -2,10 +2,14 @@
 the figures the docs quote. For each scene and quality, the real command
 (`gasviz <scene>`) runs alternately with its recording and with `--no-save`,
 `--rounds` times each, and the script prints the medians of:
-- the whole command's wall time, with and without the recording, and their
-  ratio: what the user waits for;
+- the whole command's wall time, with and without the recording, and the
+  median of their ratios pair by pair (each recorded run over the bare run
+  beside it: these machines drift by tens of per cent from minute to minute,
+  and a ratio of medians taken minutes apart measures the drift): what the
+  user waits for, as `time gasviz <scene>` and `time gasviz <scene> --no-save`
+  would show it;
 - the run's wall time (the summaries': from building the scene to closing
-  the recording), with and without, and their ratio;
+  the recording), with and without, and the median ratio of pairs;
 - the fixed cost of a recording: loading rerun, opening the stream and
   closing the file at the end (the summary's loading, opening and closing times);
 - what the run's report says the recording added (added_time), beside what
@@ -25,7 +29,7 @@ import tempfile
 import time
 from pathlib import Path
 
-SCENES = ("equilibrium", "mixture", "dissipation", "crater")
+SCENES = ("equilibrium", "mixture", "dissipation", "crater", "cooling", "atmosphere", "brazil-nut")
 QUALITIES = ("standard", "draft")
 
 
@@ -63,16 +67,18 @@ def main():
                     bare.append(run(scene, quality, directory, False, args.extra))
             command = statistics.median(c for c, _ in recorded)
             command_bare = statistics.median(c for c, _ in bare)
+            command_ratio = statistics.median(a / b for (a, _), (b, _) in zip(recorded, bare))
             wall = statistics.median(s["wall_time"] for _, s in recorded)
             wall_bare = statistics.median(s["wall_time"] for _, s in bare)
+            wall_ratio = statistics.median(a["wall_time"] / b["wall_time"] for (_, a), (_, b) in zip(recorded, bare))
             r = [s["recording"] for _, s in recorded]
             fixed = statistics.median(x["loading_time"] + x["opening_time"] + x["closing_time"] for x in r)
             reported = statistics.median(x["added_time"] for x in r)
             last = r[-1]
             print(
                 f"| {scene} | {quality} | {last['frames']} | {last['bytes'] / 1e6:.1f} | {command:.2f} s, "
-                f"{command_bare:.2f} s ({command / command_bare:.2f}) | {wall:.2f} s, {wall_bare:.2f} s "
-                f"({wall / wall_bare:.2f}) | {fixed:.2f} s | {reported:.2f} s, "
+                f"{command_bare:.2f} s ({command_ratio:.2f}) | {wall:.2f} s, {wall_bare:.2f} s "
+                f"({wall_ratio:.2f}) | {fixed:.2f} s | {reported:.2f} s, "
                 f"{wall - wall_bare - statistics.median(x['opening_time'] + x['closing_time'] for x in r):.2f} s |",
                 flush=True,
             )

@@ -49,3 +49,24 @@ def recording_size(scene):
         cells = math.prod(FieldGrid((1.0, 1.0), part.n).shape) if scene.fields else 0
         total += snapshots * (part.n * per_disc + len(part.fields_drawn) * cells * 4)
     return total
+
+
+def kernels_in_words(kernels):
+    """The kind of box and physics the engine is compiled for (Scene.kernels()), as a reader says it:
+    "a walled box", "a box periodic along x, with gravity and a thermal wall"."""
+    periodic = kernels["periodic"]
+    periodic = (periodic, periodic) if isinstance(periodic, bool) else tuple(periodic)
+    box = {
+        (False, False): "a walled box",
+        (True, True): "a periodic box",
+        (True, False): "a box periodic along x",
+        (False, True): "a box periodic along y",
+    }[periodic]
+    physics = [
+        words
+        for key, words in (("gravity", "gravity"), ("thermal", "a thermal wall"), ("vibrating", "a vibrating floor"))
+        if kernels.get(key)
+    ]
+    if not physics:
+        return box
+    return f"{box}, with " + (" and ".join([", ".join(physics[:-1]), physics[-1]]) if len(physics) > 1 else physics[0])

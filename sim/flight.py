@@ -6,6 +6,8 @@ read. Between events it flies on a straight line, or under gravity (g not
 None: sim.field) on a parabola, its velocity turning with it.
 """
 
+import numpy as np
+
 from .jit import inline_kernel, unsigned
 
 
@@ -32,3 +34,21 @@ def advance_disc(disc, params, i, now, g):
     d = disc[i]
     d.x, d.y, d.vx, d.vy, _ = moving(disc, params, i, now, g)
     d.t = now
+
+
+@inline_kernel
+def flown(disc, params, ident, now, g):
+    """Every disc's position and velocity at `now`, each moved along its flight as advance_disc
+    would move it (the records stay where they are), in the caller's order (`ident`: each record's
+    caller index). One pass in compiled code: in numpy, the strided records and the reordering took a
+    short run longer than its events did. It keeps the GIL (an inline_kernel, not a kernel): it is over
+    in microseconds, and a thread that lets go of the GIL while the recorder's thread works waits up to
+    the switch interval to get it back."""
+    n = disc.shape[0]
+    positions, velocities = np.empty((n, 2)), np.empty((n, 2))
+    for i in range(n):
+        x, y, vx, vy, _ = moving(disc, params, i, now, g)
+        k = unsigned(ident[i])
+        positions[k, 0], positions[k, 1] = x, y
+        velocities[k, 0], velocities[k, 1] = vx, vy
+    return positions, velocities

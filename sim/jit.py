@@ -63,7 +63,7 @@ kernel = njit(cache=True, error_model="numpy", nogil=True)
 # as inline="always" did. A process-wide LLVM setting: kernels compiled beside
 # gasviz's are inlined more freely too.
 llvm.set_option("", "--inline-threshold=100000")
-inline_kernel = njit(cache=True, error_model="numpy")
+inline_kernel = njit(cache=True, error_model="numpy")  # also a kernel too short to be worth letting the GIL go
 # Tiny helpers typed for many argument types (unowned: one per kind of array)
 # stay with Numba's inlining, which costs them nothing: compiled apart, each
 # type would be a kernel of its own to compile.

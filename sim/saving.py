@@ -28,7 +28,19 @@ import numpy as np
 
 from . import boundary, inputs, physics
 from .queue import queue_build
-from .state import CLOCK, COUNTS, EV_PAIR, PAIR, PARAMS, PARAMS_2, allocate, box_positions, caller_order, velocities_at
+from .state import (
+    CLOCK,
+    COUNTS,
+    DISC_IN_PAIR,
+    EVENT_IN_PAIR,
+    EV_PAIR,
+    PAIR,
+    PARAMS,
+    PARAMS_2,
+    allocate,
+    caller_order,
+    discs_at,
+)
 
 FORMAT = "gasviz simulation state"
 # Version 2 adds the box's kind (`periodic`, one flag per axis) and the discs'
@@ -227,7 +239,7 @@ def check(arrays, path):
     for name, shape in shapes.items():
         if arrays[name].shape != shape:
             refuse(f"{name} has shape {arrays[name].shape}, where {n} discs and {ncx} x {ncy} cells need {shape}")
-    disc, event = pair["disc"], pair["event"]
+    disc, event = pair.view(DISC_IN_PAIR), pair.view(EVENT_IN_PAIR)  # viewed as a live state's are
     ident = arrays["engine/ident"]
     if not np.array_equal(np.sort(ident), np.arange(n)):
         refuse("engine/ident is not an ordering of the discs")
@@ -238,9 +250,10 @@ def check(arrays, path):
     periods = boundary.periods((params[0]["lx"], params[0]["ly"]), arrays["periodic"])
     gravity, _, _ = physics.kinds(params[0])
     # Read back as Simulation reads its state: equal bit for bit to what it saved.
+    positions, velocities = discs_at(disc, params, ident, clock["now"], periods, gravity)
     agree = {
-        "positions": caller_order(box_positions(disc, clock["now"], periods, gravity), ident),
-        "velocities": caller_order(velocities_at(disc, clock["now"], gravity), ident),
+        "positions": positions,
+        "velocities": velocities,
         "radii": caller_order(disc["r"], ident),
         "masses": caller_order(event["m"], ident),
         "box": np.array([params[0]["lx"], params[0]["ly"]]),

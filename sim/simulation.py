@@ -16,7 +16,7 @@ from .frame import Events, Frame
 from .observables import kinetic_energies, sum_by_species
 from .queue import tree_levels
 from .rebase import rebase_and_sort
-from .state import PARAMS, box_positions, caller_order, empty_log, nbytes, positions_at, velocities_at
+from .state import PARAMS, caller_order, discs_at, empty_log, nbytes
 
 # Events processed per call into Numba: bounds the time between progress
 # callbacks. Chunking never changes the trajectory.
@@ -419,10 +419,15 @@ class Simulation:
     def time(self):
         return float(self._st.clock[0]["base"] + self._st.clock[0]["now"])
 
+    def _discs(self, periods=None):
+        """(positions, velocities) at `time`, new arrays, in the caller's order (see state.discs_at)."""
+        st = self._st
+        return discs_at(st.disc, st.params, st.ident, st.clock[0]["now"], periods or self._periods, self._gravity)
+
     @property
     def positions(self):
         """Positions at `time` (a copy), in [0, L) on a periodic axis."""
-        return self._external(box_positions(self._st.disc, self._st.clock[0]["now"], self._periods, self._gravity))
+        return self._discs()[0]
 
     @property
     def unwrapped_positions(self):
@@ -430,8 +435,7 @@ class Simulation:
         each disc's position plus the periods it has crossed (`image_counts`
         times L), so that displacements and diffusion read across the seams.
         On a walled axis, the positions."""
-        raw = positions_at(self._st.disc, self._st.clock[0]["now"], self._gravity)
-        return self._external(raw + self._st.image * np.array(self._box))
+        return self._discs((None, None))[0] + self.image_counts * np.array(self._box)
 
     @property
     def image_counts(self):
@@ -445,7 +449,7 @@ class Simulation:
 
     @property
     def velocities(self):
-        return self._external(velocities_at(self._st.disc, self._st.clock[0]["now"], self._gravity))
+        return self._discs()[1]
 
     @property
     def radii(self):
@@ -670,11 +674,12 @@ class Simulation:
             return
 
     def _frame(self, index, logged, left_out=0):
+        positions, velocities = self._discs()
         return Frame(
             index,
             self.time,
-            self.positions,
-            self.velocities,
+            positions,
+            velocities,
             Events.concatenate(logged),
             self.masses,
             self.species,

@@ -16,6 +16,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from .flight import flown
 from .jit import inline_kernel
 from .queue import tree_levels
 
@@ -248,26 +249,16 @@ def caller_order(values, ident):
     return out
 
 
-def positions_at(disc, now, gravity=None):
-    """(N, 2) positions of the discs' records at engine time `now`, in the engine's order, each
-    moved on as flight.advance_disc moves it (under `gravity`, (gx, gy), on its parabola)."""
-    lag = now - disc["t"]
-    x, y = disc["x"] + disc["vx"] * lag, disc["y"] + disc["vy"] * lag
-    if gravity is not None:
-        half = 0.5 * lag * lag
-        x, y = x + gravity[0] * half, y + gravity[1] * half
-    return np.column_stack([x, y])
-
-
-def box_positions(disc, now, periods, gravity=None):
-    """Positions at `now` (see positions_at), folded into [0, L) on each
-    periodic axis (`periods`: L, or None for walls; sim.boundary): a disc's
-    coordinate wraps at the seam exactly, and round-off may leave it an ulp past."""
-    positions = positions_at(disc, now, gravity)
+def discs_at(disc, params, ident, now, periods, gravity=None):
+    """(positions, velocities), (N, 2) each, of the discs at engine time `now`, in the caller's order
+    (`ident`), each moved on along its flight (flight.flown; under `gravity`, the kernels' flag, on its
+    parabola), the positions folded into [0, L) on each periodic axis (`periods`: L, or None for walls;
+    sim.boundary): a disc's coordinate wraps at the seam exactly, and round-off may leave it an ulp past."""
+    positions, velocities = flown(disc, params, ident, now, gravity)
     for axis, period in enumerate(periods):
         if period is not None:
             positions[:, axis] = fold(positions[:, axis], period)
-    return positions
+    return positions, velocities
 
 
 def fold(values, period):
@@ -275,15 +266,6 @@ def fold(values, period):
     a coordinate an ulp below 0, which is 0 here."""
     folded = np.mod(values, period)
     return np.where(folded >= period, 0.0, folded)
-
-
-def velocities_at(disc, now, gravity=None):
-    """(N, 2) velocities of the discs at engine time `now`, in the engine's order: their records',
-    turned on by `gravity` ((gx, gy), or None) since each record's time."""
-    if gravity is None:
-        return np.column_stack([disc["vx"], disc["vy"]])
-    lag = now - disc["t"]
-    return np.column_stack([disc["vx"] + gravity[0] * lag, disc["vy"] + gravity[1] * lag])
 
 
 def nbytes(state):

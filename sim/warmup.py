@@ -5,15 +5,19 @@ cache the first time it is called. A tiny gas run past a re-basing calls
 every kernel a run may call: the kernel signatures do not depend on the
 sizes, the radii, masses or restitution, or on whether collisions are logged.
 
-Compiling takes 10 s and more, and Numba compiles one kernel at a time in a
-process. The event loop is 60 % of it, so on a cold cache the other kernels
-are compiled in a second process meanwhile, on the other core, and this one
-then loads them from the cache: 8-9 s instead of 11 s.
+Compiling one kind takes 7 s and more (22 December 2026, 2-core Xeon), and
+Numba compiles one kernel at a time in a process. The event loop is 60 % of
+it, so on a cold cache the other kernels are compiled in a second process
+meanwhile, on the other core, and this one then loads them from the cache.
+A kind this cache has never loaded starts that process at once; one it has
+(a mark beside the cached loop says so) waits a second first, since it will
+most likely load in a tenth of one.
 """
 
 import functools
 import subprocess
 import sys
+import tempfile
 import threading
 from pathlib import Path
 
@@ -24,6 +28,7 @@ from .placement import clear_of, random_positions
 from .rebase import rebase_and_sort
 from .boundary import periods
 from .inputs import periodic_flags
+from .jit import EngineSources
 from .simulation import Simulation
 from .state import allocate, empty_log
 
@@ -75,11 +80,15 @@ def compile_the_event_loop(periodic=False, gravity=False, thermal=False, vibrati
 
 def compile_all_but_the_event_loop(periodic=False, gravity=False, thermal=False, vibrating=False):
     """Compile (or load) placement (beside discs already there too: a change's added discs), validation,
-    set-up, re-basing and a change of velocities (--changes, the notebook's)."""
+    set-up, re-basing, a change of velocities (--changes, the notebook's) and a state saved and read back
+    (--final-state, initial_state)."""
     gas = tiny_gas(periodic, gravity, thermal, vibrating)
     rebase_and_sort(gas._st, gas.gravity)
     gas.set_velocities(gas.velocities[:1], discs=[0])
     clear_of((gas.positions, gas.radii), 0.01)(gas.positions[:1])
+    with tempfile.TemporaryDirectory() as folder:
+        gas.save(Path(folder) / "state.npz")
+        Simulation.load(Path(folder) / "state.npz")
 
 
 def load_kernels(periodic=False, gravity=False, thermal=False, vibrating=False):
@@ -94,21 +103,26 @@ def load_kernels(periodic=False, gravity=False, thermal=False, vibrating=False):
     _load(periodic_flags(periodic), bool(gravity), bool(thermal), bool(vibrating))
 
 
+def loaded_mark(flags):
+    """The file that says a kind (`flags`: "0110"...) has been compiled into the on-disk cache by this
+    version of the engine's sources (jit.EngineSources), beside the cached event loop."""
+    return Path(engine.advance._cache._cache_path) / f"loaded-{EngineSources.digest[:16]}-{flags}"
+
+
 @functools.cache
 def _load(periodic, gravity, thermal, vibrating):
     helper = []
+    flags = "".join("1" if flag else "0" for flag in (*periodic, gravity, thermal, vibrating))
+    mark = loaded_mark(flags)
+    # A kind never loaded from this cache compiles: its helper starts at once. One loaded before most
+    # likely loads in a fraction of a second: its helper waits, in case it does not (a cache cleared).
+    delay = COMPILING_AFTER if mark.exists() else 0.0
 
     def start_helper():
         try:
             helper.append(
                 subprocess.Popen(
-                    [
-                        sys.executable,
-                        "-c",
-                        HELPER,
-                        str(Path(__file__).parent.parent),
-                        "".join("1" if flag else "0" for flag in (*periodic, gravity, thermal, vibrating)),
-                    ],
+                    [sys.executable, "-c", HELPER, str(Path(__file__).parent.parent), flags],
                     stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL,
                 )
@@ -116,7 +130,7 @@ def _load(periodic, gravity, thermal, vibrating):
         except OSError:  # no second process: this one compiles everything
             pass
 
-    timer = threading.Timer(COMPILING_AFTER, start_helper)
+    timer = threading.Timer(delay, start_helper)
     timer.start()
     try:
         compile_the_event_loop(periodic, gravity, thermal, vibrating)
@@ -125,6 +139,10 @@ def _load(periodic, gravity, thermal, vibrating):
         for process in helper:
             process.wait()
         compile_all_but_the_event_loop(periodic, gravity, thermal, vibrating)  # now from the cache
+        try:
+            mark.touch()
+        except OSError:  # a cache that cannot be written to: every start waits before its helper
+            pass
     finally:
         timer.cancel()
         for process in helper:  # an interrupt: leave no process behind

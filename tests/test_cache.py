@@ -78,7 +78,7 @@ def test_the_stamp_covers_every_engine_source_and_nothing_else(tmp_path):
         ({"gravity": True, "vibrating": True}, {"gravity": (0.0, -2.0), "floor_vibration": (0.005, 20.0)}),
     ],
 )
-def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
+def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics, tmp_path):
     """load_kernels compiles the event loop on its own, from an empty state: its
     argument types must be those of every run of its kinds (sim.boundary,
     sim.physics), or runs would compile again. Changes too (a scene file's, the
@@ -101,6 +101,7 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
             sim.field,
             sim.driven,
             sim.changes,
+            sim.flight,
         )
         for name, kernel in vars(module).items()
         if isinstance(kernel, CPUDispatcher)
@@ -129,4 +130,6 @@ def test_after_loading_the_kernels_no_run_compiles_another(kinds, physics):
         (change,) = changes_of([{"at": 0.0, **table}], "changes.toml")
         make(change, simulation, species, np.random.default_rng(0))
     simulation.run(collisions_per_disc=simulation.collisions_per_disc + 1)
+    simulation.save(tmp_path / "state.npz")  # and a saved state read back, checked and run on
+    sim.Simulation.load(tmp_path / "state.npz").run(collisions_per_disc=simulation.collisions_per_disc + 1)
     assert {name: len(kernel.signatures) for name, kernel in kernels.items()} == before

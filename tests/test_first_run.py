@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 import gasviz
 import sim
 from gasviz.cli import commands
+from gasviz.scenes import running
 from gasviz.cli.commands import app
 
 from .helpers import run_of
@@ -43,9 +44,22 @@ def test_a_compiling_engine_is_announced_and_a_loaded_one_is_not(monkeypatch):
     sim.load_kernels()
     result = runner.invoke(app, SMALL_GAS)
     assert result.exit_code == 0 and "compiling the engine" not in result.output
-    monkeypatch.setattr(commands, "COMPILING_AFTER", 0.0)  # every load counts as slow
+    monkeypatch.setattr(running, "COMPILING_AFTER", 0.0)  # every load counts as slow
     result = runner.invoke(app, SMALL_GAS)
-    assert result.exit_code == 0 and "compiling the engine (first run only" in result.output
+    assert result.exit_code == 0 and "compiling the engine for a walled box (once for each kind" in result.output
+    result = runner.invoke(app, ["cooling", "--n", "200", "--collisions-per-disc", "2", "--no-save"])
+    assert "compiling the engine for a periodic box (once" in result.output  # each kind, each time it compiles
+
+
+def test_the_kinds_of_box_and_physics_are_named_as_a_reader_says_them():
+    from gasviz.resources import kernels_in_words
+
+    assert kernels_in_words({"periodic": (False, False)}) == "a walled box"
+    assert kernels_in_words({"periodic": (True, False), "gravity": True}) == "a box periodic along x, with gravity"
+    assert (
+        kernels_in_words({"periodic": False, "gravity": True, "thermal": True, "vibrating": True})
+        == "a walled box, with gravity, a thermal wall and a vibrating floor"
+    )
 
 
 def test_without_a_terminal_progress_is_a_plain_line(monkeypatch):
@@ -92,5 +106,9 @@ def test_the_report_times_the_run_as_the_user_waits_for_it_recording_included(tm
     recording = s["recording"]
     assert 0 < run["engine_time"] < run["wall_time"] and recording["added_time"] == run["recording_time"]
     assert run["recording_time"] == pytest.approx(run["wall_time"] - run["engine_time"], abs=0.2 * run["wall_time"])
-    assert f"it added at least {recording['added_time']:.2g} s to the run's {run['wall_time']:.2g} s" in text
+    assert 0 < recording["recorder_cpu_time"] < s["wall_time"]  # the recorder's thread's own work, measured
+    assert (
+        f"the recorder worked {recording['recorder_cpu_time']:.2g} s of CPU beside the engine's "
+        f"{run['engine_time']:.2g} s, the run waited {recording['added_time']:.2g} s for it" in text
+    )
     assert recording["opening_time"] > 0 and recording["closing_time"] > 0

@@ -319,39 +319,18 @@ def prepare_and_run(scene_class, quality, given, outputs, received, changes=None
         raise typer.Exit(stopped.exit_code)
 
 
-# A cold start's kernels take 10 s and more to compile; a warm start loads them in under a second.
-COMPILING_AFTER = 1.5
-
-
 def load_engine(kernels):
-    """Load the engine's kernels before the run (`kernels`: sim.load_kernels' arguments, from
-    Scene.kernels), so that its report times the run alone; say so when they are being compiled (the
-    first run after an install or an update). Returns the seconds it took."""
-    import threading
-
-    import sim
-
+    """Load the engine's kernels before the run (gasviz.scenes.running.load_engine), saying so on the
+    terminal when they are being compiled; an interrupt meanwhile is one. Returns the seconds it took."""
     from ..scenes.running import interrupt
+    from ..scenes.running import load_engine as load
 
-    start, loaded = time.perf_counter(), threading.Event()
-
-    def notice():
-        if not loaded.wait(COMPILING_AFTER):
-            console.print(
-                "compiling the engine (first run only: 7 s on 2 cores on 18 December 2026, up to 20 s on a "
-                "slow day; cached afterwards)"
-            )
-
-    threading.Thread(target=notice, daemon=True).start()
     try:
-        sim.load_kernels(**kernels)
+        return load(kernels, lambda message: console.print(message, highlight=False))
     except SystemError as error:
         if interrupt(error):
             raise KeyboardInterrupt from None
         raise
-    finally:
-        loaded.set()
-    return time.perf_counter() - start
 
 
 # Without a terminal (a log file, a batch job), a line every this many seconds.

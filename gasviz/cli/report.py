@@ -276,13 +276,17 @@ def crater_lines(run):
 
 def recording_lines(result):
     r = result["recording"]
-    wall = sum(run["wall_time"] for run in result["runs"])
+    engine = sum(run["engine_time"] for run in result["runs"])
+    worked = (
+        f"the recorder worked {r['recorder_cpu_time']:.2g} s of CPU beside the engine's {engine:.2g} s, "
+        if ("recorder_cpu_time" in r)
+        else ""
+    )
     out = [
-        f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; it added at least "
-        f"{r['added_time']:.2g} s to the run's {wall:.2g} s (the run's time beyond the engine's own; sharing the "
-        f"machine with the recorder slows the engine too: --no-save shows how much), and "
-        f"{r.get('loading_time', 0.0) + r['opening_time'] + r['closing_time']:.2g} s loading rerun, opening and "
-        f"closing it"
+        f"recording: {r['path']}, {r['frames']} frames, {r['bytes'] / 1e6:.1f} MB; {worked}the run waited "
+        f"{r['added_time']:.2g} s for it, and loading rerun, opening and closing it took "
+        f"{r.get('loading_time', 0.0) + r['opening_time'] + r['closing_time']:.2g} s. Where the machine's second "
+        f"core is busy, the recorder's work slows the engine too: the same command with --no-save shows how much"
     ]
     if r["frames_beyond_timeline"]:
         out.append(

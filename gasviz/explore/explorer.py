@@ -41,7 +41,6 @@ except ModuleNotFoundError:
 import numpy as np
 import rerun as rr
 
-import sim
 
 from .controls import LABELLED, as_text, control, in_background, log_span, value_of
 from .live import LiveControls
@@ -51,7 +50,7 @@ from ..recording.picture import species_colour
 from ..recording.record import FOLLOWED, Recorder
 from ..scenes import SCENES, run_scene
 from ..scenes.base import QUALITIES
-from ..scenes.running import RunInterrupted, progress_of
+from ..scenes.running import RunInterrupted, load_engine, progress_of
 from ..scenes.parameters import declared, renamed
 
 VIEWER_HEIGHT = 620
@@ -86,8 +85,8 @@ class Explorer:
     def __init__(self, scene, quality="standard", width="auto", height=VIEWER_HEIGHT, **parameters):
         self.scene_class = scene_of(scene)
         first = self.scene_class(quality, **parameters)  # bad values fail here, with the parameter's name
-        # Now, not when Run is pressed (compiled once, on the first use after installing).
-        sim.load_kernels(**first.kernels())
+        # Now, not when Run is pressed (compiled once for each kind, on its first use after installing).
+        load_engine(first.kernels(), print)
         self.given = renamed(self.scene_class.PARAMETERS, parameters)
         self.quality = widgets.Dropdown(
             options=list(QUALITIES),

@@ -71,6 +71,10 @@ FRAME_BYTES = 48
 PIPELINE_DEPTHS = (8, 64)
 STEM = 0.3  # width of the Maxwell law's bars, in bins: drawn inside the histogram's
 VIEWER_PORT = 9876  # rerun's default
+# While a recording goes on, a thread waiting for the GIL gets it after this long at most (Python's
+# default is 5 ms). The engine lets go of the GIL inside its kernels and needs it back in between, a few
+# times a frame; with the recorder's thread busy in Python, each of those waits cost up to 5 ms.
+SWITCH_SECONDS = 0.001
 
 
 def launch_viewer(port=VIEWER_PORT, timeout=20.0):
@@ -134,6 +138,7 @@ class Recorder:
         self.flush_seconds = flush_seconds
         self.frames = 0
         self.beyond = 0  # frames past LATEST_TIME: on the frame timeline alone
+        self.cpu = 0.0  # seconds of CPU the recorder's thread has worked (the stream's own threads aside)
 
     # ---- on the caller's thread ----
     def begin(self, scene, parts):
@@ -161,6 +166,8 @@ class Recorder:
         self.pipeline = Pipeline(
             self.handle, depth=min(max(QUEUED_BYTES // (FRAME_BYTES * discs), PIPELINE_DEPTHS[0]), PIPELINE_DEPTHS[1])
         )
+        self.switch = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_SECONDS)
         self.pipeline.put(("open", None, None))
         self.started = True
 
@@ -231,6 +238,7 @@ class Recorder:
                 self.partial.discard()
             return
         self.started = False
+        sys.setswitchinterval(self.switch)
         dead = None  # rerun's file writer gave up (a full disk)
         error = None  # anything else raised in the recorder's thread
         try:
@@ -290,6 +298,13 @@ class Recorder:
 
     # ---- on the recorder's thread ----
     def handle(self, item):
+        cpu = time.thread_time()
+        try:
+            self.draw(item)
+        finally:
+            self.cpu += time.thread_time() - cpu
+
+    def draw(self, item):
         kind, prefix, frame = item
         if kind == "open":
             self.open()

@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 import urllib.parse
+from pathlib import Path
 
 WEB_PORT, GRPC_PORT = 9090, 9876  # rerun's defaults
 BROWSER = "/usr/bin/chromium"
@@ -104,13 +105,18 @@ class WebViewer:
         self.stop()
 
 
+STILL_SECONDS = 3.0  # a view that has not changed for this long is drawn
+
+
 def screenshot(path, png, size=(1600, 1000), settle=25.0, browser=BROWSER):
     """Open the recording at `path` in rerun's web viewer in headless Chromium
-    and save what it shows after `settle` seconds (software WebGL takes that
-    long to load the viewer and draw every view) as `png`, waiting as long
-    again for the page to give the picture (a million discs keep software
-    rendering busy for minutes). Needs the
-    `playwright` package and a Chromium at `browser`; never downloads one."""
+    and save what it shows as `png` once it has finished drawing: from `settle`
+    seconds on (software WebGL takes that long to load the viewer and draw every
+    view), the first picture that is the same as one taken STILL_SECONDS
+    before it, or the last one at 3 times `settle` (a loaded machine draws
+    slower), each waited for as long as `settle` again (a million discs keep
+    software rendering busy for minutes). Needs the `playwright` package and
+    a Chromium at `browser`; never downloads one."""
     from playwright.sync_api import sync_playwright
 
     with WebViewer(path, free_port(), free_port()) as viewer, sync_playwright() as p:
@@ -119,6 +125,13 @@ def screenshot(path, png, size=(1600, 1000), settle=25.0, browser=BROWSER):
             page = chromium.new_page(viewport={"width": size[0], "height": size[1]})
             page.goto(viewer.url)
             time.sleep(settle)
-            page.screenshot(path=str(png), timeout=max(30.0, settle) * 1000.0)
+            deadline = time.monotonic() + 2.0 * settle
+            picture = page.screenshot(timeout=max(30.0, settle) * 1000.0)
+            while time.monotonic() < deadline:
+                time.sleep(STILL_SECONDS)
+                picture, before = page.screenshot(timeout=max(30.0, settle) * 1000.0), picture
+                if picture == before:
+                    break
+            Path(png).write_bytes(picture)
         finally:
             chromium.close()

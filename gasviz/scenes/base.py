@@ -17,7 +17,7 @@ from .parameters import RECORDING, RUN, Parameter, resolve, spelling
 
 QUALITIES = ("draft", "standard", "precise")
 # Where and when the presets' costs (each scene's MEASURED) were measured, by benchmarks/presets.py.
-MEASURED_ON = "measured on 18 December 2026 on a 2-core Xeon (these machines vary 2-4 times from day to day)"
+MEASURED_ON = "18 December 2026"
 
 # Parameters every scene has; each scene gives its own defaults.
 N = Parameter("n", 2000, "number of discs", kind="count", low=2, high=MOST_DISCS)
@@ -93,6 +93,7 @@ class Scene:
     PARAMETERS = (N, SEED, FPS, *PICTURE)
     PRESETS = {quality: {} for quality in QUALITIES}
     MEASURED = {}
+    MEASURED_ON = MEASURED_ON  # when MEASURED was measured (benchmarks/presets.py)
     species = {0: "discs"}
     plots = {}  # entity root of the scene's own time series -> the title of its view
     series = {}  # scalar entity -> its name in the plot's legend (default: the entity's last part)
@@ -154,7 +155,12 @@ class Scene:
             )
             return f"{quality}: {values}" + (f" ({cls.MEASURED[quality]})" if quality in cls.MEASURED else "")
 
-        measured = f" Times: the whole command with its recording, {MEASURED_ON}" if cls.MEASURED else ""
+        measured = (
+            f" Times: the whole command with its recording, measured on {cls.MEASURED_ON} on a 2-core Xeon "
+            f"(these machines vary 2-4 times from day to day)"
+            if cls.MEASURED
+            else ""
+        )
         return "; ".join(told(quality) for quality in QUALITIES) + f". Parameters given win over it.{measured}"
 
     def recording_name(self, quality, given):

@@ -92,6 +92,14 @@ class BrazilNutScene(Scene):
         *picture(color="species"),
     )
     PRESETS = {"draft": {"until_time": 100.0}, "standard": {}, "precise": {"until_time": 1000.0}}
+    # The rise comes within the draft's 100 time units: the presets differ in how long the bed is watched after.
+    MEASURED = {
+        "draft": "4.1 s, 6.9 MB, the intruder at the surface after 22 floor cycles: the mean over seeds 0-2, "
+        "which spread by 5",
+        "standard": "9.9 s, 21 MB, the same rise",
+        "precise": "25 s, 71 MB, the same rise",
+    }
+    MEASURED_ON = "22 December 2026"
     species = {SMALL: "small", INTRUDER: "intruder"}
     maxwell = False  # a shaken bed is no gas in equilibrium
     in_gravity = True

@@ -144,10 +144,12 @@ class CoolingScene(Scene):
     # A box wider than L_c is homogeneous only briefly, and its longest waves already slow the cooling:
     # the rate fitted before the vortices is a few per cent below Enskog's at every preset.
     MEASURED = {
-        "draft": "1.7 s, 3.8 MB, Haff's rate before the vortices 5.0 % below Enskog's",
-        "standard": "2.8 s, 18 MB, 5.5 %",
-        "precise": "10 s, 85 MB, 3.8 %",
+        "draft": "3.2 s, 3.8 MB, Haff's rate before the vortices 5.0 % below Enskog's: the mean over seeds "
+        "0-2, which spread by 2.4 % (one run shows one of them)",
+        "standard": "4.2 s, 18 MB, 5.5 % below, spread 1.7 %",
+        "precise": "15 s, 60 MB, 3.8 % below, spread 0.8 %",
     }
+    MEASURED_ON = "22 December 2026"
     plots = {
         "cooling": "log10 T / T0: measured, and Haff's law at Enskog's rate",
         "shape": "fourth cumulant a2 of the velocities: measured, and Sonine's",

@@ -31,6 +31,39 @@ FRAME_BUDGET_NOTE = (
 )
 
 
+# A cold start's kernels take 6 s and more to compile; a warm start loads them in under a second.
+COMPILING_AFTER = 1.5
+COMPILING = (
+    "compiling the engine for {kind} (once for each kind of box and physics: 6-9 s on 2 cores on 22 "
+    "December 2026, more on a slow day; cached afterwards, and not counted in the run's time)"
+)
+
+
+def load_engine(kernels, announce):
+    """Load the engine's kernels for a run (`kernels`: sim.load_kernels' arguments, from Scene.kernels)
+    before it starts, so that its times are the run's alone; `announce(message)` says so, naming the
+    kind, when they are being compiled (the first run of each kind after an install or an update).
+    Returns the seconds it took."""
+    import threading
+
+    import sim
+
+    from ..resources import kernels_in_words
+
+    start, loaded = time.perf_counter(), threading.Event()
+
+    def notice():
+        if not loaded.wait(COMPILING_AFTER):
+            announce(COMPILING.format(kind=kernels_in_words(kernels)))
+
+    threading.Thread(target=notice, daemon=True).start()
+    try:
+        sim.load_kernels(**kernels)
+    finally:
+        loaded.set()
+    return time.perf_counter() - start
+
+
 def event_budget(simulation):
     """Events a run may take before it is stopped as a runaway (stop reason
     event_budget): EVENT_BUDGET per disc, at least MIN_EVENT_BUDGET. The study's
@@ -389,6 +422,7 @@ def run_scene(scene, recorder=None, progress=None, observer=None, final_state=No
         t = time.perf_counter()
         recorder.end()
         recorded["closing_time"] = time.perf_counter() - t
+        recorded["recorder_cpu_time"] = recorder.cpu
     summary = assemble(scene, built, summaries, time.perf_counter() - start, setup, recorded, date)
     if final_state is not None:
         save_states(built, state_paths(scene, final_state), summary)
