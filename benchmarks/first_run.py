@@ -18,40 +18,29 @@ announced.
 """
 
 import argparse
-import json
-import os
 import statistics
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
-SCENES = ("equilibrium", "mixture", "dissipation", "crater", "cooling", "atmosphere", "brazil-nut")
+from commands import timed
+
+from gasviz.scenes import SCENES
+
 ANNOUNCED = "compiling the engine"
 
 
 def command(scene, directory, cache, extra):
     """One whole `gasviz <scene>` on the kernel cache `cache`: (seconds, summary, announced)."""
-    summary = Path(directory) / "summary.json"
     environment = {"NUMBA_CACHE_DIR": str(cache), "GASVIZ_CACHE": str(Path(cache) / "gasviz")}
-    start = time.perf_counter()
-    done = subprocess.run(
-        [sys.executable, "-m", "gasviz", scene, "--save", str(Path(directory) / "run.rrd"), "--summary", str(summary)]
-        + extra,
-        capture_output=True,
-        text=True,
-        env={**os.environ, **environment},
+    seconds, summary, printed = timed(
+        [scene, "--save", str(Path(directory) / "run.rrd"), *extra], directory, environment
     )
-    seconds = time.perf_counter() - start
-    if done.returncode != 0:
-        raise SystemExit(f"gasviz {scene} failed:\n{done.stderr}")
-    return seconds, json.loads(summary.read_text()), ANNOUNCED in done.stderr
+    return seconds, summary, ANNOUNCED in printed
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scene", choices=SCENES, action="append", help="only this scene (repeatable)")
+    parser.add_argument("--scene", choices=list(SCENES), action="append", help="only this scene (repeatable)")
     parser.add_argument("--rounds", type=int, default=1, help="cold and warm runs of each scene (default 1)")
     parser.add_argument("extra", nargs="*", help="options passed to every run (after --)")
     args = parser.parse_args()

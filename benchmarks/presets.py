@@ -19,42 +19,20 @@ them: what one run may show):
 """
 
 import argparse
-import json
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from commands import timed
 
 from gasviz.scenes import SCENES
 from gasviz.scenes.base import QUALITIES
 
 
 def run(scene, quality, seed, directory):
-    summary, save = Path(directory) / "s.json", Path(directory) / "r.rrd"
-    start = time.perf_counter()
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "gasviz",
-            scene,
-            "--quality",
-            quality,
-            "--seed",
-            str(seed),
-            "--save",
-            str(save),
-            "--summary",
-            str(summary),
-        ],
-        check=True,
-        capture_output=True,
-    )
-    wall = time.perf_counter() - start
-    return wall, save.stat().st_size, json.loads(summary.read_text())
+    save = Path(directory) / "r.rrd"
+    wall, summary, _ = timed([scene, "--quality", quality, "--seed", str(seed), "--save", str(save)], directory)
+    return wall, save.stat().st_size, summary
 
 
 def run_named(summary, name):

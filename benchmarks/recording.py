@@ -21,34 +21,26 @@ the figures the docs quote. For each scene and quality, the real command
 """
 
 import argparse
-import json
 import statistics
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
-SCENES = ("equilibrium", "mixture", "dissipation", "crater", "cooling", "atmosphere", "brazil-nut")
+from commands import timed
+
+from gasviz.scenes import SCENES
+
 QUALITIES = ("standard", "draft")
 
 
 def run(scene, quality, directory, save, extra):
-    summary = Path(directory) / "s.json"
     output = ["--save", str(Path(directory) / "r.rrd")] if save else ["--no-save"]
-    start = time.perf_counter()
-    subprocess.run(
-        [sys.executable, "-m", "gasviz", scene, "--quality", quality, *output, "--summary", str(summary), *extra],
-        check=True,
-        capture_output=True,
-    )
-    command = time.perf_counter() - start
-    return command, json.loads(summary.read_text())
+    seconds, summary, _ = timed([scene, "--quality", quality, *output, *extra], directory)
+    return seconds, summary
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scene", choices=SCENES, action="append", help="only this scene (repeatable)")
+    parser.add_argument("--scene", choices=list(SCENES), action="append", help="only this scene (repeatable)")
     parser.add_argument("--quality", choices=QUALITIES, action="append", help="only this quality (repeatable)")
     parser.add_argument("--rounds", type=int, default=3, help="runs of each kind per point (default 3)")
     parser.add_argument("extra", nargs="*", help="options passed to every run (after --)")
