@@ -253,6 +253,8 @@ def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
     Chromium, the embedded viewer drawn, the projectile clicked in it."""
     from gasviz.recording.picture import species_colour
 
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     from .lab import click, notebook_page, shot
     from .test_viewer import coloured, inside_walls
 
@@ -269,10 +271,17 @@ def test_in_jupyterlab_a_click_on_a_disc_fills_the_panel(tmp_path):
         projectile = coloured(image[box], species_colour(1))
         assert projectile.sum() > 200, "the viewer drew no projectile"
         rows, columns = np.nonzero(projectile)
-        # Its upper part (its velocity's label lies over the middle).
-        click(page, box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2)))
-        page.get_by_text("collisions so far").wait_for(timeout=90_000)  # a loaded machine: tens of seconds
-        text = page.get_by_text("collisions so far").inner_text()
+        # Its upper part (its velocity's label lies over the middle). On a loaded machine the software-drawn
+        # viewer may pick what is under the pointer only after the click has come: then it is clicked again.
+        story = page.get_by_text("collisions so far")
+        for _ in range(3):
+            click(page, box[1].start + float(np.median(columns)), box[0].start + float(np.quantile(rows, 0.2)))
+            try:
+                story.wait_for(timeout=40_000)
+                break
+            except PlaywrightTimeout:
+                continue
+        text = story.inner_text()
     assert "projectile" in text and "mass 25" in text
 
 

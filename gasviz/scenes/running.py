@@ -31,11 +31,11 @@ FRAME_BUDGET_NOTE = (
 )
 
 
-# A cold start's kernels take 6 s and more to compile; a warm start loads them in under a second.
+# A cold start's kernels take 8 s and more to compile; a warm start loads them in under a second.
 COMPILING_AFTER = 1.5
 COMPILING = (
-    "compiling the engine for {kind} (once for each kind of box and physics: 6-9 s on 2 cores on 22 "
-    "December 2026, more on a slow day; cached afterwards, and not counted in the run's time)"
+    "compiling the engine for {kind} (once for each kind of box and physics: 8-14 s on 2 cores on 22 "
+    "December 2026; cached afterwards, and not counted in the run's time)"
 )
 
 
@@ -88,7 +88,7 @@ def frames_of(scene, simulation, events, progress, budget):
             **stop,
         )
         return
-    target = stop.pop("collisions_per_disc")
+    target = stop["collisions_per_disc"]
     first, index = simulation.collisions_per_disc, 0  # a run resumed from a saved state starts where that one ended
     while True:
         # Counted from the first, not summed step by step: a sum of steps falls short of the target by
@@ -104,7 +104,6 @@ def frames_of(scene, simulation, events, progress, budget):
             progress=progress,
             max_events=max(budget - simulation.events, 1),
             collisions_per_disc=goal,
-            **stop,  # the other stop rules (a scene's own guard: the cooling gas's round-off)
         )
         start = next(steps)
         if index == 0:
