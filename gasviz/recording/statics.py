@@ -97,22 +97,13 @@ def draw_part(rec, part, bars, clickable):
             static=True,
         )
         legend_labels(rec, f"{p}box/legend/labels", part, xs, [name for _, (name, _) in names])
-    elif part.color == "speed":
-        scale(
-            rec,
-            f"{p}box/legend",
-            part,
-            picture.colormap(picture.DISC_COLORMAP),
-            ["0", "speed / rms now", f"{picture.RANGE_RMS:g}"],
-        )
-    else:
-        scale(
-            rec,
-            f"{p}box/legend",
-            part,
-            picture.colormap(picture.DISC_COLORMAP),
-            ["0", "displacement in radii", f"{picture.DISPLACEMENT_RADII:g}"],
-        )
+    else:  # a colour bar: speed or displacement
+        ends = {
+            "speed": ("speed / rms now", picture.RANGE_RMS),
+            "displacement": ("displacement in radii", picture.DISPLACEMENT_RADII),
+        }
+        words, top = ends[part.color]
+        scale(rec, f"{p}box/legend", part, picture.colormap(picture.DISC_COLORMAP), ["0", words, f"{top:g}"])
     if part.grid is not None:
         part.images = Images(part.grid.shape)
         for name in part.fields:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ..recording.picture import COLORINGS
-from .checks import MOST_DISCS, ParameterError
+from .checks import MOST_DISCS, MOST_FRAMES, ParameterError
 from .parameters import RECORDING, RUN, Parameter, resolve, spelling
 
 # The engine (Numba) is imported where it is used: the command line reads the
@@ -112,8 +112,14 @@ class Scene:
     live = None  # a queue.Queue of changes asked for as it runs (the notebook's), made at the next frame
     no_removal = None  # why a change may not remove the scene's discs, where it may not (its measures need them)
     # Stops the scene makes itself, at a frame (see `guarded`; none asked for them): the reason the summary
-    # gives -> why the scene stops there.
-    guards = {}
+    # gives -> why the scene stops there. Every scene stops after its frame MOST_FRAMES (more than a viewer
+    # shows, files of many GB), whatever its stop rule: its frames are sized by how long kinetic theory
+    # expects the run to take, and a gas of a few discs can take far longer.
+    guards = {
+        "frame_budget": f"it made {MOST_FRAMES:,} frames, the most a run makes (more than a viewer shows, and "
+        f"files of many GB), long before its own stop rule came: fewer frames a unit of time (--fps, or "
+        f"frames) run longer"
+    }
     stop_frame = None  # {"run": a part's name or None, "frame": k}: a session's run stopped at frame k
     # Frames every `fps`-th of simulated time, or, where set, every this many
     # pair collisions per disc (a gas whose clock slows as it cools still gets
@@ -230,7 +236,7 @@ class Scene:
 
     def guarded(self, frame, run):
         """Which of the scene's `guards` ends `run` at `frame` (after `track`), or None: it goes on."""
-        return None
+        return "frame_budget" if frame.index >= MOST_FRAMES else None
 
     def observe(self, frame, run):
         """The scene's scalars at a frame for the recording, as {name: value}.

@@ -172,9 +172,10 @@ class CoolingScene(Scene):
     timeline = "frame"
     periodic = (True, True)
     guards = {
+        **Scene.guards,
         "round_off": f"the gas had cooled to {ROUND_OFF:g} of its starting temperature, where round-off "
         f"begins to count (its centre of mass drifts with about 1e-32 of its energy, which no collision takes "
-        f"away): the cooling scene stops there, before the collisions per disc asked for"
+        f"away): the cooling scene stops there, before the collisions per disc asked for",
     }
 
     def prepare(self):
@@ -344,7 +345,9 @@ class CoolingScene(Scene):
 
     def guarded(self, frame, run):
         measured = run.measures[frame.index]["kT"]
-        return "round_off" if measured <= ROUND_OFF * run.measures[min(run.measures)]["kT"] else None
+        if measured <= ROUND_OFF * run.measures[min(run.measures)]["kT"]:
+            return "round_off"
+        return super().guarded(frame, run)
 
     def initial_state(self, simulation):
         # measures: frame index -> what that frame measured (see measure); grid: the density's cells.

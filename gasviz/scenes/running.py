@@ -14,7 +14,6 @@ import numpy as np
 import gasviz
 
 from .base import COUNTERS, counters, species_summary
-from .checks import MOST_FRAMES
 
 FAR = 1e300  # a frame interval no run reaches
 # The collisions a frame keeps for the picture (about 60 bytes each): an
@@ -22,13 +21,6 @@ FAR = 1e300  # a frame interval no run reaches
 FRAME_EVENTS = 1 << 22
 EVENT_BUDGET = 100_000
 MIN_EVENT_BUDGET = 10_000_000
-# A run stops after its frame MOST_FRAMES (checks.MOST_FRAMES: more than a viewer shows, files of many
-# GB), whatever its stop rule: a scene's frames are sized by how long kinetic theory expects the run to
-# take, and a gas of a few discs can take far longer.
-FRAME_BUDGET_NOTE = (
-    "it made {frames:,} frames, the most a run makes (more than a viewer shows, and files of many GB), "
-    "long before its own stop rule came: fewer frames a unit of time (--fps, or frames) run longer"
-)
 
 
 # A cold start's kernels take 8 s and more to compile; a warm start loads them in under a second.
@@ -173,7 +165,7 @@ def run_part(scene, run, recorder, observer, prefix, progress, tally, changes=()
         if last_frame is not None and frame.index >= last_frame:
             run.stopped_at_frame = frame.index
             break
-        run.guard = "frame_budget" if frame.index >= MOST_FRAMES else scene.guarded(frame, run)
+        run.guard = scene.guarded(frame, run)
         if run.guard is not None:
             break
         due = []
@@ -269,8 +261,6 @@ def part_summary(scene, part, prefix, run, tally, wall, recorded, interrupted=Fa
         summary["event_budget"] = int(run.event_budget)
     if summary["stop_reason"] in part.guards:
         summary["stop_note"] = part.guards[summary["stop_reason"]]
-    elif summary["stop_reason"] == "frame_budget":
-        summary["stop_note"] = FRAME_BUDGET_NOTE.format(frames=MOST_FRAMES)
     summary.update(part.summary(run))
     if run.changes:
         summary["changes"] = run.changes
